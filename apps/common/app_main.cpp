@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+#include "apps/common/app_main.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "engine/case_loader.hpp"
+#include "engine/case_schema.hpp"
+#include "engine/run.hpp"
+
+extern char** environ;
+
+namespace wcmps::app {
+
+namespace {
+/// Run tools/plot_run.py on the output folder; plotting problems never fail the run.
+void draw_plots(const std::string& out_dir, bool quiet) {
+    const std::string script = std::string(WCMPS_TOOLS_DIR) + "/plot_run.py";
+    if (!std::filesystem::exists(script) || !std::filesystem::exists(WCMPS_PYTHON)) {
+        std::cerr << "wcmps: plots skipped (" << WCMPS_PYTHON << " or " << script
+                  << " not found)\n";
+        return;
+    }
+    std::vector<std::string> args{WCMPS_PYTHON, script, out_dir};
+    if (quiet) args.emplace_back("--quiet");
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
+        std::cerr << "wcmps: plots skipped (cannot start " << WCMPS_PYTHON << ")\n";
+        return;
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        std::cerr << "wcmps: plotting failed (the results themselves are complete)\n";
+}
+}  // namespace
+
+int app_main(const AppInfo& info, int argc, char** argv) {
+    CLI::App cli{std::string(info.description) +
+                 "\nWith no --case, runs the embedded default case '" + info.default_name + "'."};
+    cli.name(info.name);
+    std::string case_file, out_dir;
+    std::vector<std::string> sets;
+    bool quiet = false, no_plots = false, list_keys = false, print_case = false;
+    cli.add_option("--case", case_file, "case file (TOML), see cases/README.md");
+    cli.add_option("--set", sets, "override any case key, KEY=VALUE (repeatable), e.g. --set time.end=0.5")
+        ->expected(1)
+        ->take_all();
+    cli.add_option("--out", out_dir, "output folder (default: out/<case.name>)");
+    cli.add_flag("--quiet", quiet, "no banner and no progress line");
+    cli.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
+    cli.add_flag("--list-keys", list_keys, "print every case key (unit, default, meaning) and exit");
+    cli.add_flag("--print-case", print_case, "print the resolved case (all defaults filled) and exit");
+    try {
+        cli.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return cli.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << info.name << ": " << e.what() << "\n(run " << info.name << " --help)\n";
+        return kExitBadInput;
+    }
+    if (list_keys) {
+        std::cout << schema_markdown();
+        return kExitOk;
+    }
+
+    CaseConfig cfg;
+    try {
+        cfg = case_file.empty()
+                  ? load_case_text(info.default_text,
+                                   std::string("<embedded ") + info.default_name + ">",
+                                   info.default_dir, sets)
+                  : load_case_file(case_file, sets);
+    } catch (const CaseError& e) {
+        std::cerr << info.name << ": bad case: " << e.what() << "\n";
+        return kExitBadInput;
+    }
+    if (print_case) {
+        std::cout << cfg.toml_text << "\n";
+        return kExitOk;
+    }
+    if (out_dir.empty()) out_dir = "out/" + cfg.name;
+
+    RunResult r;
+    try {
+        RunOptions opt;
+        opt.out_dir = out_dir;
+        opt.quiet = quiet;
+        r = run_case(cfg, opt);
+    } catch (const CaseError& e) {
+        std::cerr << info.name << ": bad case: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const std::exception& e) {
+        std::cerr << info.name << ": cannot write the results: " << e.what() << "\n";
+        return kExitIoError;
+    }
+    if (r.exit_code == kExitOk && !no_plots) draw_plots(r.out_dir, quiet);
+    return r.exit_code;
+}
+
+}  // namespace wcmps::app

@@ -1,0 +1,17 @@
+# Engine: data structures, case loading, scene, time loop, probes and output.
+add_library(wcmps_engine
+  particle_store.cpp
+  cell_list.cpp
+  case_schema.cpp
+  case_loader.cpp
+  scene.cpp
+  simulation.cpp
+  probes.cpp
+  run.cpp
+  io/snapshot_writer.cpp
+)
+add_library(wcmps::engine ALIAS wcmps_engine)
+target_include_directories(wcmps_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(wcmps_engine
+  PUBLIC wcmps_kernels wcmps_options tomlplusplus::tomlplusplus
+  PRIVATE wcmps_warnings hdf5::hdf5 nlohmann_json::nlohmann_json)

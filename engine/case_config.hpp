@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// \brief Typed case configuration (SI units) built from a validated case file.
+///
+/// The case file names only the scene and the numerical choices; everything the engine derives
+/// (n0, lambda, dummy layers, c0 when absent, the time step) is computed in Simulation and
+/// reported in the summary. The keys, units, defaults and ranges are in case_schema.hpp.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/types.hpp"
+#include "kernels/pressure.hpp"
+
+namespace wcmps {
+
+struct WaterBlock {
+    std::string name;
+    Real x_min, x_max, y_min, y_max;  ///< [m]
+};
+
+enum class EndKind { Wall, Outflow };
+
+/// How dummy particles get their pressure (method.md §1.7, §9).
+enum class DummyPressure {
+    Wall,  ///< that of their wall-layer parent plus the hydrostatic increment rho0 g (y_w - y)
+    Eos,   ///< from their own number density by the equation of state
+    None,  ///< zero
+};
+
+struct TankConfig {
+    Real length = 0;   ///< inner length [m], left wall at x = 0
+    Real height = 0;   ///< wall height [m], floor at y = 0
+    EndKind right = EndKind::Wall;
+    bool truncate = true;  ///< cut the channel where the water cannot reach before time.end
+};
+
+struct GateConfig {
+    bool enabled = false;
+    Real x = 0;            ///< upstream face of the gate [m]
+    Real lift_speed = 0;   ///< upward speed once lifting [m/s]
+    Real lift_start = 0;   ///< time the lift starts [s]
+    Real height = 0;       ///< gate height [m]
+    bool instant = false;  ///< removed at lift_start instead of lifted
+};
+
+enum class ProbeKind { Depth, WallPressure, Front, ColumnHeight };
+enum class DepthMethod { Surface, Volume };
+enum class WallSide { Left, Right };
+enum class PressureSource { Wall, Fluid };
+
+struct ProbeConfig {
+    std::string name;
+    ProbeKind kind = ProbeKind::Depth;
+    Real x = 0;            ///< gauge position (depth) [m]
+    Real y = 0;            ///< sensor centre height (wall_pressure) [m]
+    Real diameter = 0;     ///< sensor diameter (wall_pressure) [m]
+    Real width = 0;        ///< strip width for depth/column_height [m] (0: 2 l0)
+    WallSide wall = WallSide::Right;
+    DepthMethod method = DepthMethod::Surface;
+    PressureSource source = PressureSource::Wall;
+    std::string reference;            ///< experimental series (CSV, relative to the case folder)
+    std::string peer_file;            ///< other solvers' series: <case_dir>/peers/*/<peer_file>
+    Real reference_t_scale = 1;       ///< seconds per unit of the reference's time column
+    Real reference_value_scale = 1;   ///< SI units per unit of the reference's value column
+};
+
+struct CaseConfig {
+    std::string name;
+    std::string description;
+    std::string source_path;  ///< file it was read from ("<embedded>" for the built-in case)
+    std::string case_dir;     ///< folder of the case file (reference data are relative to it)
+
+    TankConfig tank;
+    std::vector<WaterBlock> water;
+    GateConfig gate;
+
+    Real spacing = 0;       ///< l0 [m]
+    bool hydrostatic_init = true;  ///< compress the initial lattice to hydrostatic density
+    Real rho0 = 1000;       ///< [kg/m^3]
+    Real nu = 1e-6;         ///< kinematic viscosity [m^2/s]
+    Real g = 9.81;          ///< gravity (acts in -y) [m/s^2]
+
+    std::optional<Real> sound_speed;  ///< c0 [m/s]; derived when absent
+    Real gamma = 7;
+
+    Real re_over_l0 = 4.0;
+    Real beta = 0.97;
+    kernels::GradientForm gradient = kernels::GradientForm::CmpsI;
+    Real theta = 1.0;
+    bool clip_negative = true;
+    DummyPressure dummy_pressure = DummyPressure::Wall;
+    bool collision = true;
+    Real collision_distance = 0.5;  ///< in l0
+    Real collision_restitution = 0.2;
+    int wall_layers = 0;            ///< 0: derived from re
+
+    bool sps = true;
+    Real cs = 0.15;
+
+    Real t_end = 1;
+    Real courant = 0.2;
+    Real dt_max = 1e-3;
+
+    Real snapshot_interval = 0.05;
+    Real probe_interval = 2e-4;
+    bool snapshots = true;
+
+    Real max_density_error = 0.2;
+    int max_lost_particles = 0;
+
+    std::vector<ProbeConfig> probes;
+    Real reference_time_origin = 0;  ///< time of release in the references' clock [s]
+
+    std::string toml_text;  ///< the resolved case (every key, defaults filled) as TOML
+};
+
+}  // namespace wcmps

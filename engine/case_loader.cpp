@@ -1,0 +1,460 @@
+// SPDX-License-Identifier: MIT
+#include "engine/case_loader.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "engine/case_schema.hpp"
+
+namespace wcmps {
+
+namespace {
+
+std::vector<std::string> split_path(std::string_view path) {
+    std::vector<std::string> out;
+    std::size_t b = 0;
+    while (true) {
+        const std::size_t e = path.find('.', b);
+        out.emplace_back(path.substr(b, e == std::string_view::npos ? std::string_view::npos : e - b));
+        if (e == std::string_view::npos) break;
+        b = e + 1;
+    }
+    return out;
+}
+
+bool matches(std::string_view pattern, const std::vector<std::string>& segs) {
+    const auto p = split_path(pattern);
+    if (p.size() != segs.size()) return false;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p[i] != "*" && p[i] != segs[i]) return false;
+    return true;
+}
+
+std::string join(const std::vector<std::string>& segs) {
+    std::string s;
+    for (std::size_t i = 0; i < segs.size(); ++i) s += (i ? "." : "") + segs[i];
+    return s;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+    std::vector<std::size_t> d(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t prev = d[0];
+        d[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t cur = d[j];
+            d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            prev = cur;
+        }
+    }
+    return d[b.size()];
+}
+
+/// The schema path with the user's names substituted, closest to `key`.
+std::string suggestion(const std::vector<std::string>& segs) {
+    std::string best;
+    std::size_t best_d = 4;  // suggest only close matches
+    const std::string key = join(segs);
+    for (const KeySpec& k : case_schema()) {
+        auto p = split_path(k.path);
+        for (std::size_t i = 0; i < p.size() && i < segs.size(); ++i)
+            if (p[i] == "*") p[i] = segs[i];
+        const std::string cand = join(p);
+        const std::size_t d = edit_distance(key, cand);
+        if (d < best_d) {
+            best_d = d;
+            best = cand;
+        }
+    }
+    return best;
+}
+
+std::string where(const toml::node& n, std::string_view source) {
+    std::ostringstream os;
+    os << source;
+    if (n.source().begin.line > 0) os << ":" << n.source().begin.line;
+    return os.str();
+}
+
+[[noreturn]] void fail(std::string_view source, std::string_view key, const std::string& what) {
+    throw CaseError(std::string(source) + ": key '" + std::string(key) + "': " + what);
+}
+
+void check_leaves(const toml::table& t, std::vector<std::string>& segs, std::string_view source) {
+    for (const auto& [k, node] : t) {
+        segs.emplace_back(k.str());
+        if (segs.back().find('.') != std::string::npos || segs.back().empty())
+            throw CaseError(where(node, source) + ": key '" + join(segs) +
+                            "': names may not be empty or contain '.'");
+        if (const toml::table* sub = node.as_table()) {
+            check_leaves(*sub, segs, source);
+        } else {
+            bool known = false;
+            for (const KeySpec& s : case_schema()) known = known || matches(s.path, segs);
+            if (!known) {
+                // A table where the schema has a leaf, or a leaf nobody declared.
+                std::string msg = where(node, source) + ": unknown key '" + join(segs) + "'";
+                const std::string sug = suggestion(segs);
+                if (!sug.empty()) msg += " (did you mean '" + sug + "'?)";
+                msg += "; `--list-keys` prints every key";
+                throw CaseError(msg);
+            }
+        }
+        segs.pop_back();
+    }
+}
+
+/// Parse a --set value: a TOML value if it is one, else a bare string.
+toml::node_view<toml::node> parse_value(const std::string& text, toml::table& holder) {
+    try {
+        holder = toml::parse("v = " + text);
+    } catch (const toml::parse_error&) {
+        holder = toml::table{};
+        holder.insert("v", text);
+    }
+    return holder["v"];
+}
+
+void apply_override(toml::table& root, const std::string& spec) {
+    const std::size_t eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw CaseError("--set '" + spec + "': expected KEY=VALUE, e.g. --set time.end=0.5");
+    const std::string key = spec.substr(0, eq);
+    const std::string text = spec.substr(eq + 1);
+    const auto segs = split_path(key);
+    bool known = false;
+    for (const KeySpec& s : case_schema()) known = known || matches(s.path, segs);
+    if (!known) {
+        std::string msg = "--set " + spec + ": unknown key '" + key + "'";
+        const std::string sug = suggestion(segs);
+        if (!sug.empty()) msg += " (did you mean '" + sug + "'?)";
+        throw CaseError(msg);
+    }
+    toml::table* t = &root;
+    for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
+        toml::node* n = t->get(segs[i]);
+        if (!n) {
+            t->insert(segs[i], toml::table{});
+            n = t->get(segs[i]);
+        }
+        if (!n->is_table()) throw CaseError("--set " + spec + ": '" + segs[i] + "' is not a table");
+        t = n->as_table();
+    }
+    toml::table holder;
+    auto v = parse_value(text, holder);
+    t->insert_or_assign(segs.back(), *v.node());
+}
+
+/// Resolve one key: check type and range, or fill the default. Returns false when the key is
+/// optional and absent.
+bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& parent,
+                 const std::string& leaf, std::string_view source) {
+    toml::node* n = parent.get(leaf);
+    if (!n) {
+        if (spec.def.empty()) fail(source, path, "is required but missing");
+        if (spec.def == "-") return false;
+        toml::table d = toml::parse("v = " + std::string(spec.def));
+        parent.insert(leaf, *d.get("v"));
+        return true;
+    }
+    const std::string at = where(*n, source);
+    switch (spec.type) {
+        case KeyType::Number: {
+            double v = 0;
+            if (auto* i = n->as_integer()) {
+                v = static_cast<double>(i->get());
+                parent.insert_or_assign(leaf, v);  // store as float from here on
+            } else if (auto* f = n->as_floating_point()) {
+                v = f->get();
+            } else {
+                fail(at, path, "must be a number (unit: " + std::string(spec.unit) + ")");
+            }
+            if (!std::isfinite(v)) fail(at, path, "must be finite");
+            std::ostringstream got;
+            got << v;
+            if (spec.min_open ? !(v > spec.min) : !(v >= spec.min)) {
+                std::ostringstream lim;
+                lim << spec.min;
+                fail(at, path, std::string("must be ") + (spec.min_open ? "> " : ">= ") +
+                                   lim.str() + " (got " + got.str() + ")");
+            }
+            if (!(v <= spec.max)) {
+                std::ostringstream lim;
+                lim << spec.max;
+                fail(at, path, "must be <= " + lim.str() + " (got " + got.str() + ")");
+            }
+            break;
+        }
+        case KeyType::Integer: {
+            auto* i = n->as_integer();
+            if (!i) fail(at, path, "must be an integer");
+            const auto v = static_cast<double>(i->get());
+            if (v < spec.min || v > spec.max) {
+                std::ostringstream os;
+                os << "must be in [" << spec.min << ", " << spec.max << "] (got " << i->get() << ")";
+                fail(at, path, os.str());
+            }
+            break;
+        }
+        case KeyType::Boolean:
+            if (!n->is_boolean()) fail(at, path, "must be true or false");
+            break;
+        case KeyType::Text: {
+            auto* s = n->as_string();
+            if (!s) fail(at, path, "must be a string");
+            if (!spec.choices.empty()) {
+                std::string choices(spec.choices);
+                std::vector<std::string> list;
+                std::stringstream ss(choices);
+                for (std::string item; std::getline(ss, item, '|');) list.push_back(item);
+                if (std::find(list.begin(), list.end(), s->get()) == list.end()) {
+                    std::string allowed;
+                    for (const auto& c : list) allowed += (allowed.empty() ? "" : ", ") + c;
+                    fail(at, path, "'" + s->get() + "' is not one of: " + allowed);
+                }
+            }
+            break;
+        }
+    }
+    return true;
+}
+
+void resolve(toml::table& root, std::string_view source) {
+    for (const KeySpec& spec : case_schema()) {
+        const auto segs = split_path(spec.path);
+        // Walk to the parent tables; a '*' segment expands over every named sub-table.
+        std::vector<std::pair<toml::table*, std::vector<std::string>>> parents{{&root, {}}};
+        for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
+            std::vector<std::pair<toml::table*, std::vector<std::string>>> next;
+            for (auto& [t, names] : parents) {
+                if (segs[i] == "*") {
+                    for (auto& [k, node] : *t) {
+                        if (!node.is_table()) {
+                            auto ns = names;
+                            ns.emplace_back(k.str());
+                            fail(where(node, source), join(ns), "must be a table, e.g. [" +
+                                                                    join(ns) + "]");
+                        }
+                        auto ns = names;
+                        ns.emplace_back(k.str());
+                        next.emplace_back(node.as_table(), ns);
+                    }
+                } else {
+                    toml::node* n = t->get(segs[i]);
+                    auto ns = names;
+                    ns.push_back(segs[i]);
+                    if (!n) {
+                        // Optional sections: gate, water, probes, reference may be absent;
+                        // other sections are created so that their defaults can be filled.
+                        const bool optional_section = segs[i] == "gate" || segs[i] == "water" ||
+                                                      segs[i] == "probes";
+                        if (optional_section) continue;
+                        t->insert(segs[i], toml::table{});
+                        n = t->get(segs[i]);
+                    }
+                    if (!n->is_table())
+                        fail(where(*n, source), join(ns), "must be a table, e.g. [" + join(ns) + "]");
+                    next.emplace_back(n->as_table(), ns);
+                }
+            }
+            parents = std::move(next);
+        }
+        for (auto& [t, names] : parents) {
+            auto full = names;
+            full.push_back(segs.back());
+            resolve_key(spec, join(full), *t, segs.back(), source);
+        }
+    }
+}
+
+double real_at(const toml::table& t, std::string_view path) {
+    return t.at_path(path).value<double>().value();
+}
+bool bool_at(const toml::table& t, std::string_view path) {
+    return t.at_path(path).value<bool>().value();
+}
+std::string str_at(const toml::table& t, std::string_view path) {
+    return t.at_path(path).value<std::string>().value();
+}
+std::int64_t int_at(const toml::table& t, std::string_view path) {
+    return t.at_path(path).value<std::int64_t>().value();
+}
+
+CaseConfig build(const toml::table& t, std::string_view source) {
+    CaseConfig c;
+    c.name = str_at(t, "case.name");
+    if (c.name.empty() || c.name.find_first_of("/\\ ") != std::string::npos)
+        fail(source, "case.name", "must be a non-empty name without '/', '\\' or spaces");
+    c.description = str_at(t, "case.description");
+    c.tank.length = real_at(t, "tank.length");
+    c.tank.height = real_at(t, "tank.height");
+    c.tank.right = str_at(t, "tank.right") == "outflow" ? EndKind::Outflow : EndKind::Wall;
+    c.tank.truncate = bool_at(t, "tank.truncate");
+    c.spacing = real_at(t, "particles.spacing");
+    c.hydrostatic_init = bool_at(t, "particles.hydrostatic");
+    c.rho0 = real_at(t, "physics.density");
+    c.nu = real_at(t, "physics.viscosity");
+    c.g = real_at(t, "physics.gravity");
+    if (auto v = t.at_path("eos.sound_speed").value<double>()) c.sound_speed = *v;
+    c.gamma = real_at(t, "eos.gamma");
+    c.re_over_l0 = real_at(t, "mps.re");
+    c.beta = real_at(t, "mps.beta");
+    const std::string grad = str_at(t, "mps.gradient");
+    using GF = kernels::GradientForm;
+    c.gradient = grad == "plain"       ? GF::Plain
+                 : grad == "min"       ? GF::MinI
+                 : grad == "symmetric" ? GF::Symmetric
+                 : grad == "pnd"       ? GF::PndWeighted
+                 : grad == "cmps_i"    ? GF::CmpsI
+                                       : GF::Cmps;
+    c.theta = real_at(t, "mps.theta");
+    c.clip_negative = bool_at(t, "mps.clip_negative");
+    c.collision = bool_at(t, "mps.collision");
+    c.collision_distance = real_at(t, "mps.collision_distance");
+    c.collision_restitution = real_at(t, "mps.collision_restitution");
+    c.wall_layers = static_cast<int>(int_at(t, "walls.layers"));
+    const std::string dp = str_at(t, "walls.dummy_pressure");
+    c.dummy_pressure = dp == "eos"    ? DummyPressure::Eos
+                       : dp == "none" ? DummyPressure::None
+                                      : DummyPressure::Wall;
+    c.sps = bool_at(t, "sps.enabled");
+    c.cs = real_at(t, "sps.cs");
+    c.t_end = real_at(t, "time.end");
+    c.courant = real_at(t, "time.courant");
+    c.dt_max = real_at(t, "time.dt_max");
+    c.snapshots = bool_at(t, "output.snapshots");
+    c.snapshot_interval = real_at(t, "output.snapshot_interval");
+    c.probe_interval = real_at(t, "output.probe_interval");
+    c.max_density_error = real_at(t, "limits.max_density_error");
+    c.max_lost_particles = static_cast<int>(int_at(t, "limits.max_lost_particles"));
+    c.reference_time_origin = real_at(t, "reference.time_origin");
+
+    const Real l0 = c.spacing;
+    const Real L = c.tank.length, H = c.tank.height;
+    auto ratio_check = [&](Real extent, std::string_view key) {
+        if (extent / l0 > 2.0e5)
+            fail(source, key, "is more than 200000 particle spacings: reduce it or coarsen "
+                              "particles.spacing");
+    };
+    ratio_check(L, "tank.length");
+    ratio_check(H, "tank.height");
+
+    if (const toml::table* w = t["water"].as_table()) {
+        for (const auto& [k, node] : *w) {
+            const toml::table& b = *node.as_table();
+            const std::string key = "water." + std::string(k.str());
+            WaterBlock blk{std::string(k.str()), real_at(b, "x_min"), real_at(b, "x_max"),
+                           real_at(b, "y_min"), real_at(b, "y_max")};
+            if (!(blk.x_max > blk.x_min)) fail(source, key + ".x_max", "must exceed x_min");
+            if (!(blk.y_max > blk.y_min)) fail(source, key + ".y_max", "must exceed y_min");
+            if (blk.x_max > L + 1e-12)
+                fail(source, key + ".x_max", "lies outside the tank (tank.length = " +
+                                                 std::to_string(L) + " m)");
+            if (blk.y_max > H + 1e-12)
+                fail(source, key + ".y_max", "lies above the tank walls (tank.height = " +
+                                                 std::to_string(H) + " m)");
+            if (blk.x_max - blk.x_min < l0 || blk.y_max - blk.y_min < l0)
+                fail(source, key, "is thinner than one particle spacing");
+            c.water.push_back(blk);
+        }
+    }
+    if (c.water.empty()) fail(source, "water", "at least one [water.<name>] block is required");
+
+    if (const toml::table* g = t["gate"].as_table()) {
+        c.gate.enabled = true;
+        for (const char* req : {"x", "height", "lift_speed"})
+            if (!g->get(req)) fail(source, std::string("gate.") + req, "is required when [gate] is given");
+        c.gate.x = real_at(*g, "x");
+        c.gate.height = real_at(*g, "height");
+        c.gate.lift_speed = real_at(*g, "lift_speed");
+        c.gate.lift_start = real_at(*g, "lift_start");
+        c.gate.instant = bool_at(*g, "instant");
+        if (c.gate.x >= L) fail(source, "gate.x", "lies outside the tank");
+        if (c.gate.height > H + 1e-12) fail(source, "gate.height", "exceeds tank.height");
+    }
+
+    if (const toml::table* p = t["probes"].as_table()) {
+        for (const auto& [k, node] : *p) {
+            const toml::table& b = *node.as_table();
+            const std::string key = "probes." + std::string(k.str());
+            ProbeConfig pc;
+            pc.name = std::string(k.str());
+            const std::string kind = str_at(b, "kind");
+            pc.kind = kind == "wall_pressure"   ? ProbeKind::WallPressure
+                      : kind == "front"         ? ProbeKind::Front
+                      : kind == "column_height" ? ProbeKind::ColumnHeight
+                                                : ProbeKind::Depth;
+            pc.width = real_at(b, "width");
+            pc.wall = str_at(b, "wall") == "left" ? WallSide::Left : WallSide::Right;
+            pc.method = str_at(b, "method") == "volume" ? DepthMethod::Volume : DepthMethod::Surface;
+            pc.source = str_at(b, "source") == "fluid" ? PressureSource::Fluid : PressureSource::Wall;
+            pc.reference = str_at(b, "reference");
+            pc.peer_file = str_at(b, "peer_file");
+            pc.reference_t_scale = real_at(b, "reference_t_scale");
+            pc.reference_value_scale = real_at(b, "reference_value_scale");
+            if (pc.kind == ProbeKind::Depth) {
+                if (!b.get("x")) fail(source, key + ".x", "is required for a depth probe");
+                pc.x = real_at(b, "x");
+                if (pc.x < 0 || pc.x > L) fail(source, key + ".x", "lies outside the tank");
+            }
+            if (pc.kind == ProbeKind::WallPressure) {
+                if (!b.get("y")) fail(source, key + ".y", "is required for a wall_pressure probe");
+                if (!b.get("diameter"))
+                    fail(source, key + ".diameter", "is required for a wall_pressure probe");
+                pc.y = real_at(b, "y");
+                pc.diameter = real_at(b, "diameter");
+                if (pc.y < 0 || pc.y > H) fail(source, key + ".y", "lies outside the wall");
+                if (pc.wall == WallSide::Right && c.tank.right == EndKind::Outflow)
+                    fail(source, key + ".wall", "the right end is an outflow, not a wall");
+            }
+            c.probes.push_back(pc);
+        }
+    }
+    return c;
+}
+
+}  // namespace
+
+CaseConfig load_case_text(std::string_view text, std::string_view source, std::string case_dir,
+                          const std::vector<std::string>& overrides) {
+    toml::table root;
+    try {
+        root = toml::parse(text, source);
+    } catch (const toml::parse_error& e) {
+        std::ostringstream os;
+        os << source << ":" << e.source().begin.line << ":" << e.source().begin.column
+           << ": malformed case file: " << e.description();
+        throw CaseError(os.str());
+    }
+    std::vector<std::string> segs;
+    check_leaves(root, segs, source);
+    for (const std::string& s : overrides) apply_override(root, s);
+    resolve(root, source);
+    CaseConfig c = build(root, source);
+    c.source_path = std::string(source);
+    c.case_dir = std::move(case_dir);
+    std::ostringstream os;
+    os << root;
+    c.toml_text = os.str();
+    return c;
+}
+
+CaseConfig load_case_file(const std::string& path, const std::vector<std::string>& overrides) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw CaseError(path + ": cannot open the case file");
+    std::ostringstream os;
+    os << in.rdbuf();
+    const std::string text = os.str();
+    if (text.size() > (1u << 22)) throw CaseError(path + ": case file larger than 4 MiB");
+    const std::filesystem::path p(path);
+    return load_case_text(text, path, p.parent_path().string(), overrides);
+}
+
+}  // namespace wcmps

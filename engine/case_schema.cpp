@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+#include "engine/case_schema.hpp"
+
+#include <array>
+#include <sstream>
+#include <string>
+
+namespace wcmps {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using T = KeyType;
+
+// clang-format off
+constexpr std::array kSchema{
+    KeySpec{"case.name", T::Text, "", "", -kInf, kInf, false, "", "short name of the case; the default output folder is out/<name>"},
+    KeySpec{"case.description", T::Text, "", "\"\"", -kInf, kInf, false, "", "one line describing the scene and its source"},
+
+    KeySpec{"tank.length", T::Number, "m", "", 0, kInf, true, "", "inner length of the tank; the left (back) wall is at x = 0"},
+    KeySpec{"tank.height", T::Number, "m", "", 0, kInf, true, "", "height of the side walls; the floor is at y = 0"},
+    KeySpec{"tank.right", T::Text, "", "\"wall\"", -kInf, kInf, false, "wall|outflow", "right end: a wall, or an outflow that removes (and counts) the water leaving"},
+    KeySpec{"tank.truncate", T::Boolean, "", "true", -kInf, kInf, false, "", "cut the channel (and downstream water) beyond the reach of the front at time.end: model no more than the scene needs"},
+
+    KeySpec{"water.*.x_min", T::Number, "m", "", 0, kInf, false, "", "left edge of a rectangular water block"},
+    KeySpec{"water.*.x_max", T::Number, "m", "", 0, kInf, true, "", "right edge of the block"},
+    KeySpec{"water.*.y_min", T::Number, "m", "0.0", 0, kInf, false, "", "bottom of the block"},
+    KeySpec{"water.*.y_max", T::Number, "m", "", 0, kInf, true, "", "top of the block (the still-water level)"},
+
+    KeySpec{"gate.x", T::Number, "m", "-", 0, kInf, true, "", "upstream face of a vertical gate (wall + dummy particles); omit the [gate] table for none"},
+    KeySpec{"gate.height", T::Number, "m", "-", 0, kInf, true, "", "gate height above the floor"},
+    KeySpec{"gate.lift_speed", T::Number, "m/s", "-", 0, kInf, false, "", "upward speed of the gate while lifting"},
+    KeySpec{"gate.instant", T::Boolean, "", "false", -kInf, kInf, false, "", "remove the gate at once at lift_start instead of lifting it (the classical dam-break idealisation)"},
+    KeySpec{"gate.lift_start", T::Number, "s", "0.0", 0, kInf, false, "", "time at which the gate starts to lift"},
+
+    KeySpec{"particles.hydrostatic", T::Boolean, "", "true", -kInf, kInf, false, "", "compress each water block's lattice vertically so that its number density gives hydrostatic pressure at t = 0 (else the impulsive start rings at the column's acoustic frequency)"},
+    KeySpec{"particles.spacing", T::Number, "m", "", 0, kInf, true, "", "initial particle spacing l0 (square lattice)"},
+
+    KeySpec{"physics.density", T::Number, "kg/m^3", "1000.0", 0, kInf, true, "", "reference density rho0"},
+    KeySpec{"physics.viscosity", T::Number, "m^2/s", "1.0e-6", 0, kInf, false, "", "kinematic viscosity nu (laminar)"},
+    KeySpec{"physics.gravity", T::Number, "m/s^2", "9.81", 0, kInf, false, "", "gravitational acceleration, acting in -y"},
+
+    KeySpec{"eos.sound_speed", T::Number, "m/s", "-", 0, kInf, true, "", "artificial sound speed c0; when absent c0 = max(10 u_max, 10 sqrt(g H)) with u_max = 2 sqrt(g H) (method.md §1.8)"},
+    KeySpec{"eos.gamma", T::Number, "1", "7.0", 1, kInf, false, "", "Tait exponent gamma"},
+
+    KeySpec{"mps.re", T::Number, "l0", "4.0", 2, 6, false, "", "effective radius re of the (1 - r/re)^3 kernel, in units of l0"},
+    KeySpec{"mps.beta", T::Number, "1", "0.97", 0, 1.2, true, "", "free-surface threshold: n* < beta n0 gives a surface particle with p = 0"},
+    KeySpec{"mps.gradient", T::Text, "", "\"cmps_i\"", -kInf, kInf, false, "cmps|cmps_i|plain|min|symmetric|pnd", "pressure-gradient form (method.md §1.4): cmps = p_i+p_j-p^_i-p^_j (Khayyer-Gotoh), cmps_i = p_i+p_j-2p^_i, plain = p_j-p_i, min = p_j-p^_i, symmetric = p_i+p_j, pnd = n_i p_j/n_j + n_j p_i/n_i"},
+    KeySpec{"mps.theta", T::Number, "1", "1.0", 0, 1, false, "", "pressure split: the corrector applies theta grad p^{n+1}, the predictor (1-theta) grad p^n"},
+    KeySpec{"mps.clip_negative", T::Boolean, "", "true", -kInf, kInf, false, "", "clip negative pressure to 0"},
+    KeySpec{"mps.collision", T::Boolean, "", "true", -kInf, kInf, false, "", "pair collision step for particles closer than collision_distance"},
+    KeySpec{"mps.collision_distance", T::Number, "l0", "0.5", 0, 1, true, "", "collision distance, in units of l0"},
+    KeySpec{"mps.collision_restitution", T::Number, "1", "0.2", 0, 1, false, "", "restitution coefficient of the collision step"},
+
+    KeySpec{"walls.layers", T::Integer, "1", "0", 0, 12, false, "", "wall layer + dummy layers; 0 derives the smallest count that covers re (at least 4: one wall and three dummy layers)"},
+    KeySpec{"walls.dummy_pressure", T::Text, "", "\"wall\"", -kInf, kInf, false, "wall|eos|none", "pressure of dummy particles: wall = that of the nearest wall-layer particle plus rho0 g (y_wall - y); eos = from their own number density (incomplete support gives p = 0 in the outer layers); none = 0"},
+
+    KeySpec{"sps.enabled", T::Boolean, "", "true", -kInf, kInf, false, "", "sub-particle-scale (Smagorinsky) turbulence, method.md §2"},
+    KeySpec{"sps.cs", T::Number, "1", "0.15", 0, 0.5, false, "", "Smagorinsky constant Cs (nu_t = (Cs l0)^2 |S|)"},
+
+    KeySpec{"time.end", T::Number, "s", "", 0, kInf, true, "", "simulated end time"},
+    KeySpec{"time.courant", T::Number, "1", "0.2", 0, 0.5, true, "", "Courant number C: dt <= C l0 / c0 and dt <= C l0 / u_max (stable range: at most 0.5)"},
+    KeySpec{"time.dt_max", T::Number, "s", "1.0e-3", 0, kInf, true, "", "upper bound of the time step"},
+
+    KeySpec{"output.snapshots", T::Boolean, "", "true", -kInf, kInf, false, "", "write HDF5 particle snapshots (+ XDMF)"},
+    KeySpec{"output.snapshot_interval", T::Number, "s", "0.05", 0, kInf, true, "", "simulated time between snapshots"},
+    KeySpec{"output.probe_interval", T::Number, "s", "2.0e-4", 0, kInf, true, "", "uniform sampling interval of probes.csv (linear interpolation between steps)"},
+
+    KeySpec{"limits.max_density_error", T::Number, "1", "0.2", 0, kInf, true, "", "blow-up bound on max |n*/n0 - 1| over interior fluid particles"},
+    KeySpec{"limits.max_lost_particles", T::Integer, "1", "0", 0, kInf, false, "", "particles that may escape the tank (removed and reported) before the run stops"},
+
+    KeySpec{"reference.time_origin", T::Number, "s", "0.0", -kInf, kInf, false, "", "release instant in the clock of the experimental series (subtracted from their time)"},
+
+    KeySpec{"probes.*.kind", T::Text, "", "", -kInf, kInf, false, "depth|wall_pressure|front|column_height", "depth: water depth at x; wall_pressure: wall pressure over a sensor; front: surge-front position; column_height: residual column height at a wall"},
+    KeySpec{"probes.*.x", T::Number, "m", "-", -kInf, kInf, false, "", "gauge position (depth)"},
+    KeySpec{"probes.*.y", T::Number, "m", "-", -kInf, kInf, false, "", "sensor centre height (wall_pressure)"},
+    KeySpec{"probes.*.diameter", T::Number, "m", "-", 0, kInf, true, "", "sensor diameter (wall_pressure): the pressure is averaged over it"},
+    KeySpec{"probes.*.width", T::Number, "m", "0.0", 0, kInf, false, "", "strip width of depth and column_height gauges (0: 2 l0)"},
+    KeySpec{"probes.*.wall", T::Text, "", "\"right\"", -kInf, kInf, false, "left|right", "wall of a wall_pressure sensor or of a column_height gauge"},
+    KeySpec{"probes.*.method", T::Text, "", "\"surface\"", -kInf, kInf, false, "surface|volume", "depth: surface = top of the connected water column (spray excluded); volume = water area in the strip / width"},
+    KeySpec{"probes.*.source", T::Text, "", "\"wall\"", -kInf, kInf, false, "wall|fluid", "wall_pressure: average over wall particles on the sensor, or over fluid particles within 2 l0 of it"},
+    KeySpec{"probes.*.reference", T::Text, "", "\"\"", -kInf, kInf, false, "", "CSV of the measured series (time, value), relative to the case folder"},
+    KeySpec{"probes.*.peer_file", T::Text, "", "\"\"", -kInf, kInf, false, "", "file name of the same quantity computed by other solvers, in each folder of the case's peers/ (plotted beside ours)"},
+    KeySpec{"probes.*.reference_t_scale", T::Number, "s", "1.0", 0, kInf, true, "", "seconds per unit of the reference's time column"},
+    KeySpec{"probes.*.reference_value_scale", T::Number, "", "1.0", -kInf, kInf, false, "", "SI units per unit of the reference's value column"},
+};
+// clang-format on
+
+std::string type_name(KeyType t) {
+    switch (t) {
+        case KeyType::Number: return "number";
+        case KeyType::Integer: return "integer";
+        case KeyType::Boolean: return "bool";
+        case KeyType::Text: return "string";
+    }
+    return "?";
+}
+}  // namespace
+
+std::span<const KeySpec> case_schema() { return kSchema; }
+
+std::string schema_markdown() {
+    std::ostringstream os;
+    os << "| key | type | unit | default | allowed | meaning |\n";
+    os << "|---|---|---|---|---|---|\n";
+    for (const KeySpec& k : kSchema) {
+        std::string path(k.path);
+        for (std::size_t p = path.find('*'); p != std::string::npos; p = path.find('*'))
+            path.replace(p, 1, "&lt;name&gt;");
+        std::string allowed;
+        if (!k.choices.empty()) {
+            allowed = std::string(k.choices);
+            for (auto& c : allowed)
+                if (c == '|') c = ',';
+        } else if (k.type == KeyType::Number || k.type == KeyType::Integer) {
+            std::ostringstream r;
+            const bool lo = k.min > -kInf, hi = k.max < kInf;
+            if (lo && hi)
+                r << (k.min_open ? "(" : "[") << k.min << ", " << k.max << "]";
+            else if (lo)
+                r << (k.min_open ? "> " : ">= ") << k.min;
+            else if (hi)
+                r << "<= " << k.max;
+            allowed = r.str();
+        }
+        const std::string def = k.def.empty() ? "required" : (k.def == "-" ? "optional" : std::string(k.def));
+        os << "| `" << path << "` | " << type_name(k.type) << " | " << k.unit << " | " << def
+           << " | " << allowed << " | " << k.doc << " |\n";
+    }
+    return os.str();
+}
+
+}  // namespace wcmps

@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// \brief The one registry of per-particle fields: name, SI unit, role.
+///
+/// Every per-particle array of the engine is listed here. The Morton sort permutes every
+/// persistent field, the HDF5 writer writes every field marked for output, and a checkpoint
+/// holds every persistent field, so adding a field here is all it takes for sorting, output and
+/// restart to handle it.
+#pragma once
+
+#include <array>
+#include <string_view>
+
+namespace wcmps {
+
+/// Real-valued per-particle fields.
+enum class RealField : int {
+    X,      ///< position x [m]
+    Y,      ///< position y [m]
+    U,      ///< velocity x [m/s]
+    V,      ///< velocity y [m/s]
+    P,      ///< pressure [Pa]
+    N,      ///< particle number density at the predicted positions n* [1]
+    AxP,    ///< pressure acceleration x of the last corrector, -grad(p)_x / rho0 [m/s^2]
+    AyP,    ///< pressure acceleration y of the last corrector [m/s^2]
+    WallNx, ///< wall-layer particles: outward unit normal of the wall (into the wall), x [1]
+    WallNy, ///< y component; 0 for fluid and dummies
+    NuT,    ///< SPS eddy viscosity nu_t [m^2/s]
+    DivU,   ///< velocity divergence at t^n (diagnostic) [1/s]
+    // ---- scratch: valid only inside one step, never permuted, never checkpointed ----
+    Xs,     ///< predicted position x* [m]
+    Ys,     ///< predicted position y* [m]
+    Us,     ///< predicted velocity u* [m/s]
+    Vs,     ///< predicted velocity v* [m/s]
+    PMin,   ///< neighbourhood minimum pressure p-hat [Pa]
+    LapU,   ///< Laplacian of u [1/(m s)]
+    LapV,   ///< Laplacian of v [1/(m s)]
+    Dudx,   ///< velocity gradient du/dx [1/s]
+    Dudy,   ///< du/dy [1/s]
+    Dvdx,   ///< dv/dx [1/s]
+    Dvdy,   ///< dv/dy [1/s]
+    AxS,    ///< SPS acceleration 2 S.grad(nu_t), x [m/s^2]
+    AyS,    ///< SPS acceleration, y [m/s^2]
+    DU,     ///< collision velocity change x [m/s]
+    DV,     ///< collision velocity change y [m/s]
+    Count
+};
+
+/// Integer per-particle fields.
+enum class IntField : int {
+    Kind,     ///< wcmps::Kind
+    Id,       ///< original particle id (index at creation), stable across sorts
+    Body,     ///< rigid body of wall/dummy particles: 0 tank, 1 gate; -1 for fluid
+    Parent,   ///< dummies: original id of the wall-layer particle they take pressure from; else -1
+    Surface,  ///< 1 if free-surface particle (n* < beta n0) in the last step, else 0
+    Cell,     ///< rank of the particle's cell in the current cell list (scratch)
+    Count
+};
+
+enum class FieldRole { Persistent, Derived, Scratch };
+//  Persistent: carries state from step to step: permuted by the sort, checkpointed, output.
+//  Derived:    recomputed every step from persistent fields, written to snapshots.
+//  Scratch:    internal work arrays.
+
+struct FieldInfo {
+    std::string_view name;  ///< dataset name in HDF5
+    std::string_view unit;  ///< SI unit written as an HDF5 attribute
+    FieldRole role;
+};
+
+inline constexpr int kNumRealFields = static_cast<int>(RealField::Count);
+inline constexpr int kNumIntFields = static_cast<int>(IntField::Count);
+
+inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
+    {"x", "m", FieldRole::Persistent},
+    {"y", "m", FieldRole::Persistent},
+    {"u", "m/s", FieldRole::Persistent},
+    {"v", "m/s", FieldRole::Persistent},
+    {"p", "Pa", FieldRole::Persistent},
+    {"n", "1", FieldRole::Persistent},
+    {"ax_p", "m/s^2", FieldRole::Persistent},
+    {"ay_p", "m/s^2", FieldRole::Persistent},
+    {"wall_nx", "1", FieldRole::Persistent},
+    {"wall_ny", "1", FieldRole::Persistent},
+    {"nu_t", "m^2/s", FieldRole::Derived},
+    {"div_u", "1/s", FieldRole::Derived},
+    {"x_star", "m", FieldRole::Scratch},
+    {"y_star", "m", FieldRole::Scratch},
+    {"u_star", "m/s", FieldRole::Scratch},
+    {"v_star", "m/s", FieldRole::Scratch},
+    {"p_min", "Pa", FieldRole::Scratch},
+    {"lap_u", "1/(m s)", FieldRole::Scratch},
+    {"lap_v", "1/(m s)", FieldRole::Scratch},
+    {"du_dx", "1/s", FieldRole::Scratch},
+    {"du_dy", "1/s", FieldRole::Scratch},
+    {"dv_dx", "1/s", FieldRole::Scratch},
+    {"dv_dy", "1/s", FieldRole::Scratch},
+    {"ax_sps", "m/s^2", FieldRole::Scratch},
+    {"ay_sps", "m/s^2", FieldRole::Scratch},
+    {"du_coll", "m/s", FieldRole::Scratch},
+    {"dv_coll", "m/s", FieldRole::Scratch},
+}};
+
+inline constexpr std::array<FieldInfo, kNumIntFields> kIntFieldInfo{{
+    {"kind", "1", FieldRole::Persistent},
+    {"id", "1", FieldRole::Persistent},
+    {"body", "1", FieldRole::Persistent},
+    {"parent", "1", FieldRole::Persistent},
+    {"free_surface", "1", FieldRole::Derived},
+    {"cell", "1", FieldRole::Scratch},
+}};
+
+constexpr const FieldInfo& info(RealField f) { return kRealFieldInfo[static_cast<int>(f)]; }
+constexpr const FieldInfo& info(IntField f) { return kIntFieldInfo[static_cast<int>(f)]; }
+
+}  // namespace wcmps

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// \brief HDF5 particle snapshots (one file per output time, every Persistent and Derived field
+/// with its SI unit as an attribute) and the XDMF index that ParaView opens as a time series.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/particle_store.hpp"
+
+namespace wcmps::io {
+
+struct SnapshotEntry {
+    std::string file;  ///< relative to the output folder
+    double time;       ///< [s]
+    long step;
+    Index count;
+};
+
+/// Write one snapshot. The file is written under a temporary name and renamed when complete,
+/// so a killed run never leaves a truncated snapshot under the final name. Throws on error.
+void write_snapshot(const std::string& path, const ParticleStore& s, double time, long step);
+
+/// Write the XDMF (v3) temporal collection of `entries` (same temp-and-rename rule).
+void write_xdmf(const std::string& path, const std::vector<SnapshotEntry>& entries);
+
+/// Read back the named real field of a snapshot (tests, restart).
+std::vector<double> read_snapshot_field(const std::string& path, const std::string& name);
+/// Read a scalar attribute ("time_s", "step") of a snapshot.
+double read_snapshot_attribute(const std::string& path, const std::string& name);
+
+}  // namespace wcmps::io

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+#include "engine/particle_store.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+namespace wcmps {
+
+void ParticleStore::resize(Index n) {
+    for (auto& a : real_) a.resize(static_cast<std::size_t>(n), Real(0));
+    for (auto& a : int_) a.resize(static_cast<std::size_t>(n), 0);
+    size_ = n;
+}
+
+namespace {
+template <class T>
+void permute_into(const T* WCMPS_RESTRICT src, T* WCMPS_RESTRICT dst, const Index* perm, Index n) {
+#pragma omp parallel for default(none) shared(src, dst, perm, n) schedule(static)
+    for (Index i = 0; i < n; ++i) dst[i] = src[perm[i]];
+}
+}  // namespace
+
+void ParticleStore::reorder(std::span<const Index> perm, bool all_fields) {
+    if (static_cast<Index>(perm.size()) != size_)
+        throw std::logic_error("ParticleStore::reorder: permutation size mismatch");
+    tmp_real_.resize(static_cast<std::size_t>(size_));
+    tmp_int_.resize(static_cast<std::size_t>(size_));
+    for (int f = 0; f < kNumRealFields; ++f) {
+        if (!all_fields && kRealFieldInfo[f].role != FieldRole::Persistent) continue;
+        permute_into(real_[f].data(), tmp_real_.data(), perm.data(), size_);
+        std::swap(real_[f], tmp_real_);
+    }
+    for (int f = 0; f < kNumIntFields; ++f) {
+        if (!all_fields && kIntFieldInfo[f].role != FieldRole::Persistent) continue;
+        permute_into(int_[f].data(), tmp_int_.data(), perm.data(), size_);
+        std::swap(int_[f], tmp_int_);
+    }
+}
+
+void ParticleStore::compact(std::span<const std::uint8_t> keep) {
+    if (static_cast<Index>(keep.size()) != size_)
+        throw std::logic_error("ParticleStore::compact: mask size mismatch");
+    Index m = 0;
+    for (Index i = 0; i < size_; ++i) {
+        if (!keep[static_cast<std::size_t>(i)]) continue;
+        if (m != i) {
+            for (auto& a : real_) a[static_cast<std::size_t>(m)] = a[static_cast<std::size_t>(i)];
+            for (auto& a : int_) a[static_cast<std::size_t>(m)] = a[static_cast<std::size_t>(i)];
+        }
+        ++m;
+    }
+    resize(m);
+}
+
+Index ParticleStore::append(Kind kind, Real x, Real y, std::int32_t body) {
+    const Index i = size_;
+    resize(size_ + 1);
+    const auto k = static_cast<std::size_t>(i);
+    real_[static_cast<int>(RealField::X)][k] = x;
+    real_[static_cast<int>(RealField::Y)][k] = y;
+    int_[static_cast<int>(IntField::Kind)][k] = static_cast<std::int32_t>(kind);
+    int_[static_cast<int>(IntField::Id)][k] = i;
+    int_[static_cast<int>(IntField::Body)][k] = body;
+    return i;
+}
+
+}  // namespace wcmps

@@ -1,0 +1,364 @@
+// SPDX-License-Identifier: MIT
+#include "engine/run.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "engine/case_loader.hpp"
+#include "engine/io/snapshot_writer.hpp"
+#include "engine/probes.hpp"
+#include "engine/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace wcmps {
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+std::string hms(double s) {
+    if (!std::isfinite(s) || s < 0) return "--:--";
+    const long t = std::lround(s);
+    char buf[32];
+    if (t >= 3600)
+        std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+    else
+        std::snprintf(buf, sizeof buf, "%02ld:%02ld", t / 60, t % 60);
+    return buf;
+}
+
+nlohmann::json toml_to_json(const std::string& toml_text) {
+    const toml::table t = toml::parse(toml_text);
+    std::ostringstream os;
+    os << toml::json_formatter{t};
+    return nlohmann::json::parse(os.str());
+}
+
+void write_text_atomic(const fs::path& path, const std::string& text) {
+    const fs::path tmp = path.string() + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out << text;
+        out.flush();
+        if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    }
+    fs::rename(tmp, path);
+}
+
+/// Probe rows at a uniform interval, linearly interpolated between time steps.
+class ProbeRecorder {
+public:
+    ProbeRecorder(const fs::path& path, const ProbeSet& probes, Real interval)
+        : probes_(probes), interval_(interval) {
+        file_ = std::fopen(path.string().c_str(), "w");
+        if (!file_) throw std::runtime_error("cannot write " + path.string());
+        const auto cols = probes.columns();
+        for (std::size_t k = 0; k < cols.size(); ++k)
+            std::fprintf(file_, "%s%s", k ? "," : "", cols[k].c_str());
+        std::fprintf(file_, "\n");
+    }
+    ~ProbeRecorder() {
+        if (file_) std::fclose(file_);
+    }
+    ProbeRecorder(const ProbeRecorder&) = delete;
+    ProbeRecorder& operator=(const ProbeRecorder&) = delete;
+
+    void start(const ParticleStore& s) {
+        prev_t_ = 0;
+        prev_ = probes_.evaluate(s);
+        row(0, prev_);
+        next_ = 1;
+    }
+    void after_step(const ParticleStore& s, Real t) {
+        if (probes_.probes().empty()) return;
+        std::vector<Real> cur = probes_.evaluate(s);
+        while (static_cast<Real>(next_) * interval_ <= t * (1 + 1e-12)) {
+            const Real ts = static_cast<Real>(next_) * interval_;
+            const Real a = t > prev_t_ ? (ts - prev_t_) / (t - prev_t_) : Real(1);
+            std::vector<Real> v(cur.size());
+            for (std::size_t k = 0; k < cur.size(); ++k) v[k] = prev_[k] + a * (cur[k] - prev_[k]);
+            row(ts, v);
+            ++next_;
+        }
+        prev_ = std::move(cur);
+        prev_t_ = t;
+    }
+    void flush() { std::fflush(file_); }
+
+private:
+    void row(Real t, const std::vector<Real>& v) {
+        std::fprintf(file_, "%.7f", t);
+        for (const Real x : v) std::fprintf(file_, ",%.7g", x);
+        std::fprintf(file_, "\n");
+    }
+    const ProbeSet& probes_;
+    Real interval_;
+    std::FILE* file_ = nullptr;
+    std::vector<Real> prev_;
+    Real prev_t_ = 0;
+    long next_ = 0;
+};
+
+nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double wall,
+                            long long particle_steps, const std::string& status,
+                            const Failure* failure, int snapshots) {
+    using nlohmann::json;
+    const Derived& d = sim.derived();
+    json j;
+    j["engine"] = {{"name", "wcmps"}, {"version", "0.1.0"}, {"method", "WC-MPS"}};
+    j["status"] = status;
+    j["case"] = {{"name", cfg.name}, {"description", cfg.description}, {"source", cfg.source_path},
+                 {"case_dir", cfg.case_dir}};
+    j["parameters"] = toml_to_json(cfg.toml_text);
+    j["derived"] = {
+        {"l0_m", d.l0},
+        {"re_m", d.re},
+        {"re_over_l0", cfg.re_over_l0},
+        {"n0", d.n0},
+        {"lambda_m2", d.lambda},
+        {"lambda_over_l0_sq", d.lambda / (d.l0 * d.l0)},
+        {"lattice_neighbours", d.lattice_neighbours},
+        {"wall_layers", d.scene.wall_layers},
+        {"dummy_layers", d.scene.wall_layers - 1},
+        {"c0_m_per_s", d.c0},
+        {"c0_derived", d.c0_derived},
+        {"tait_B_Pa", d.stiffness},
+        {"dt_acoustic_s", d.dt_acoustic},
+        {"dt_body_s", d.dt_body},
+        {"cell_size_m", d.cell_size},
+        {"water_height_m", d.scene.water_height},
+        {"tank_length_modelled_m", d.scene.length},
+        {"tank_truncated", d.scene.truncated},
+        {"truncation_note", d.scene.truncation_note},
+    };
+    j["particles"] = {{"fluid", d.scene.n_fluid},
+                      {"wall", d.scene.n_wall},
+                      {"dummy", d.scene.n_dummy},
+                      {"gate", d.scene.n_gate},
+                      {"total", d.scene.n_fluid + d.scene.n_wall + d.scene.n_dummy},
+                      {"fluid_at_end", sim.count(Kind::Fluid)}};
+    const double mass0 = d.scene.n_fluid * cfg.rho0 * d.l0 * d.l0;
+    const double mass1 = sim.count(Kind::Fluid) * cfg.rho0 * d.l0 * d.l0;
+    json lost = json::array();
+    for (const LostParticle& p : sim.lost())
+        lost.push_back({{"id", p.id}, {"t_s", p.t}, {"x_m", p.x}, {"y_m", p.y}, {"reason", p.reason}});
+    j["run"] = {{"steps", sim.steps()},
+                {"simulated_time_s", sim.time()},
+                {"end_time_s", cfg.t_end},
+                {"wall_time_s", wall},
+                {"threads", omp_get_max_threads()},
+                {"particle_steps", particle_steps},
+                {"particle_steps_per_s", wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0},
+                {"dt_min_s", sim.dt_min()},
+                {"dt_max_s", sim.dt_max_seen()},
+                {"resorts", sim.resorts()},
+                {"collision_pairs", sim.collisions()},
+                {"peak_density_error", sim.peak_density_error()},
+                {"final_density_error", sim.density_error()},
+                {"fluid_mass_initial_kg_per_m", mass0},
+                {"fluid_mass_final_kg_per_m", mass1},
+                {"particles_lost", sim.lost().size()},
+                {"lost", lost},
+                {"outflow_particles", sim.outflow_count()},
+                {"snapshots", snapshots}};
+    const PhaseTimes& pt = sim.phase_times();
+    j["phase_times_s"] = {{"sort_and_cell_list", pt.sort}, {"viscous", pt.viscous},
+                          {"sps", pt.sps},         {"predictor", pt.predictor},
+                          {"number_density", pt.density}, {"eos", pt.eos},
+                          {"p_min", pt.pmin},      {"pressure_gradient", pt.gradient},
+                          {"corrector", pt.corrector}, {"collision", pt.collision},
+                          {"checks", pt.checks}};
+    json probes = json::array();
+    const ProbeSet ps(cfg, d.scene);
+    const auto cols = ps.columns();
+    for (std::size_t k = 0; k < ps.probes().size(); ++k) {
+        const ProbeConfig& p = ps.probes()[k];
+        probes.push_back({{"name", p.name},
+                          {"column", cols[k + 1]},
+                          {"reference", p.reference},
+                          {"peer_file", p.peer_file},
+                          {"reference_t_scale", p.reference_t_scale},
+                          {"reference_value_scale", p.reference_value_scale}});
+    }
+    j["probes"] = probes;
+    j["reference_time_origin_s"] = cfg.reference_time_origin;
+    if (failure) {
+        j["failure"] = {{"kind", failure->kind}, {"message", failure->message},
+                        {"t_s", failure->t},     {"step", failure->step},
+                        {"particle_id", failure->id}, {"x_m", failure->x},
+                        {"y_m", failure->y},     {"last_good_snapshot", "snapshots/last_good.h5"},
+                        {"last_good_time_s", sim.last_good_time()}};
+    }
+    j["outputs"] = {{"probes", "probes.csv"}, {"xdmf", "particles.xdmf"}, {"case", "case.toml"}};
+    return j;
+}
+
+void print_banner(const Simulation& sim, const CaseConfig& cfg) {
+    const Derived& d = sim.derived();
+    const SceneInfo& s = d.scene;
+    std::cerr << "wcmps: case " << cfg.name << " (" << cfg.source_path << ")\n"
+              << "  particles: " << s.n_fluid << " fluid, " << s.n_wall << " wall, " << s.n_dummy
+              << " dummy" << (s.n_gate ? " (" + std::to_string(s.n_gate) + " in the gate)" : "")
+              << "; " << s.wall_layers << " wall layers (1 wall + " << s.wall_layers - 1
+              << " dummy)\n"
+              << "  l0 = " << d.l0 << " m, re = " << cfg.re_over_l0 << " l0, n0 = "
+              << fmt("%.4f", d.n0) << ", lambda = " << fmt("%.4f", d.lambda / (d.l0 * d.l0))
+              << " l0^2 (lattice, " << d.lattice_neighbours << " neighbours)\n"
+              << "  c0 = " << fmt("%.3g", d.c0) << " m/s" << (d.c0_derived ? " (derived: 20 sqrt(gH))" : "")
+              << ", B = " << fmt("%.4g", d.stiffness) << " Pa, dt = " << fmt("%.3g", d.dt_acoustic)
+              << " s (C = " << cfg.courant << " acoustic limit), end time " << cfg.t_end << " s, "
+              << omp_get_max_threads() << " threads\n";
+    if (s.truncated) std::cerr << "  " << s.truncation_note << "\n";
+}
+
+}  // namespace
+
+RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
+    RunResult result;
+    const fs::path final_dir = fs::absolute(opt.out_dir).lexically_normal();
+    const fs::path parent = final_dir.parent_path();
+    std::error_code ec;
+    fs::create_directories(parent, ec);
+    const fs::path staging =
+        parent / ("." + final_dir.filename().string() + ".partial-" + std::to_string(getpid()));
+    fs::remove_all(staging, ec);
+    if (!fs::create_directories(staging / "snapshots", ec) || ec) {
+        result.exit_code = kExitIoError;
+        result.message = "cannot create the output folder " + staging.string() + ": " + ec.message();
+        return result;
+    }
+
+    Simulation sim(cfg);
+    if (!opt.quiet) print_banner(sim, cfg);
+    write_text_atomic(staging / "case.toml", cfg.toml_text);
+
+    const ProbeSet probes(cfg, sim.derived().scene);
+    ProbeRecorder recorder(staging / "probes.csv", probes, cfg.probe_interval);
+    recorder.start(sim.particles());
+
+    std::vector<io::SnapshotEntry> snaps;
+    auto snapshot = [&](const ParticleStore& s, Real t, long step, const std::string& name) {
+        const std::string file = "snapshots/" + name + ".h5";
+        io::write_snapshot((staging / file).string(), s, t, step);
+        snaps.push_back({file, t, step, s.size()});
+        io::write_xdmf((staging / "particles.xdmf").string(), snaps);
+    };
+    char name[32];
+    int snap_index = 0;
+    Real next_snap = 0;
+    auto maybe_snapshot = [&](bool force) {
+        if (!cfg.snapshots) return;
+        if (sim.time() + 1e-12 >= next_snap || force) {
+            std::snprintf(name, sizeof name, "snap_%05d", snap_index++);
+            snapshot(sim.particles(), sim.time(), sim.steps(), name);
+            while (next_snap <= sim.time() + 1e-12) next_snap += cfg.snapshot_interval;
+        }
+    };
+    maybe_snapshot(false);
+
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    double next_progress = opt.progress_interval_s, next_flush = 1.0;
+    long long particle_steps = 0;
+    const bool tty = isatty(fileno(stderr));
+    auto progress = [&](bool last) {
+        const double w = elapsed();
+        const double frac = sim.time() / cfg.t_end;
+        const double eta = frac > 0 ? w * (1 - frac) / frac : NAN;
+        std::cerr << (tty ? "\r" : "") << "  t = " << fmt("%.4f", sim.time()) << " s ("
+                  << fmt("%5.1f", 100 * frac) << " %)  step " << sim.steps() << "  dt "
+                  << fmt("%.3e", sim.last_dt()) << " s  "
+                  << fmt("%.2f", w > 0 ? static_cast<double>(particle_steps) / w / 1e6 : 0.0)
+                  << " M particle-steps/s  ETA " << hms(eta) << "  elapsed " << hms(w)
+                  << (tty && !last ? "   " : "\n") << std::flush;
+    };
+
+    const Failure* failure = nullptr;
+    Failure fail_copy;
+    try {
+        while (sim.time() < cfg.t_end * (1 - 1e-12)) {
+            const Index n = sim.particles().size();
+            sim.step();
+            particle_steps += n;
+            recorder.after_step(sim.particles(), sim.time());
+            maybe_snapshot(false);
+            const double w = elapsed();
+            if (!opt.quiet && w >= next_progress) {
+                progress(false);
+                next_progress = w + opt.progress_interval_s;
+            }
+            if (w >= next_flush) {
+                recorder.flush();
+                next_flush = w + 1.0;
+            }
+        }
+        if (!snaps.empty() && snaps.back().step != sim.steps()) maybe_snapshot(true);
+        if (!opt.quiet) progress(true);
+    } catch (const SimulationFailure& e) {
+        fail_copy = e.failure();
+        failure = &fail_copy;
+        if (!opt.quiet && tty) std::cerr << "\n";
+        // The failed state is written too (for diagnosis), beside the last good one.
+        try {
+            snapshot(sim.last_good(), sim.last_good_time(), sim.last_good_step(), "last_good");
+            snapshot(sim.particles(), sim.time(), sim.steps(), "failed_state");
+        } catch (const std::exception& w) {
+            std::cerr << "wcmps: could not write the last good snapshot: " << w.what() << "\n";
+        }
+    }
+    recorder.flush();
+    const double wall = elapsed();
+    const auto summary = summary_json(sim, cfg, wall, particle_steps,
+                                      failure ? "failed" : "completed", failure,
+                                      static_cast<int>(snaps.size()));
+    write_text_atomic(staging / "summary.json", summary.dump(2) + "\n");
+
+    if (failure) {
+        const fs::path failed = parent / (final_dir.filename().string() + ".failed");
+        fs::remove_all(failed, ec);
+        fs::rename(staging, failed, ec);
+        result.exit_code = kExitBlowUp;
+        result.out_dir = ec ? staging.string() : failed.string();
+        result.message = failure->kind + ": " + failure->message;
+        std::cerr << "wcmps: run stopped: " << failure->message << "\n"
+                  << "wcmps: last good state (t = " << sim.last_good_time()
+                  << " s) and the failed state are in " << result.out_dir
+                  << "/snapshots; earlier results in " << final_dir.string()
+                  << " are untouched\n";
+        return result;
+    }
+    // Swap the complete results into place; the previous ones are removed only afterwards.
+    const fs::path old = parent / ("." + final_dir.filename().string() + ".old-" +
+                                   std::to_string(getpid()));
+    if (fs::exists(final_dir)) fs::rename(final_dir, old);
+    fs::rename(staging, final_dir);
+    fs::remove_all(old, ec);
+    result.out_dir = final_dir.string();
+    if (!opt.quiet)
+        std::cerr << "wcmps: done in " << fmt("%.1f", wall) << " s, "
+                  << fmt("%.2f", wall > 0 ? static_cast<double>(particle_steps) / wall / 1e6 : 0.0)
+                  << " M particle-steps/s, peak density error "
+                  << fmt("%.3g", sim.peak_density_error()) << "; results in "
+                  << final_dir.string() << "\n";
+    return result;
+}
+
+}  // namespace wcmps

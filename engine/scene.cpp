@@ -1,0 +1,246 @@
+// SPDX-License-Identifier: MIT
+#include "engine/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+#include <vector>
+
+namespace wcmps {
+
+int derived_wall_layers(Real re, Real l0, int requested) {
+    if (requested > 0) return requested;
+    // A fluid particle at l0/2 from the wall face sees to depth re - l0/2 behind it; layer k
+    // (1-based) sits at (k - 1/2) l0 behind the face, so ceil(re/l0) layers cover the support.
+    return std::max(4, static_cast<int>(std::ceil(re / l0 - 1e-9)));
+}
+
+namespace {
+Index lattice_count(Real extent, Real l0) {
+    return static_cast<Index>(std::llround(extent / l0));
+}
+}  // namespace
+
+Real water_height(const CaseConfig& c) {
+    Real h = 0;
+    for (const WaterBlock& b : c.water) h = std::max(h, b.y_max - b.y_min);
+    return h;
+}
+
+Real hydrostatic_row_height(Real eta, Real depth, Real a, Real gamma) {
+    if (a <= 0) return eta;
+    const Real k = 1 / gamma;
+    const Real u0 = 1 + a * depth, u = 1 + a * (depth - eta);
+    return (std::pow(u0, 1 - k) - std::pow(u, 1 - k)) / (a * (1 - k));
+}
+
+SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
+                      ParticleStore& store) {
+    const Real t_end = c.t_end;
+    SceneInfo s;
+    const Real l0 = c.spacing;
+    const int layers = derived_wall_layers(re, l0, c.wall_layers);
+    s.wall_layers = layers;
+
+    // Tallest water column and where its front starts (the right face of the tallest block).
+    const WaterBlock* tallest = &c.water.front();
+    for (const WaterBlock& b : c.water)
+        if (b.y_max - b.y_min > tallest->y_max - tallest->y_min) tallest = &b;
+    s.water_height = tallest->y_max - tallest->y_min;
+    const Real x_origin = c.gate.enabled ? std::max(c.gate.x, tallest->x_max) : tallest->x_max;
+
+    // Model no more than the scene needs: on a dry or wet bed no signal of the shallow-water
+    // equations outruns the Ritter (1892) dry-bed front, 2 sqrt(g H). 20 % and 2 re of margin
+    // cover the non-hydrostatic start and the kernel support.
+    s.length = c.tank.length;
+    if (c.tank.truncate) {
+        const Real reach = x_origin + 1.2 * 2 * std::sqrt(c.g * s.water_height) * t_end + 2 * re;
+        const Real cut = std::ceil(reach / l0) * l0;
+        if (cut < c.tank.length) {
+            s.length = cut;
+            s.truncated = true;
+            std::ostringstream os;
+            os << "channel truncated from " << c.tank.length << " m to " << cut
+               << " m: the front, at most 1.2 x 2 sqrt(g H) = "
+               << 2.4 * std::sqrt(c.g * s.water_height) << " m/s (Ritter), cannot pass x = "
+               << reach << " m before t = " << t_end << " s";
+            s.truncation_note = os.str();
+        }
+    }
+    const Real L = s.length;
+    const Real H = c.tank.height;
+    const bool right_wall = c.tank.right == EndKind::Wall;
+
+    store.resize(0);
+    auto add = [&](Kind k, Real x, Real y, std::int32_t body) {
+        store.append(k, x, y, body);
+        if (k == Kind::Fluid) ++s.n_fluid;
+        if (k == Kind::Wall) ++s.n_wall;
+        if (k == Kind::Dummy) ++s.n_dummy;
+        if (body == 1) ++s.n_gate;
+    };
+
+    // Gate footprint: [gate.x, gate.x + layers l0] x [0, gate.height].
+    const Real gx0 = c.gate.x, gx1 = c.gate.x + layers * l0;
+    auto in_gate = [&](Real x, Real y) {
+        return c.gate.enabled && x > gx0 && x < gx1 && y < c.gate.height;
+    };
+
+    // Fluid: each block on its own lattice, x = x_min + (i + 1/2) l0, so that its area is
+    // n l0^2. Points of later blocks that coincide with earlier ones are skipped.
+    std::vector<std::pair<Real, Real>> placed;
+    for (const WaterBlock& b : c.water) {
+        const Index nx = lattice_count(std::min(b.x_max, L) - b.x_min, l0);
+        const Index ny = lattice_count(b.y_max - b.y_min, l0);
+        const Real depth = b.y_max - b.y_min;
+        const Real a = c.hydrostatic_init ? c.rho0 * c.g / stiffness : Real(0);
+        for (Index j = 0; j < ny; ++j)
+            for (Index i = 0; i < nx; ++i) {
+                const Real x = b.x_min + (i + Real(0.5)) * l0;
+                const Real y = b.y_min + hydrostatic_row_height((j + Real(0.5)) * l0, depth, a,
+                                                                kappa * c.gamma);
+                if (x >= L || in_gate(x, y)) continue;
+                bool dup = false;
+                for (const WaterBlock& prev : c.water) {
+                    if (&prev == &b) break;
+                    dup = dup || (x > prev.x_min && x < prev.x_max && y > prev.y_min && y < prev.y_max);
+                }
+                if (!dup) add(Kind::Fluid, x, y, -1);
+            }
+    }
+    s.fluid_area = s.n_fluid * l0 * l0;
+
+    // Tank walls. Layer k = 1..layers outside the face; k = 1 is the wall layer (carries EOS
+    // pressure), k > 1 are dummies. Corners take the larger of the two layer indices, so the
+    // wall layer closes around the corner (method.md §9: a dummy corner leaks).
+    const Index ny_wall = lattice_count(H, l0);
+    // Bottom, including the corner blocks below the side walls.
+    std::vector<Real> xs;
+    for (int k = layers; k >= 1; --k) xs.push_back(-(k - Real(0.5)) * l0);
+    for (Index i = 0;; ++i) {
+        const Real x = (i + Real(0.5)) * l0;
+        if (x >= L) break;
+        xs.push_back(x);
+    }
+    if (right_wall)
+        for (int k = 1; k <= layers; ++k) xs.push_back(L + (k - Real(0.5)) * l0);
+    for (int k = 1; k <= layers; ++k) {
+        const Real y = -(k - Real(0.5)) * l0;
+        for (const Real x : xs) {
+            int layer = k;
+            if (x < 0) layer = std::max(layer, static_cast<int>(std::lround(-x / l0 + 0.5)));
+            if (x > L) layer = std::max(layer, static_cast<int>(std::lround((x - L) / l0 + 0.5)));
+            add(layer == 1 ? Kind::Wall : Kind::Dummy, x, y, 0);
+        }
+    }
+    // Side walls above the floor.
+    for (Index j = 0; j < ny_wall; ++j) {
+        const Real y = (j + Real(0.5)) * l0;
+        for (int k = 1; k <= layers; ++k) {
+            add(k == 1 ? Kind::Wall : Kind::Dummy, -(k - Real(0.5)) * l0, y, 0);
+            if (right_wall) add(k == 1 ? Kind::Wall : Kind::Dummy, L + (k - Real(0.5)) * l0, y, 0);
+        }
+    }
+    // Gate: a plate of `layers` columns, wall layers on both faces, dummies inside.
+    if (c.gate.enabled) {
+        const Index ny_gate = lattice_count(c.gate.height, l0);
+        for (Index j = 0; j < ny_gate; ++j)
+            for (int k = 1; k <= layers; ++k) {
+                const bool face = (k == 1 || k == layers);
+                add(face ? Kind::Wall : Kind::Dummy, gx0 + (k - Real(0.5)) * l0,
+                    (j + Real(0.5)) * l0, 1);
+            }
+    }
+
+    // Outward normals of the wall layer (from the fluid into the wall), for the wall-face
+    // collision: floor -y, left wall -x, right wall +x, corners diagonal, gate faces +-x.
+    {
+        Real* nx = store.data(RealField::WallNx);
+        Real* ny = store.data(RealField::WallNy);
+        const Real* x = store.data(RealField::X);
+        const Real* y = store.data(RealField::Y);
+        const std::int32_t* kind = store.data(IntField::Kind);
+        const std::int32_t* body = store.data(IntField::Body);
+        const Real h = Real(0.5) * l0, r2 = std::sqrt(Real(0.5));
+        for (Index i = 0; i < store.size(); ++i) {
+            nx[i] = ny[i] = 0;
+            if (kind[i] != kWall) continue;
+            if (body[i] == 1) {
+                nx[i] = x[i] < gx0 + h + 1e-9 ? Real(1) : Real(-1);
+                continue;
+            }
+            const bool floor = y[i] < 0, left = x[i] < 0, right = x[i] > L;
+            if (floor && left) {
+                nx[i] = -r2;
+                ny[i] = -r2;
+            } else if (floor && right) {
+                nx[i] = r2;
+                ny[i] = -r2;
+            } else if (floor) {
+                ny[i] = -1;
+            } else {
+                nx[i] = left ? Real(-1) : Real(1);
+            }
+        }
+    }
+
+    // Parent of each dummy: the nearest wall-layer particle of the same body, found on a
+    // hash grid of cell l0 (a dummy lies at most `layers` spacings from its parent).
+    {
+        const Index n = store.size();
+        const Real* x = store.data(RealField::X);
+        const Real* y = store.data(RealField::Y);
+        const std::int32_t* kind = store.data(IntField::Kind);
+        const std::int32_t* body = store.data(IntField::Body);
+        std::int32_t* parent = store.data(IntField::Parent);
+        std::unordered_map<long long, std::vector<Index>> walls;
+        auto key = [&](long long cx, long long cy) { return cx * 4000037LL + cy; };
+        for (Index i = 0; i < n; ++i) {
+            parent[i] = -1;
+            if (kind[i] == kWall)
+                walls[key(std::llround(std::floor(x[i] / l0)), std::llround(std::floor(y[i] / l0)))]
+                    .push_back(i);
+        }
+        for (Index i = 0; i < n; ++i) {
+            if (kind[i] != kDummy) continue;
+            const long long cx = std::llround(std::floor(x[i] / l0));
+            const long long cy = std::llround(std::floor(y[i] / l0));
+            Real best = std::numeric_limits<Real>::infinity();
+            Index arg = -1;
+            for (long long a = -layers - 1; a <= layers + 1; ++a)
+                for (long long b = -layers - 1; b <= layers + 1; ++b) {
+                    auto it = walls.find(key(cx + a, cy + b));
+                    if (it == walls.end()) continue;
+                    for (const Index j : it->second) {
+                        if (body[j] != body[i]) continue;
+                        const Real d2 = (x[j] - x[i]) * (x[j] - x[i]) + (y[j] - y[i]) * (y[j] - y[i]);
+                        if (d2 < best - 1e-12 * l0 * l0) {
+                            best = d2;
+                            arg = j;
+                        }
+                    }
+                }
+            if (arg < 0) throw std::logic_error("build_scene: a dummy particle has no wall parent");
+            parent[i] = store.data(IntField::Id)[arg];
+        }
+    }
+
+    // Grid box: walls plus one cell of margin; the ceiling at twice the wall height (and at
+    // least 1 m above the water) leaves room for jets and splashes. The gate may rise into it.
+    const Real t = layers * l0;
+    const Real margin = re;
+    s.grid_x0 = -t - margin;
+    s.grid_x1 = L + t + margin;
+    s.grid_y0 = -t - margin;
+    s.grid_y1 = H + margin;
+    s.x_lo = -Real(0.5) * l0;
+    s.x_hi = right_wall ? L + Real(0.5) * l0 : L;  // an outflow removes water past x = L
+    s.y_lo = -Real(0.5) * l0;
+    s.y_hi = H + t;
+    return s;
+}
+
+}  // namespace wcmps

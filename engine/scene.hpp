@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// \brief Builds the particles of a scene: fluid blocks on a square lattice, the tank walls
+/// (one wall layer that carries pressure + dummy layers behind it, method.md §1.7 and §9: the
+/// wall layer is a closed ring, corners included) and an optional gate.
+#pragma once
+
+#include <string>
+
+#include "engine/case_config.hpp"
+#include "engine/particle_store.hpp"
+
+namespace wcmps {
+
+struct SceneInfo {
+    int wall_layers = 0;        ///< wall layer + dummy layers
+    Real length = 0;            ///< modelled inner tank length [m] (after truncation)
+    bool truncated = false;
+    std::string truncation_note;
+    Real water_height = 0;      ///< tallest water column H [m]
+    Index n_fluid = 0, n_wall = 0, n_dummy = 0, n_gate = 0;
+    Real fluid_area = 0;        ///< n_fluid l0^2 [m^2]
+    // Box of the background grid (open above: higher particles share its top row); a fluid
+    // particle leaving [x_lo, x_hi] x [y_lo, inf) (the centre lines of the wall layers) has
+    // escaped the tank. Gate particles above y_hi are removed.
+    Real grid_x0 = 0, grid_y0 = 0, grid_x1 = 0, grid_y1 = 0;
+    Real x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+};
+
+/// Wall + dummy layers needed so that a fluid particle next to a wall has a full support of
+/// radius re: ceil(re / l0), and at least 4 (one wall and three dummy layers, paper.md).
+int derived_wall_layers(Real re, Real l0, int requested);
+
+/// Tallest water column of the case [m].
+Real water_height(const CaseConfig& c);
+
+/// Fill `store` (cleared first) with the particles of the case. `re` is the effective radius,
+/// `stiffness` the Tait B [Pa] used for the hydrostatic initial compression.
+/// `kappa` is the lattice's compression exponent (kernels::lattice_compression_exponent).
+SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
+                      ParticleStore& store);
+
+/// Height above the block bottom of a lattice row at `eta` above it, after compressing a water
+/// column of depth D to hydrostatic density: the local spacing is l0 (1 + a d)^(-1/gamma) (with
+/// gamma replaced by kappa gamma for a discrete lattice, n ~ s^-kappa),
+/// a = rho0 g / B, d = D - eta the depth (the weight above a row does not change with the
+/// compression). Integrated exactly:
+///   y'(eta) = [u0^(1-k) - u^(1-k)] / (a (1-k)),  u0 = 1 + a D,  u = 1 + a (D - eta),  k = 1/gamma
+Real hydrostatic_row_height(Real eta, Real depth, Real a, Real gamma);
+
+}  // namespace wcmps

@@ -1,0 +1,496 @@
+// SPDX-License-Identifier: MIT
+#include "engine/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "kernels/collision.hpp"
+#include "kernels/lattice.hpp"
+#include "kernels/number_density.hpp"
+#include "kernels/viscous.hpp"
+
+namespace wcmps {
+
+namespace {
+class ScopedTimer {
+public:
+    explicit ScopedTimer(double& acc) : acc_(acc), t0_(omp_get_wtime()) {}
+    ~ScopedTimer() { acc_ += omp_get_wtime() - t0_; }
+    ScopedTimer(const ScopedTimer&) = delete;
+    ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+private:
+    double& acc_;
+    double t0_;
+};
+
+bool needs_pmin(kernels::GradientForm f) {
+    return f == kernels::GradientForm::MinI || f == kernels::GradientForm::Cmps ||
+           f == kernels::GradientForm::CmpsI;
+}
+}  // namespace
+
+Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
+    derive();
+    eos_.rho0 = cfg_.rho0;
+    eos_.c0 = d_.c0;
+    eos_.gamma = cfg_.gamma;
+    eos_.n0 = d_.n0;
+    eos_.beta = cfg_.beta;
+    eos_.clip_negative = cfg_.clip_negative;
+    eos_.dummy_pressure = cfg_.dummy_pressure == DummyPressure::Eos;
+
+    const SceneInfo& s = d_.scene;
+    grid_ = CellGrid(s.grid_x0, s.grid_y0, s.grid_x1, s.grid_y1, d_.cell_size, CellOrder::Morton);
+    // Initial pressure: from the lattice number density (zero inside, as the lattice is n0).
+    sort_cells(store_.data(RealField::X), store_.data(RealField::Y), false);
+    const Index n = store_.size();
+    kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
+                            cells_.view(), w_, store_.data(RealField::N));
+    compute_pressure(store_.data(RealField::Y));
+    backup_ = store_;
+}
+
+void Simulation::derive() {
+    d_.l0 = cfg_.spacing;
+    d_.re = cfg_.re_over_l0 * cfg_.spacing;
+    w_ = kernels::CubicWeight(d_.re);
+    const auto lat = kernels::square_lattice_constants(w_, d_.l0);
+    d_.n0 = lat.n0;
+    d_.lambda = lat.lambda;
+    d_.lattice_neighbours = lat.neighbours;
+    d_.grad_coef = kDim / d_.n0;
+    d_.lap_coef = 2 * kDim / (d_.lambda * d_.n0);
+
+    const Real H = water_height(cfg_);
+    if (cfg_.sound_speed) {
+        d_.c0 = *cfg_.sound_speed;
+    } else {
+        // method.md §1.8 [Rec]: c0 = max(10 u_max, 10 sqrt(g H)) with u_max = 2 sqrt(g H).
+        d_.c0 = std::max(10 * 2 * std::sqrt(cfg_.g * H), 10 * std::sqrt(cfg_.g * H));
+        d_.c0_derived = true;
+    }
+    d_.stiffness = cfg_.rho0 * d_.c0 * d_.c0 / cfg_.gamma;
+    d_.kappa = kernels::lattice_compression_exponent(w_, d_.l0);
+    d_.scene = build_scene(cfg_, d_.re, d_.stiffness, d_.kappa, store_);
+    // The cell list is built at r^n and reused at r* and r^{n+1}: a skin of 0.2 l0 allows
+    // each particle to move 0.1 l0 per step (typically 0.02 l0 at C = 0.2); more triggers a
+    // re-sort.
+    d_.skin = Real(0.2) * d_.l0;
+    d_.cell_size = d_.re + d_.skin;
+    d_.dt_acoustic = cfg_.courant * d_.l0 / d_.c0;
+    d_.dt_body = cfg_.g > 0 ? Real(0.25) * std::sqrt(d_.l0 / cfg_.g)
+                            : std::numeric_limits<Real>::infinity();
+}
+
+Index Simulation::count(Kind k) const {
+    const std::int32_t* kind = store_.data(IntField::Kind);
+    Index c = 0;
+    for (Index i = 0; i < store_.size(); ++i) c += kind[i] == static_cast<std::int32_t>(k);
+    return c;
+}
+
+Real Simulation::gate_velocity(Real t) const {
+    if (!cfg_.gate.enabled || cfg_.gate.instant) return 0;
+    return t >= cfg_.gate.lift_start ? cfg_.gate.lift_speed : Real(0);
+}
+
+Real Simulation::next_dt() const {
+    // method.md §1.8: the minimum of the acoustic, advective, viscous and body-force limits.
+    const Real l0 = d_.l0;
+    Real dt = std::min({d_.dt_acoustic, d_.dt_body, cfg_.dt_max});
+    const Real u = std::max(u_max_, gate_velocity(t_));
+    if (u > 0) dt = std::min(dt, cfg_.courant * l0 / u);
+    const Real nu = cfg_.nu + nut_max_;
+    if (nu > 0) dt = std::min(dt, Real(0.125) * l0 * l0 / nu);
+    const Real left = cfg_.t_end - t_;
+    if (left > 0 && left < dt * (1 + 1e-9)) dt = left;  // land exactly on time.end
+    return dt;
+}
+
+void Simulation::sort_cells(const Real* x, const Real* y, bool all_fields) {
+    const BinResult r = cells_.sort_and_build(grid_, store_, x, y, all_fields);
+    if (!r.outside.empty()) {
+        // check_state() removes escaping fluid before this can happen; only a NaN or a
+        // particle moved out of the grid within one step lands here.
+        const Index i = r.outside.front();
+        Failure f;
+        f.kind = "escape";
+        f.t = t_;
+        f.step = steps_;
+        f.id = store_.data(IntField::Id)[i];
+        f.x = x[i];
+        f.y = y[i];
+        std::ostringstream os;
+        os << "particle " << f.id << " left the domain at t = " << t_ << " s (step " << steps_
+           << ") at (" << f.x << ", " << f.y << ") m";
+        f.message = os.str();
+        throw SimulationFailure(f);
+    }
+}
+
+void Simulation::step() {
+    if (keep_backup_) {
+        backup_ = store_;
+        backup_time_ = t_;
+        backup_step_ = steps_;
+    }
+    const Real dt = next_dt();
+    if (cfg_.gate.enabled && cfg_.gate.instant && !gate_removed_ && t_ >= cfg_.gate.lift_start) {
+        std::vector<Index> gate;
+        const std::int32_t* body = store_.data(IntField::Body);
+        for (Index i = 0; i < store_.size(); ++i)
+            if (body[i] == 1) gate.push_back(i);
+        remove_particles(gate, {}, false);
+        gate_removed_ = true;
+    }
+
+    Real* x = store_.data(RealField::X);
+    Real* y = store_.data(RealField::Y);
+    {
+        ScopedTimer tm(times_.sort);
+        sort_cells(x, y, false);
+    }
+    const Index n = store_.size();
+    // Pointers after the sort (reorder swaps buffers).
+    x = store_.data(RealField::X);
+    y = store_.data(RealField::Y);
+    Real* u = store_.data(RealField::U);
+    Real* v = store_.data(RealField::V);
+    const std::int32_t* kind = store_.data(IntField::Kind);
+    const std::int32_t* body = store_.data(IntField::Body);
+    Real* nut = store_.data(RealField::NuT);
+    Real* lapu = store_.data(RealField::LapU);
+    Real* lapv = store_.data(RealField::LapV);
+    Real* dudx = store_.data(RealField::Dudx);
+    Real* dudy = store_.data(RealField::Dudy);
+    Real* dvdx = store_.data(RealField::Dvdx);
+    Real* dvdy = store_.data(RealField::Dvdy);
+    Real* axs = store_.data(RealField::AxS);
+    Real* ays = store_.data(RealField::AyS);
+    Real* axp = store_.data(RealField::AxP);
+    Real* ayp = store_.data(RealField::AyP);
+    Real* xs = store_.data(RealField::Xs);
+    Real* ys = store_.data(RealField::Ys);
+    Real* us = store_.data(RealField::Us);
+    Real* vs = store_.data(RealField::Vs);
+    Real* div = store_.data(RealField::DivU);
+    const CellListView cl = cells_.view();
+
+    // ---- Predictor (method.md §1.6 step 2): viscous and SPS terms from u^n at r^n ----
+    {
+        ScopedTimer tm(times_.viscous);
+        kernels::velocity_derivatives(n, x, y, u, v, kind, cl, w_, d_.lap_coef, d_.grad_coef,
+                                      {lapu, lapv, dudx, dudy, dvdx, dvdy});
+    }
+    {
+        ScopedTimer tm(times_.sps);
+        Real nut_max = 0;
+        if (cfg_.sps) {
+            kernels::sps_eddy_viscosity(n, kind, dudx, dudy, dvdx, dvdy, cfg_.cs, d_.l0, nut);
+            Real* gxn = store_.data(RealField::DU);  // scratch for grad nu_t
+            Real* gyn = store_.data(RealField::DV);
+            kernels::scalar_gradient(n, x, y, nut, kind, cl, w_, d_.grad_coef, gxn, gyn);
+            kernels::sps_acceleration(n, kind, dudx, dudy, dvdx, dvdy, gxn, gyn, axs, ays);
+#pragma omp parallel for default(none) shared(n, nut) reduction(max : nut_max) schedule(static)
+            for (Index i = 0; i < n; ++i) nut_max = std::max(nut_max, nut[i]);
+        } else {
+            std::fill(nut, nut + n, Real(0));
+            std::fill(axs, axs + n, Real(0));
+            std::fill(ays, ays + n, Real(0));
+        }
+        nut_max_ = nut_max;
+    }
+    Real disp2 = 0;
+    {
+        ScopedTimer tm(times_.predictor);
+        const Real nu = cfg_.nu, g = cfg_.g, om = 1 - cfg_.theta;
+        const Real vg = gate_velocity(t_);
+#pragma omp parallel for default(none)                                                        \
+    shared(n, x, y, u, v, kind, body, nut, lapu, lapv, dudx, dvdy, axs, ays, axp, ayp, xs, ys, us, \
+               vs, div, nu, g, om, dt, vg) reduction(max : disp2) schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            div[i] = dudx[i] + dvdy[i];
+            if (kind[i] == kFluid) {
+                const Real nue = nu + nut[i];
+                // u* = u^n + dt [ g + (nu + nu_t) lap u + 2 S.grad nu_t + (1 - theta) a_p^n ]
+                us[i] = u[i] + dt * (nue * lapu[i] + axs[i] + om * axp[i]);
+                vs[i] = v[i] + dt * (-g + nue * lapv[i] + ays[i] + om * ayp[i]);
+                xs[i] = x[i] + dt * us[i];
+                ys[i] = y[i] + dt * vs[i];
+                const Real ddx = xs[i] - x[i], ddy = ys[i] - y[i];
+                disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
+            } else {
+                // Walls and dummies: fixed, or moving with the gate (prescribed motion).
+                const Real vb = body[i] == 1 ? vg : Real(0);
+                us[i] = 0;
+                vs[i] = vb;
+                xs[i] = x[i];
+                ys[i] = y[i] + dt * vb;
+                u[i] = 0;
+                v[i] = vb;
+            }
+        }
+    }
+    if (4 * disp2 > d_.skin * d_.skin) {
+        // Particles moved more than skin/2: the cell list at r^n no longer covers re at r*.
+        ScopedTimer tm(times_.sort);
+        sort_cells(xs, ys, true);
+        ++resorts_;
+    }
+    // Pointers may have changed if a re-sort happened.
+    x = store_.data(RealField::X);
+    y = store_.data(RealField::Y);
+    u = store_.data(RealField::U);
+    v = store_.data(RealField::V);
+    kind = store_.data(IntField::Kind);
+    body = store_.data(IntField::Body);
+    xs = store_.data(RealField::Xs);
+    ys = store_.data(RealField::Ys);
+    us = store_.data(RealField::Us);
+    vs = store_.data(RealField::Vs);
+    axp = store_.data(RealField::AxP);
+    ayp = store_.data(RealField::AyP);
+    Real* nd = store_.data(RealField::N);
+    Real* p = store_.data(RealField::P);
+    Real* pmin = store_.data(RealField::PMin);
+    const CellListView cl2 = cells_.view();
+
+    // ---- Number density at r* and pressure (steps 3-4) ----
+    {
+        ScopedTimer tm(times_.density);
+        kernels::number_density(n, xs, ys, cl2, w_, nd);
+    }
+    {
+        ScopedTimer tm(times_.eos);
+        compute_pressure(ys);
+    }
+    if (needs_pmin(cfg_.gradient)) {
+        ScopedTimer tm(times_.pmin);
+        kernels::neighbour_min(n, xs, ys, p, cl2, d_.re, pmin);
+    }
+    // ---- Corrector (step 5): u^{n+1} = u* - theta dt grad p^{n+1} / rho0 at r* ----
+    {
+        ScopedTimer tm(times_.gradient);
+        kernels::pressure_gradient(cfg_.gradient, n, xs, ys, p, pmin, nd, kind, cl2, w_,
+                                   d_.grad_coef, axp, ayp);
+    }
+    Real disp2b = 0;
+    {
+        ScopedTimer tm(times_.corrector);
+        const Real inv_rho = -1 / cfg_.rho0, th = cfg_.theta;
+#pragma omp parallel for default(none) \
+    shared(n, x, y, u, v, kind, xs, ys, us, vs, axp, ayp, inv_rho, th, dt) reduction(max : disp2b) \
+    schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            if (kind[i] == kFluid) {
+                axp[i] *= inv_rho;  // store the pressure acceleration -grad p / rho0
+                ayp[i] *= inv_rho;
+                u[i] = us[i] + th * dt * axp[i];
+                v[i] = vs[i] + th * dt * ayp[i];
+                const Real nx = x[i] + dt * u[i], ny = y[i] + dt * v[i];
+                const Real ddx = nx - x[i], ddy = ny - y[i];
+                disp2b = std::max(disp2b, ddx * ddx + ddy * ddy);
+                x[i] = nx;
+                y[i] = ny;
+            } else {
+                axp[i] = ayp[i] = 0;
+                x[i] = xs[i];
+                y[i] = ys[i];
+            }
+        }
+    }
+    // ---- Collision (step 6) at r^{n+1} ----
+    if (cfg_.collision) {
+        ScopedTimer tm(times_.collision);
+        if (4 * disp2b > d_.skin * d_.skin) {
+            sort_cells(x, y, true);
+            ++resorts_;
+            x = store_.data(RealField::X);
+            y = store_.data(RealField::Y);
+            u = store_.data(RealField::U);
+            v = store_.data(RealField::V);
+            kind = store_.data(IntField::Kind);
+        }
+        Real* du = store_.data(RealField::DU);
+        Real* dv = store_.data(RealField::DV);
+        collisions_ += kernels::collision(n, x, y, u, v, kind, store_.data(RealField::WallNx),
+                                          store_.data(RealField::WallNy), cells_.view(),
+                                          cfg_.collision_distance * d_.l0,
+                                          cfg_.collision_restitution, du, dv);
+#pragma omp parallel for default(none) shared(n, x, y, u, v, du, dv, dt) schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            u[i] += du[i];
+            v[i] += dv[i];
+            x[i] += dt * du[i];
+            y[i] += dt * dv[i];
+        }
+    }
+
+    t_ += dt;
+    ++steps_;
+    dt_ = dt;
+    dt_min_ = steps_ == 1 ? dt : std::min(dt_min_, dt);
+    dt_max_seen_ = std::max(dt_max_seen_, dt);
+    {
+        ScopedTimer tm(times_.checks);
+        check_state();
+    }
+}
+
+void Simulation::compute_pressure(const Real* ys) {
+    const Index n = store_.size();
+    kernels::equation_of_state(n, store_.data(RealField::N), store_.data(IntField::Kind), eos_,
+                               store_.data(RealField::P), store_.data(IntField::Surface));
+    if (cfg_.dummy_pressure != DummyPressure::Wall) return;
+    const std::int32_t* id = store_.data(IntField::Id);
+    Index max_id = 0;
+    for (Index i = 0; i < n; ++i) max_id = std::max(max_id, id[i]);
+    index_of_id_.assign(static_cast<std::size_t>(max_id) + 1, -1);
+#pragma omp parallel for default(none) shared(n, id) schedule(static)
+    for (Index i = 0; i < n; ++i) index_of_id_[static_cast<std::size_t>(id[i])] = i;
+    kernels::dummy_pressure_from_parent(n, store_.data(IntField::Kind),
+                                        store_.data(IntField::Parent), index_of_id_.data(), ys,
+                                        cfg_.rho0 * cfg_.g, store_.data(RealField::P));
+}
+
+void Simulation::check_state() {
+    const Index n = store_.size();
+    const Real* x = store_.data(RealField::X);
+    const Real* y = store_.data(RealField::Y);
+    const Real* u = store_.data(RealField::U);
+    const Real* v = store_.data(RealField::V);
+    const Real* p = store_.data(RealField::P);
+    const Real* nd = store_.data(RealField::N);
+    const std::int32_t* kind = store_.data(IntField::Kind);
+    const std::int32_t* body = store_.data(IntField::Body);
+    const std::int32_t* surf = store_.data(IntField::Surface);
+    const std::int32_t* id = store_.data(IntField::Id);
+    const SceneInfo& s = d_.scene;
+    const Real inv_n0 = 1 / d_.n0;
+
+    Real umax2 = 0, derr = 0;
+    Index bad = -1, escaped = 0, worst = -1;
+#pragma omp parallel for default(none)                                                   \
+    shared(n, x, y, u, v, p, nd, kind, surf, s, inv_n0) reduction(max : umax2, derr, bad) \
+    reduction(+ : escaped) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kFluid) continue;
+        const bool finite = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(u[i]) &&
+                            std::isfinite(v[i]) && std::isfinite(p[i]);
+        if (!finite) {
+            bad = std::max(bad, i);
+            continue;
+        }
+        umax2 = std::max(umax2, u[i] * u[i] + v[i] * v[i]);
+        if (!surf[i]) derr = std::max(derr, std::abs(nd[i] * inv_n0 - 1));
+        escaped += (x[i] < s.x_lo || x[i] > s.x_hi || y[i] < s.y_lo) ? 1 : 0;
+    }
+    auto fail = [&](const std::string& kind_name, Index i, const std::string& what) {
+        Failure f;
+        f.kind = kind_name;
+        f.t = t_;
+        f.step = steps_;
+        if (i >= 0) {
+            f.id = id[i];
+            f.x = x[i];
+            f.y = y[i];
+        }
+        std::ostringstream os;
+        os << what << " at t = " << t_ << " s (step " << steps_ << ")";
+        if (i >= 0) os << ", particle " << f.id << " at (" << f.x << ", " << f.y << ") m";
+        f.message = os.str();
+        throw SimulationFailure(f);
+    };
+    if (bad >= 0) fail("nan", bad, "non-finite position, velocity or pressure (blow-up)");
+
+    density_error_ = derr;
+    peak_density_error_ = std::max(peak_density_error_, derr);
+    u_max_ = std::sqrt(umax2);
+    if (derr > cfg_.max_density_error) {
+        for (Index i = 0; i < n; ++i)
+            if (kind[i] == kFluid && !surf[i] && std::abs(nd[i] * inv_n0 - 1) == derr) worst = i;
+        std::ostringstream os;
+        os << "density error |n*/n0 - 1| = " << derr << " exceeds limits.max_density_error = "
+           << cfg_.max_density_error << " (blow-up; lower time.courant or raise eos.sound_speed)";
+        fail("density", worst, os.str());
+    }
+    if (u_max_ >= d_.c0) {
+        for (Index i = 0; i < n; ++i)
+            if (kind[i] == kFluid && u[i] * u[i] + v[i] * v[i] == umax2) worst = i;
+        std::ostringstream os;
+        os << "particle speed " << u_max_ << " m/s reached the sound speed c0 = " << d_.c0
+           << " m/s (blow-up)";
+        fail("velocity", worst, os.str());
+    }
+
+    // Gate particles that have risen out of the domain are done: drop them silently.
+    std::vector<Index> gone;
+    std::vector<std::string> why;
+    std::vector<Index> outflow;
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kFluid) {
+            if (body[i] == 1 && y[i] > s.y_hi) gone.push_back(i);
+        }
+    }
+    if (escaped > 0) {
+        for (Index i = 0; i < n; ++i) {
+            if (kind[i] != kFluid) continue;
+            const bool out = x[i] < s.x_lo || x[i] > s.x_hi || y[i] < s.y_lo;
+            if (!out) continue;
+            if (cfg_.tank.right == EndKind::Outflow && x[i] > s.x_hi) {
+                outflow.push_back(i);
+                continue;
+            }
+            gone.push_back(i);
+            const Real top = cfg_.tank.height;
+            why.push_back(y[i] < s.y_lo                 ? "through the floor"
+                          : x[i] < s.x_lo && y[i] > top ? "over the left wall"
+                          : x[i] < s.x_lo               ? "through the left wall"
+                          : y[i] > top                  ? "over the right wall"
+                                                        : "through the right wall");
+        }
+    }
+    if (!why.empty()) {
+        const long total = static_cast<long>(lost_.size() + why.size());
+        if (total > cfg_.max_lost_particles) {
+            Index first = -1;
+            for (Index i : gone)
+                if (kind[i] == kFluid) {
+                    first = i;
+                    break;
+                }
+            std::ostringstream os;
+            os << "fluid particle escaped the tank (" << why.front() << "); " << total
+               << " lost in all, limits.max_lost_particles = " << cfg_.max_lost_particles;
+            fail("escape", first, os.str());
+        }
+    }
+    if (!gone.empty() || !outflow.empty()) {
+        std::vector<Index> all = gone;
+        all.insert(all.end(), outflow.begin(), outflow.end());
+        std::sort(all.begin(), all.end());
+        // Record lost fluid (not gate particles) with where and when.
+        std::size_t w = 0;
+        for (Index i : gone)
+            if (kind[i] == kFluid) lost_.push_back({id[i], t_, x[i], y[i], why[w++]});
+        outflow_ += static_cast<long>(outflow.size());
+        std::vector<std::uint8_t> keep(static_cast<std::size_t>(n), 1);
+        for (Index i : all) keep[static_cast<std::size_t>(i)] = 0;
+        store_.compact(keep);
+    }
+}
+
+void Simulation::remove_particles(const std::vector<Index>& idx,
+                                  const std::vector<std::string>& /*why*/, bool /*outflow*/) {
+    if (idx.empty()) return;
+    std::vector<std::uint8_t> keep(static_cast<std::size_t>(store_.size()), 1);
+    for (Index i : idx) keep[static_cast<std::size_t>(i)] = 0;
+    store_.compact(keep);
+}
+
+}  // namespace wcmps

@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// \brief The WC-MPS time step (method.md §1.6): Morton sort and cell list at r^n; predictor with
+/// gravity, viscosity and SPS; number density at the predicted positions; equation of state;
+/// pressure-gradient corrector; optional collision; checks for blow-up and escaping particles.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/case_config.hpp"
+#include "engine/cell_list.hpp"
+#include "engine/particle_store.hpp"
+#include "engine/scene.hpp"
+#include "kernels/pressure.hpp"
+#include "kernels/weight.hpp"
+
+namespace wcmps {
+
+/// Everything the engine derives from the case (printed at start, recorded in the summary).
+struct Derived {
+    Real l0 = 0;          ///< particle spacing [m]
+    Real re = 0;          ///< effective radius [m]
+    Real n0 = 0;          ///< lattice number density [1]
+    Real lambda = 0;      ///< Laplacian correction [m^2]
+    int lattice_neighbours = 0;
+    Real kappa = 1;       ///< lattice compression exponent, n ~ s^-kappa [1]
+    Real c0 = 0;          ///< sound speed [m/s]
+    bool c0_derived = false;
+    Real stiffness = 0;   ///< Tait B = rho0 c0^2 / gamma [Pa]
+    Real grad_coef = 0;   ///< d / n0 [1]
+    Real lap_coef = 0;    ///< 2d / (lambda n0) [1/m^2]
+    Real cell_size = 0;   ///< background cell size = re + skin [m]
+    Real skin = 0;        ///< allowed displacement margin of the cell list [m]
+    Real dt_acoustic = 0; ///< C l0 / c0 [s]
+    Real dt_body = 0;     ///< 0.25 sqrt(l0/g) [s]
+    SceneInfo scene;
+};
+
+struct LostParticle {
+    std::int32_t id;
+    Real t, x, y;
+    std::string reason;
+};
+
+/// Why a run stopped early: what, when and where.
+struct Failure {
+    std::string kind;     ///< "nan", "escape", "density", "velocity"
+    std::string message;
+    Real t = 0;
+    long step = 0;
+    std::int32_t id = -1;
+    Real x = 0, y = 0;
+};
+
+class SimulationFailure : public std::runtime_error {
+public:
+    explicit SimulationFailure(Failure f) : std::runtime_error(f.message), failure_(std::move(f)) {}
+    const Failure& failure() const { return failure_; }
+
+private:
+    Failure failure_;
+};
+
+/// Accumulated wall time per phase [s].
+struct PhaseTimes {
+    double sort = 0, viscous = 0, sps = 0, predictor = 0, density = 0, eos = 0, pmin = 0,
+           gradient = 0, corrector = 0, collision = 0, checks = 0;
+    double total() const {
+        return sort + viscous + sps + predictor + density + eos + pmin + gradient + corrector +
+               collision + checks;
+    }
+};
+
+class Simulation {
+public:
+    explicit Simulation(const CaseConfig& cfg);
+
+    /// Advance one time step. Throws SimulationFailure on a blow-up or too many lost particles
+    /// (the particles are then in the failed state; `last_good()` holds the state before it).
+    void step();
+
+    const CaseConfig& config() const { return cfg_; }
+    const Derived& derived() const { return d_; }
+    const ParticleStore& particles() const { return store_; }
+    ParticleStore& particles() { return store_; }
+    const ParticleStore& last_good() const { return backup_; }
+    Real last_good_time() const { return backup_time_; }
+    long last_good_step() const { return backup_step_; }
+    const CellList& cells() const { return cells_; }
+    const CellGrid& grid() const { return grid_; }
+
+    Real time() const { return t_; }
+    long steps() const { return steps_; }
+    Real last_dt() const { return dt_; }
+    Real dt_min() const { return dt_min_; }
+    Real dt_max_seen() const { return dt_max_seen_; }
+    Real u_max() const { return u_max_; }
+    Real density_error() const { return density_error_; }          ///< last step
+    Real peak_density_error() const { return peak_density_error_; }  ///< over the run
+    long long collisions() const { return collisions_; }
+    long resorts() const { return resorts_; }
+    Index count(Kind k) const;
+    const std::vector<LostParticle>& lost() const { return lost_; }
+    long outflow_count() const { return outflow_; }
+    const PhaseTimes& phase_times() const { return times_; }
+    /// Keep a copy of the state before each step (for the last good snapshot). Default on.
+    void keep_last_good(bool on) { keep_backup_ = on; }
+
+    /// The time step the next call to step() will take [s].
+    Real next_dt() const;
+
+private:
+    void derive();
+    void sort_cells(const Real* x, const Real* y, bool all_fields);
+    void check_state();
+    void remove_particles(const std::vector<Index>& idx, const std::vector<std::string>& why,
+                          bool outflow);
+    Real gate_velocity(Real t) const;
+    void compute_pressure(const Real* ys);
+
+    CaseConfig cfg_;
+    Derived d_;
+    kernels::CubicWeight w_{1.0};
+    kernels::EosParams eos_;
+    ParticleStore store_;
+    ParticleStore backup_;
+    Real backup_time_ = 0;
+    long backup_step_ = 0;
+    bool keep_backup_ = true;
+    CellGrid grid_;
+    CellList cells_;
+
+    Real t_ = 0, dt_ = 0, dt_min_ = 0, dt_max_seen_ = 0;
+    long steps_ = 0;
+    Real u_max_ = 0, nut_max_ = 0;
+    Real density_error_ = 0, peak_density_error_ = 0;
+    long long collisions_ = 0;
+    long resorts_ = 0;
+    long outflow_ = 0;
+    bool gate_removed_ = false;
+    std::vector<LostParticle> lost_;
+    std::vector<Index> index_of_id_;  ///< current index of each original id (-1: removed)
+    PhaseTimes times_;
+};
+
+}  // namespace wcmps

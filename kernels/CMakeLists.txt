@@ -1,0 +1,10 @@
+# Kernels: pure neighbour loops over SoA arrays and cell ranges; they see only header-only
+# views of the engine (types.hpp, cell_list.hpp's CellListView).
+add_library(wcmps_kernels
+  number_density.cpp
+  pressure.cpp
+  viscous.cpp
+  collision.cpp
+)
+target_include_directories(wcmps_kernels PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(wcmps_kernels PUBLIC wcmps_options PRIVATE wcmps_warnings)

@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// \brief Lattice reference values n0 and lambda (method.md §0): computed numerically on the
+/// initial square lattice, never from the continuum integral.
+///
+///   n0     = sum_{j != i} w(|r_ij|)                 over the lattice points within re
+///   lambda = sum_{j != i} |r_ij|^2 w(|r_ij|) / n0   (Koshizuka & Oka 1996)          [m^2]
+#pragma once
+
+#include <cmath>
+
+#include "engine/types.hpp"
+
+namespace wcmps::kernels {
+
+struct LatticeConstants {
+    Real n0;      ///< number density of an interior particle [1]
+    Real lambda;  ///< Laplacian correction [m^2]
+    int neighbours;  ///< lattice points within re (excluding the particle itself)
+};
+
+template <class Weight>
+LatticeConstants square_lattice_constants(const Weight& w, Real l0) {
+    const int m = static_cast<int>(std::ceil(w.re / l0)) + 1;
+    Real n0 = 0, s2 = 0;
+    int count = 0;
+    for (int a = -m; a <= m; ++a)
+        for (int b = -m; b <= m; ++b) {
+            const Real dx = a * l0, dy = b * l0;
+            const Real r2 = dx * dx + dy * dy;
+            const Real wij = w.masked(r2);
+            n0 += wij;
+            s2 += r2 * wij;
+            count += (r2 > 0 && r2 < w.re2) ? 1 : 0;
+        }
+    return {n0, s2 / n0, count};
+}
+
+/// Number density of an interior particle of a lattice with spacing l0 in x and s l0 in y.
+template <class Weight>
+Real stretched_lattice_density(const Weight& w, Real l0, Real s) {
+    const int mx = static_cast<int>(std::ceil(w.re / l0)) + 1;
+    const int my = static_cast<int>(std::ceil(w.re / (s * l0))) + 1;
+    Real n = 0;
+    for (int a = -mx; a <= mx; ++a)
+        for (int b = -my; b <= my; ++b) {
+            const Real dx = a * l0, dy = b * s * l0;
+            n += w.masked(dx * dx + dy * dy);
+        }
+    return n;
+}
+
+/// kappa = -d ln n / d ln s at s = 1: how the discrete number density responds to a vertical
+/// compression of the lattice (1 for a continuum; 1.18 for the cubic kernel at re = 4 l0).
+template <class Weight>
+Real lattice_compression_exponent(const Weight& w, Real l0) {
+    const Real e = 1e-4;
+    const Real np = stretched_lattice_density(w, l0, 1 + e);
+    const Real nm = stretched_lattice_density(w, l0, 1 - e);
+    return -(std::log(np) - std::log(nm)) / (std::log1p(e) - std::log1p(-e));
+}
+
+}  // namespace wcmps::kernels

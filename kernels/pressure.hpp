@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// \brief Equation of state, neighbourhood minimum pressure and the pressure-gradient forms of
+/// WC-MPS (method.md §1.2-§1.4).
+#pragma once
+
+#include <cstdint>
+
+#include "engine/cell_list.hpp"
+#include "engine/types.hpp"
+
+namespace wcmps::kernels {
+
+/// Tait equation of state in number-density form (method.md §1.2, Monaghan's B = rho0 c0^2/gamma):
+///   p_i = (rho0 c0^2 / gamma) [ (n*_i / n0)^gamma - 1 ]                   [Pa]
+/// followed by the free-surface rule n*_i < beta n0 -> p_i = 0 (method.md §1.3) and, if
+/// `clip_negative`, p_i = max(p_i, 0).
+struct EosParams {
+    Real rho0 = 1000;   ///< reference density [kg/m^3]
+    Real c0 = 20;       ///< artificial sound speed [m/s]
+    Real gamma = 7;     ///< Tait exponent [1]
+    Real n0 = 1;        ///< lattice number density [1]
+    Real beta = 0.97;   ///< free-surface threshold on n*/n0 [1]
+    bool clip_negative = true;
+    bool dummy_pressure = true;  ///< dummies get EOS pressure too (else p = 0)
+
+    Real stiffness() const { return rho0 * c0 * c0 / gamma; }  ///< B [Pa]
+};
+
+/// Scalar EOS (no free-surface rule, no clipping): exposed for tests and probes.
+Real tait_pressure(Real n_over_n0, const EosParams& eos);
+
+/// Pressure and free-surface flag of every particle from its number density.
+/// Fluid and wall particles (and dummies if eos.dummy_pressure) get EOS pressure.
+void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const EosParams& eos,
+                       Real* p, std::int32_t* surface);
+
+/// Dummy particles take the pressure of their parent wall-layer particle j, plus the
+/// hydrostatic increment below it where the wall is wetted (method.md §1.7):
+///   p_i = p_j + rho0 g (y_j - y_i)   if p_j > 0,   else 0                      [Pa]
+/// `parent` holds original ids, `index_of_id` maps them to current indices.
+void dummy_pressure_from_parent(Index n, const std::int32_t* kind, const std::int32_t* parent,
+                                const Index* index_of_id, const Real* y, Real rho0_g, Real* p);
+
+/// p-hat_i = min(p_i, min_{j: r_ij < re} p_j)  [Pa] (Koshizuka et al. 1998).
+void neighbour_min(Index n, const Real* x, const Real* y, const Real* p,
+                   const CellListView& cells, Real re, Real* p_min);
+
+/// Pair term of the pressure gradient, method.md §1.4:
+///   <grad p>_i = (d/n0) sum_j  P_ij (r_j - r_i) / r_ij^2  w_ij             [Pa/m]
+enum class GradientForm {
+    Plain,        ///< P_ij = p_j - p_i            (Koshizuka; neither repulsive nor conservative)
+    MinI,         ///< P_ij = p_j - p-hat_i        (Koshizuka 1998; always repulsive)
+    Symmetric,    ///< P_ij = p_i + p_j            (momentum-conserving)
+    Cmps,         ///< P_ij = p_i + p_j - p-hat_i - p-hat_j (Khayyer & Gotoh 2008 CMPS)
+    CmpsI,        ///< P_ij = p_i + p_j - 2 p-hat_i (PolyMPS type 2; exact for linear fields)
+    PndWeighted,  ///< P_ij = n_i p_j / n_j + n_j p_i / n_i
+};
+
+/// Pressure gradient for the targets of kind Fluid; other targets get 0. All particles act as
+/// sources j. `coef` = d / n0 [1]. p_min is needed by MinI and Cmps, nd by PndWeighted.
+template <class Weight>
+void pressure_gradient(GradientForm form, Index n, const Real* x, const Real* y, const Real* p,
+                       const Real* p_min, const Real* nd, const std::int32_t* kind,
+                       const CellListView& cells, const Weight& w, Real coef, Real* gx, Real* gy);
+
+}  // namespace wcmps::kernels

@@ -1,0 +1,177 @@
+// SPDX-License-Identifier: MIT
+#include "kernels/viscous.hpp"
+
+#include <cmath>
+
+#include "kernels/weight.hpp"
+
+namespace wcmps::kernels {
+
+template <class Weight>
+void velocity_derivatives(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
+                          const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
+                          const std::int32_t* WCMPS_RESTRICT kind, const CellListView& cells,
+                          const Weight& w, Real lap_coef, Real grad_coef,
+                          const VelocityDerivatives& out) {
+    const Real re2 = w.re2;
+#pragma omp parallel for default(none) \
+    shared(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, re2) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kFluid) {
+            out.lap_u[i] = out.lap_v[i] = 0;
+            out.dudx[i] = out.dudy[i] = out.dvdx[i] = out.dvdy[i] = 0;
+            continue;
+        }
+        const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
+        Real lu = 0, lv = 0, gxx = 0, gxy = 0, gyx = 0, gyy = 0;
+        for (const IndexRange r : cells.stencil(i)) {
+            // loads: 4 Real per candidate, 6 accumulators.
+#pragma omp simd reduction(+ : lu, lv, gxx, gxy, gyx, gyy)
+            for (Index j = r.begin; j < r.end; ++j) {
+                const Real dx = x[j] - xi, dy = y[j] - yi;
+                const Real r2 = dx * dx + dy * dy;
+                const bool in = (r2 > Real(0)) & (r2 < re2);
+                const Real wij = w.masked(r2);
+                const Real du = u[j] - ui, dv = v[j] - vi;
+                lu += du * wij;
+                lv += dv * wij;
+                const Real s = wij / (in ? r2 : re2);
+                gxx += du * dx * s;
+                gxy += du * dy * s;
+                gyx += dv * dx * s;
+                gyy += dv * dy * s;
+            }
+        }
+        out.lap_u[i] = lap_coef * lu;
+        out.lap_v[i] = lap_coef * lv;
+        out.dudx[i] = grad_coef * gxx;
+        out.dudy[i] = grad_coef * gxy;
+        out.dvdx[i] = grad_coef * gyx;
+        out.dvdy[i] = grad_coef * gyy;
+    }
+}
+
+void sps_eddy_viscosity(Index n, const std::int32_t* kind, const Real* dudx, const Real* dudy,
+                        const Real* dvdx, const Real* dvdy, Real cs, Real l0, Real* nu_t) {
+    const Real c = (cs * l0) * (cs * l0);
+#pragma omp parallel for default(none) shared(n, kind, dudx, dudy, dvdx, dvdy, c, nu_t) \
+    schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const Real sxx = dudx[i], syy = dvdy[i], sxy = Real(0.5) * (dudy[i] + dvdx[i]);
+        const Real ss = sxx * sxx + syy * syy + 2 * sxy * sxy;  // S_ab S_ab
+        nu_t[i] = kind[i] == kFluid ? c * std::sqrt(2 * ss) : Real(0);
+    }
+}
+
+void sps_acceleration(Index n, const std::int32_t* kind, const Real* dudx, const Real* dudy,
+                      const Real* dvdx, const Real* dvdy, const Real* gx_nut, const Real* gy_nut,
+                      Real* ax, Real* ay) {
+#pragma omp parallel for default(none) \
+    shared(n, kind, dudx, dudy, dvdx, dvdy, gx_nut, gy_nut, ax, ay) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const Real sxx = dudx[i], syy = dvdy[i], sxy = Real(0.5) * (dudy[i] + dvdx[i]);
+        const bool f = kind[i] == kFluid;
+        ax[i] = f ? 2 * (sxx * gx_nut[i] + sxy * gy_nut[i]) : Real(0);
+        ay[i] = f ? 2 * (sxy * gx_nut[i] + syy * gy_nut[i]) : Real(0);
+    }
+}
+
+template <class Weight>
+void scalar_gradient(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
+                     const Real* WCMPS_RESTRICT phi, const std::int32_t* kind,
+                     const CellListView& cells, const Weight& w, Real coef, Real* gx, Real* gy) {
+    const Real re2 = w.re2;
+#pragma omp parallel for default(none) shared(n, x, y, phi, kind, cells, w, coef, gx, gy, re2) \
+    schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind && kind[i] != kFluid) {
+            gx[i] = gy[i] = 0;
+            continue;
+        }
+        const Real xi = x[i], yi = y[i], pi = phi[i];
+        Real ax = 0, ay = 0;
+        for (const IndexRange r : cells.stencil(i)) {
+#pragma omp simd reduction(+ : ax, ay)
+            for (Index j = r.begin; j < r.end; ++j) {
+                const Real dx = x[j] - xi, dy = y[j] - yi;
+                const Real r2 = dx * dx + dy * dy;
+                const bool in = (r2 > Real(0)) & (r2 < re2);
+                const Real s = (phi[j] - pi) * w.masked(r2) / (in ? r2 : re2);
+                ax += s * dx;
+                ay += s * dy;
+            }
+        }
+        gx[i] = coef * ax;
+        gy[i] = coef * ay;
+    }
+}
+
+template <class Weight>
+void scalar_laplacian(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
+                      const Real* WCMPS_RESTRICT phi, const std::int32_t* kind,
+                      const CellListView& cells, const Weight& w, Real coef, Real* lap) {
+#pragma omp parallel for default(none) shared(n, x, y, phi, kind, cells, w, coef, lap) \
+    schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind && kind[i] != kFluid) {
+            lap[i] = 0;
+            continue;
+        }
+        const Real xi = x[i], yi = y[i], pi = phi[i];
+        Real acc = 0;
+        for (const IndexRange r : cells.stencil(i)) {
+#pragma omp simd reduction(+ : acc)
+            for (Index j = r.begin; j < r.end; ++j) {
+                const Real dx = x[j] - xi, dy = y[j] - yi;
+                acc += (phi[j] - pi) * w.masked(dx * dx + dy * dy);
+            }
+        }
+        lap[i] = coef * acc;
+    }
+}
+
+template <class Weight>
+void divergence(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
+                const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
+                const std::int32_t* kind, const CellListView& cells, const Weight& w, Real coef,
+                Real* div) {
+    const Real re2 = w.re2;
+#pragma omp parallel for default(none) shared(n, x, y, u, v, kind, cells, w, coef, div, re2) \
+    schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind && kind[i] != kFluid) {
+            div[i] = 0;
+            continue;
+        }
+        const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
+        Real acc = 0;
+        for (const IndexRange r : cells.stencil(i)) {
+#pragma omp simd reduction(+ : acc)
+            for (Index j = r.begin; j < r.end; ++j) {
+                const Real dx = x[j] - xi, dy = y[j] - yi;
+                const Real r2 = dx * dx + dy * dy;
+                const bool in = (r2 > Real(0)) & (r2 < re2);
+                acc += ((u[j] - ui) * dx + (v[j] - vi) * dy) * w.masked(r2) / (in ? r2 : re2);
+            }
+        }
+        div[i] = coef * acc;
+    }
+}
+
+#define WCMPS_INSTANTIATE(W)                                                                    \
+    template void velocity_derivatives<W>(Index, const Real*, const Real*, const Real*,          \
+                                          const Real*, const std::int32_t*, const CellListView&, \
+                                          const W&, Real, Real, const VelocityDerivatives&);     \
+    template void scalar_gradient<W>(Index, const Real*, const Real*, const Real*,               \
+                                     const std::int32_t*, const CellListView&, const W&, Real,   \
+                                     Real*, Real*);                                              \
+    template void scalar_laplacian<W>(Index, const Real*, const Real*, const Real*,              \
+                                      const std::int32_t*, const CellListView&, const W&, Real,  \
+                                      Real*);                                                    \
+    template void divergence<W>(Index, const Real*, const Real*, const Real*, const Real*,       \
+                                const std::int32_t*, const CellListView&, const W&, Real, Real*);
+WCMPS_INSTANTIATE(CubicWeight)
+WCMPS_INSTANTIATE(KoshizukaWeight)
+#undef WCMPS_INSTANTIATE
+
+}  // namespace wcmps::kernels

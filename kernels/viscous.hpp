@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// \brief Velocity derivatives for the predictor: viscous Laplacian, velocity gradient (for the
+/// SPS strain rate and the divergence diagnostic), and the SPS turbulence terms.
+/// method.md §0, §1.5 and §2; paper.md "Governing equations".
+#pragma once
+
+#include <cstdint>
+
+#include "engine/cell_list.hpp"
+#include "engine/types.hpp"
+
+namespace wcmps::kernels {
+
+/// Outputs of one pass over the neighbours of each fluid particle.
+struct VelocityDerivatives {
+    Real* lap_u;  ///< <lap u>_i = (2d/(lambda n0)) sum_j (u_j - u_i) w_ij     [1/(m s)]
+    Real* lap_v;
+    Real* dudx;   ///< <grad u>_i = (d/n0) sum_j (u_j - u_i)(r_j - r_i)/r_ij^2 w_ij   [1/s]
+    Real* dudy;
+    Real* dvdx;
+    Real* dvdy;
+};
+
+/// One neighbour pass computing the Laplacian and the gradient of velocity for fluid targets
+/// (others get 0). Walls and dummies enter with their stored velocity (0 for a fixed wall:
+/// no-slip, method.md §1.5). lap_coef = 2d/(lambda n0) [1/m^2], grad_coef = d/n0 [1].
+template <class Weight>
+void velocity_derivatives(Index n, const Real* x, const Real* y, const Real* u, const Real* v,
+                          const std::int32_t* kind, const CellListView& cells, const Weight& w,
+                          Real lap_coef, Real grad_coef, const VelocityDerivatives& out);
+
+/// Smagorinsky eddy viscosity of the SPS model (Gotoh et al. 2001, method.md §2):
+///   nu_t = (Cs l0)^2 |S|,  |S| = sqrt(2 S_ab S_ab),  S_ab = (du_a/dx_b + du_b/dx_a)/2   [m^2/s]
+void sps_eddy_viscosity(Index n, const std::int32_t* kind, const Real* dudx, const Real* dudy,
+                        const Real* dvdx, const Real* dvdy, Real cs, Real l0, Real* nu_t);
+
+/// SPS acceleration beyond nu_t lap u (method.md §2): a_a = 2 S_ab (d nu_t / dx_b)   [m/s^2]
+void sps_acceleration(Index n, const std::int32_t* kind, const Real* dudx, const Real* dudy,
+                      const Real* dvdx, const Real* dvdy, const Real* gx_nut, const Real* gy_nut,
+                      Real* ax, Real* ay);
+
+/// MPS gradient of a scalar field (method.md §0):
+///   <grad phi>_i = (d/n0) sum_j (phi_j - phi_i)(r_j - r_i)/r_ij^2 w_ij
+/// for targets of kind Fluid if `kind` is given, else for all. `coef` = d/n0.
+template <class Weight>
+void scalar_gradient(Index n, const Real* x, const Real* y, const Real* phi,
+                     const std::int32_t* kind, const CellListView& cells, const Weight& w,
+                     Real coef, Real* gx, Real* gy);
+
+/// MPS Laplacian of a scalar field (method.md §0):
+///   <lap phi>_i = (2d/(lambda n0)) sum_j (phi_j - phi_i) w_ij.  `coef` = 2d/(lambda n0).
+template <class Weight>
+void scalar_laplacian(Index n, const Real* x, const Real* y, const Real* phi,
+                      const std::int32_t* kind, const CellListView& cells, const Weight& w,
+                      Real coef, Real* lap);
+
+/// MPS divergence of a vector field (method.md §0):
+///   <div u>_i = (d/n0) sum_j (u_j - u_i).(r_j - r_i)/r_ij^2 w_ij.  `coef` = d/n0.
+template <class Weight>
+void divergence(Index n, const Real* x, const Real* y, const Real* u, const Real* v,
+                const std::int32_t* kind, const CellListView& cells, const Weight& w, Real coef,
+                Real* div);
+
+}  // namespace wcmps::kernels

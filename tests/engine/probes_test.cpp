@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+#include "engine/probes.hpp"
+
+#include <gtest/gtest.h>
+
+namespace wcmps {
+
+namespace {
+/// A water column of `rows` x `cols` particles at lattice spacing l0 from x0, plus extras.
+ParticleStore column(Real x0, int cols, int rows, Real l0) {
+    ParticleStore s;
+    for (int j = 0; j < rows; ++j)
+        for (int i = 0; i < cols; ++i) s.append(Kind::Fluid, x0 + (i + 0.5) * l0, (j + 0.5) * l0, -1);
+    return s;
+}
+}  // namespace
+
+TEST(Probes, DepthOfALatticeColumnIsItsHeight) {
+    const Real l0 = 0.01;
+    ParticleStore s = column(0.0, 10, 23, l0);
+    EXPECT_NEAR(probe_depth(s, 0.05, 2 * l0, l0, DepthMethod::Surface), 0.23, 1e-12);
+    EXPECT_NEAR(probe_depth(s, 0.05, 2 * l0, l0, DepthMethod::Volume), 0.23, 1e-12);
+    EXPECT_EQ(probe_depth(s, 0.5, 2 * l0, l0, DepthMethod::Surface), 0.0);  // dry
+}
+
+TEST(Probes, SurfaceDepthIgnoresSprayAboveAGap) {
+    const Real l0 = 0.01;
+    ParticleStore s = column(0.0, 10, 10, l0);
+    s.append(Kind::Fluid, 0.045, 0.40, -1);  // a drop far above
+    s.append(Kind::Fluid, 0.055, 0.42, -1);
+    EXPECT_NEAR(probe_depth(s, 0.05, 2 * l0, l0, DepthMethod::Surface), 0.10, 1e-12);
+    // The volume method counts the spray: (20 + 2) l0^2 / (2 l0).
+    EXPECT_NEAR(probe_depth(s, 0.05, 2 * l0, l0, DepthMethod::Volume), 0.11, 1e-12);
+}
+
+TEST(Probes, WallPressureAveragesOverTheSensorDiameter) {
+    const Real l0 = 0.01, L = 1.0;
+    ParticleStore s;
+    for (int j = 0; j < 30; ++j) {
+        const Index i = s.append(Kind::Wall, L + 0.5 * l0, (j + 0.5) * l0, 0);
+        s.data(RealField::P)[i] = 1000.0 * j;  // 1000 Pa per row
+        const Index d = s.append(Kind::Dummy, L + 1.5 * l0, (j + 0.5) * l0, 0);
+        s.data(RealField::P)[d] = 1e9;  // dummies are not read
+    }
+    // Sensor centred at 0.105 m, diameter 0.05 m: rows 8..12 (y = 0.085 .. 0.125): 10000 Pa.
+    EXPECT_NEAR(probe_wall_pressure(s, WallSide::Right, L, 0.105, 0.05, l0, PressureSource::Wall),
+                10000.0, 1e-9);
+    EXPECT_EQ(probe_wall_pressure(s, WallSide::Left, L, 0.105, 0.05, l0, PressureSource::Wall), 0.0);
+}
+
+TEST(Probes, FrontSkipsIsolatedDrops) {
+    const Real l0 = 0.01;
+    ParticleStore s = column(0.0, 30, 5, l0);
+    s.append(Kind::Fluid, 0.60, 0.005, -1);  // an isolated drop ahead of the front
+    EXPECT_NEAR(probe_front(s, l0), 0.295, 1e-12);
+    s.append(Kind::Fluid, 0.61, 0.005, -1);  // now a pair: it counts
+    EXPECT_NEAR(probe_front(s, l0), 0.61, 1e-12);
+}
+
+TEST(Probes, SetColumnsNameProbeQuantityAndUnit) {
+    CaseConfig c;
+    c.spacing = 0.01;
+    ProbeConfig a;
+    a.name = "H1";
+    a.kind = ProbeKind::Depth;
+    ProbeConfig b;
+    b.name = "P";
+    b.kind = ProbeKind::WallPressure;
+    ProbeConfig f;
+    f.name = "front";
+    f.kind = ProbeKind::Front;
+    c.probes = {a, b, f};
+    SceneInfo scene;
+    scene.length = 1;
+    const ProbeSet set(c, scene);
+    const std::vector<std::string> expect{"t_s", "H1_depth_m", "P_pressure_Pa", "front_x_m"};
+    EXPECT_EQ(set.columns(), expect);
+}
+
+}  // namespace wcmps

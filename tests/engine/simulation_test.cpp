@@ -1,0 +1,214 @@
+// SPDX-License-Identifier: MIT
+// Physics of the WC-MPS time step: the time-step rule, hydrostatics of a still tank,
+// conservation and boundedness of a coarse dam break, blow-up and escape detection, and
+// independence of the thread count.
+#include "engine/simulation.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "engine/case_loader.hpp"
+
+namespace wcmps {
+
+namespace {
+const std::string kStill = R"(
+[case]
+name = "still"
+[tank]
+length = 0.4
+height = 0.4
+[water.w]
+x_min = 0.0
+x_max = 0.4
+y_max = 0.3
+[particles]
+spacing = 0.01
+[eos]
+sound_speed = 20.0
+[time]
+end = 1.0
+)";
+
+std::string zhou_path() { return std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml"; }
+
+Real total_energy(const Simulation& sim) {
+    const ParticleStore& s = sim.particles();
+    const Real m = sim.config().rho0 * sim.derived().l0 * sim.derived().l0;  // per unit depth
+    Real e = 0;
+    for (Index i = 0; i < s.size(); ++i) {
+        if (s.data(IntField::Kind)[i] != kFluid) continue;
+        const Real u = s.data(RealField::U)[i], v = s.data(RealField::V)[i];
+        e += m * (0.5 * (u * u + v * v) + sim.config().g * s.data(RealField::Y)[i]);
+    }
+    return e;
+}
+}  // namespace
+
+TEST(TimeStep, MinimumOfAcousticAdvectiveViscousAndBodyLimits) {
+    const CaseConfig c = load_case_text(kStill, "still", ".", {"time.courant=0.25"});
+    const Simulation sim(c);
+    // At rest: acoustic 0.25 l0 / c0 = 1.25e-4 s binds (body: 0.25 sqrt(l0/g) = 8e-3 s,
+    // viscous: 0.125 l0^2 / nu = 12.5 s).
+    EXPECT_DOUBLE_EQ(sim.derived().dt_acoustic, 0.25 * 0.01 / 20.0);
+    EXPECT_NEAR(sim.derived().dt_body, 0.25 * std::sqrt(0.01 / 9.81), 1e-15);
+    EXPECT_DOUBLE_EQ(sim.next_dt(), 0.25 * 0.01 / 20.0);
+    // A huge viscosity makes the viscous limit bind.
+    const Simulation visc(load_case_text(kStill, "still", ".", {"physics.viscosity=0.1"}));
+    EXPECT_DOUBLE_EQ(visc.next_dt(), 0.125 * 0.01 * 0.01 / 0.1);
+    // The last step lands on time.end exactly.
+    Simulation sh(load_case_text(kStill, "still", ".", {"time.end=0.00015"}));
+    sh.step();
+    sh.step();
+    EXPECT_DOUBLE_EQ(sh.time(), 0.00015);
+}
+
+TEST(Derived, SoundSpeedFromTheWaterHeightWhenAbsent) {
+    const std::string text = kStill.substr(0, kStill.find("[eos]")) + "[time]\nend = 1.0\n";
+    const Simulation sim(load_case_text(text, "still", "."));
+    EXPECT_TRUE(sim.derived().c0_derived);
+    EXPECT_NEAR(sim.derived().c0, 20 * std::sqrt(9.81 * 0.3), 1e-12);  // 10 u_max, u_max = 2 sqrt(gH)
+    EXPECT_NEAR(sim.derived().stiffness, 1000 * sim.derived().c0 * sim.derived().c0 / 7, 1e-6);
+    EXPECT_NEAR(sim.derived().n0, 4.1983, 5e-5);
+    EXPECT_EQ(sim.derived().scene.wall_layers, 4);
+}
+
+// A still tank holds p = rho0 g (H - y): time-averaged over the last 0.5 s of a 1.5 s run, the
+// interior pressure (below the surface layer of thickness re, where the free-surface rule sets
+// p = 0) must match hydrostatics. Tolerances: WC-MPS pressure carries acoustic and
+// particle-scale noise of a few per cent of rho0 g H (measured 5 % instantaneous RMS at
+// l0 = 1/30 H, c0 = 20 m/s); the average over 0.5 s (7 acoustic periods 4H/c0) must be within
+// 3 % RMS and 2 % in the mean, and the surface must stay within half a spacing of H.
+TEST(StillTank, SettlesToHydrostaticPressure) {
+    Simulation sim(load_case_text(kStill, "still", ".", {"time.end=1.5"}));
+    const Real H = 0.3, rho_g = 1000 * 9.81;
+    std::vector<Real> sum_err;
+    int frames = 0;
+    Real rms_sum = 0, mean_sum = 0;
+    while (sim.time() < 1.5 - 1e-9) {
+        sim.step();
+        if (sim.time() < 1.0 || sim.steps() % 50 != 0) continue;
+        const ParticleStore& s = sim.particles();
+        Real se = 0, sp = 0, sh = 0;
+        int n = 0;
+        for (Index i = 0; i < s.size(); ++i) {
+            const Real y = s.data(RealField::Y)[i];
+            if (s.data(IntField::Kind)[i] != kFluid || y > H - 0.05) continue;
+            const Real ph = rho_g * (H - y);
+            se += (s.data(RealField::P)[i] - ph) * (s.data(RealField::P)[i] - ph);
+            sp += s.data(RealField::P)[i];
+            sh += ph;
+            ++n;
+        }
+        rms_sum += std::sqrt(se / n) / (rho_g * H);
+        mean_sum += sp / sh;
+        ++frames;
+    }
+    ASSERT_GT(frames, 10);
+    const Real rms = rms_sum / frames, mean = mean_sum / frames;
+    EXPECT_LT(rms, 0.03) << "time-averaged RMS departure from hydrostatics / (rho0 g H)";
+    EXPECT_NEAR(mean, 1.0, 0.02) << "mean pressure / hydrostatic";
+    Real top = 0;
+    const ParticleStore& s = sim.particles();
+    for (Index i = 0; i < s.size(); ++i)
+        if (s.data(IntField::Kind)[i] == kFluid) top = std::max(top, s.data(RealField::Y)[i]);
+    EXPECT_NEAR(top + 0.005, H, 0.005) << "free surface drifted";
+    EXPECT_EQ(sim.count(Kind::Fluid), 1200);
+}
+
+// A coarse dam break (Zhou, l0 = 0.02 m) keeps every particle and its mass, stays bounded and
+// dissipates energy: kinetic + potential energy may not grow (the scheme has no energy source;
+// 0.5 % allows for the weak compressibility's elastic energy).
+TEST(CoarseDamBreak, ConservesParticlesAndMassAndStaysBounded) {
+    CaseConfig c = load_case_file(zhou_path(), {"particles.spacing=0.02", "time.end=1.2"});
+    Simulation sim(c);
+    const Index n_fluid = sim.count(Kind::Fluid);
+    EXPECT_EQ(n_fluid, 60 * 30);
+    const Real e0 = total_energy(sim);
+    Real peak_speed = 0;
+    while (sim.time() < c.t_end - 1e-9) {
+        sim.step();
+        peak_speed = std::max(peak_speed, sim.u_max());
+        EXPECT_LE(total_energy(sim), e0 * 1.005) << "energy grew at t = " << sim.time();
+    }
+    EXPECT_EQ(sim.count(Kind::Fluid), n_fluid);
+    EXPECT_TRUE(sim.lost().empty());
+    // Bounded: no particle faster than the free-fall speed from twice the column height
+    // (sqrt(2 g 2H) = 4.9 m/s) plus the Ritter front speed 2 sqrt(gH) = 4.9 m/s.
+    EXPECT_LT(peak_speed, 9.8);
+    EXPECT_LT(sim.peak_density_error(), 0.1);
+    const Real e1 = total_energy(sim);
+    EXPECT_LT(e1, e0) << "a dam break must dissipate energy";
+}
+
+TEST(BlowUp, TooLowSoundSpeedIsDetectedAsADensityError) {
+    CaseConfig c = load_case_file(zhou_path(), {"particles.spacing=0.03", "eos.sound_speed=1.0",
+                                                "time.end=1.0"});
+    Simulation sim(c);
+    try {
+        while (sim.time() < c.t_end) sim.step();
+        FAIL() << "no blow-up detected";
+    } catch (const SimulationFailure& e) {
+        EXPECT_EQ(e.failure().kind, "density");
+        EXPECT_NE(std::string(e.what()).find("exceeds limits.max_density_error"), std::string::npos);
+        EXPECT_GT(e.failure().t, 0.0);
+        EXPECT_GE(e.failure().id, 0);
+        EXPECT_LT(sim.last_good_time(), sim.time());
+    }
+}
+
+TEST(Escape, ParticleThroughAWallStopsTheRunOrIsRemovedWithinTheBudget) {
+    for (const int budget : {0, 3}) {
+        CaseConfig c = load_case_text(kStill, "still", ".",
+                                      {"limits.max_lost_particles=" + std::to_string(budget)});
+        Simulation sim(c);
+        // Shoot one fluid particle at the left wall at 0.6 c0: it crosses in a few steps.
+        ParticleStore& s = sim.particles();
+        Index shot = -1;
+        for (Index i = 0; i < s.size(); ++i)
+            if (s.data(IntField::Kind)[i] == kFluid && s.data(RealField::X)[i] < 0.006 &&
+                s.data(RealField::Y)[i] > 0.1 && shot < 0)
+                shot = i;
+        ASSERT_GE(shot, 0);
+        const std::int32_t id = s.data(IntField::Id)[shot];
+        s.data(RealField::U)[shot] = -12.0;
+        s.data(RealField::X)[shot] = -0.004;  // already inside the wall layer's half spacing
+        try {
+            for (int k = 0; k < 5; ++k) sim.step();
+            ASSERT_EQ(budget, 3) << "escape not detected";
+            ASSERT_EQ(sim.lost().size(), 1u);
+            EXPECT_EQ(sim.lost()[0].id, id);
+            EXPECT_EQ(sim.lost()[0].reason, "through the left wall");
+            EXPECT_EQ(sim.count(Kind::Fluid), 1199);
+        } catch (const SimulationFailure& e) {
+            ASSERT_EQ(budget, 0) << e.what();
+            EXPECT_EQ(e.failure().kind, "escape");
+            EXPECT_EQ(e.failure().id, id);
+            EXPECT_NE(std::string(e.what()).find("through the left wall"), std::string::npos);
+        }
+    }
+}
+
+// Gather-form kernels and a stable counting sort: a whole run gives bitwise the same particles
+// on 1 and 2 threads.
+TEST(Threads, WholeRunIsIndependentOfTheThreadCount) {
+    const CaseConfig c = load_case_file(zhou_path(), {"particles.spacing=0.03", "time.end=10"});
+    auto run = [&](int threads) {
+        omp_set_num_threads(threads);
+        Simulation sim(c);
+        for (int k = 0; k < 400; ++k) sim.step();
+        return sim.particles();
+    };
+    const int nt = omp_get_max_threads();
+    const ParticleStore a = run(1), b = run(2);
+    omp_set_num_threads(nt);
+    ASSERT_EQ(a.size(), b.size());
+    for (const RealField f : {RealField::X, RealField::Y, RealField::U, RealField::V, RealField::P})
+        for (Index i = 0; i < a.size(); ++i) ASSERT_EQ(a.data(f)[i], b.data(f)[i]) << info(f).name;
+}
+
+}  // namespace wcmps

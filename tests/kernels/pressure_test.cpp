@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: MIT
+#include "kernels/pressure.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kernels/lattice.hpp"
+#include "kernels/weight.hpp"
+#include "tests/support/lattice.hpp"
+
+namespace wcmps::kernels {
+
+TEST(Eos, TaitValues) {
+    EosParams e;
+    e.rho0 = 1000;
+    e.c0 = 20;
+    e.gamma = 7;
+    EXPECT_DOUBLE_EQ(e.stiffness(), 1000.0 * 400.0 / 7.0);
+    EXPECT_DOUBLE_EQ(tait_pressure(1.0, e), 0.0);
+    EXPECT_NEAR(tait_pressure(1.01, e), 1000.0 * 400.0 / 7.0 * (std::pow(1.01, 7) - 1), 1e-9);
+    // Linearised: p ~ c0^2 (rho - rho0) for a small compression.
+    EXPECT_NEAR(tait_pressure(1.0001, e), 400.0 * 1000.0 * 1e-4, 0.1);
+    e.gamma = 3;  // general exponent path
+    EXPECT_NEAR(tait_pressure(1.02, e), 1000.0 * 400.0 / 3.0 * (std::pow(1.02, 3) - 1), 1e-9);
+}
+
+TEST(Eos, FreeSurfaceClippingAndDummies) {
+    EosParams e;
+    e.n0 = 4.0;
+    e.beta = 0.97;
+    e.c0 = 10;
+    const Real nd[5] = {4.0 * 1.01, 4.0 * 0.96, 4.0 * 0.99, 4.0 * 1.01, 4.0 * 1.01};
+    const std::int32_t kind[5] = {kFluid, kFluid, kFluid, kWall, kDummy};
+    Real p[5];
+    std::int32_t surf[5];
+    e.dummy_pressure = false;
+    equation_of_state(5, nd, kind, e, p, surf);
+    EXPECT_NEAR(p[0], tait_pressure(1.01, e), 1e-9);
+    EXPECT_EQ(surf[0], 0);
+    EXPECT_EQ(p[1], 0.0);  // n* < beta n0: free surface
+    EXPECT_EQ(surf[1], 1);
+    EXPECT_EQ(p[2], 0.0);  // beta n0 < n* < n0: negative pressure clipped
+    EXPECT_EQ(surf[2], 0);
+    EXPECT_NEAR(p[3], tait_pressure(1.01, e), 1e-9);  // wall layer: EOS
+    EXPECT_EQ(p[4], 0.0);                           // dummy without pressure
+    e.clip_negative = false;
+    e.dummy_pressure = true;
+    equation_of_state(5, nd, kind, e, p, surf);
+    EXPECT_NEAR(p[2], tait_pressure(0.99, e), 1e-9);
+    EXPECT_LT(p[2], 0.0);
+    EXPECT_NEAR(p[4], tait_pressure(1.01, e), 1e-9);
+}
+
+TEST(DummyPressure, ParentPlusHydrostaticIncrementWhereWetted) {
+    // ids 0: wall at y = 0 with p = 500 Pa; 1: dummy below it; 2: dry wall; 3: dummy below it.
+    const std::int32_t kind[4] = {kWall, kDummy, kWall, kDummy};
+    const std::int32_t parent[4] = {-1, 0, -1, 2};
+    const Index index_of_id[4] = {0, 1, 2, 3};
+    const Real y[4] = {0.0, -0.02, 0.0, -0.02};
+    Real p[4] = {500, 0, 0, 7};
+    dummy_pressure_from_parent(4, kind, parent, index_of_id, y, 1000 * 9.81, p);
+    EXPECT_NEAR(p[1], 500 + 1000 * 9.81 * 0.02, 1e-9);
+    EXPECT_EQ(p[3], 0.0);
+}
+
+namespace {
+struct GradSetup {
+    Real l0 = 0.01;
+    test::Lattice lat{30, 30, 0.01, 4.2 * 0.01};
+    CubicWeight w{4 * 0.01};
+    Real n0 = square_lattice_constants(w, 0.01).n0;
+    std::vector<Real> p, pmin, nd;
+    std::vector<Real> gx, gy;
+    explicit GradSetup(const std::function<Real(Real, Real)>& f) {
+        p = lat.sample(f);
+        pmin.resize(p.size());
+        nd.assign(p.size(), n0);
+        gx.resize(p.size());
+        gy.resize(p.size());
+        neighbour_min(lat.size(), lat.x(), lat.y(), p.data(), lat.cells.view(), w.re, pmin.data());
+    }
+    void run(GradientForm f) {
+        pressure_gradient(f, lat.size(), lat.x(), lat.y(), p.data(), pmin.data(), nd.data(),
+                          lat.store.data(IntField::Kind), lat.cells.view(), w, kDim / n0,
+                          gx.data(), gy.data());
+    }
+};
+}  // namespace
+
+// Forms that reduce to sum p_j (...) plus a constant times sum (...) reproduce a linear field
+// exactly on a lattice interior, where sum (r_j - r_i) w / r^2 = 0.
+TEST(PressureGradient, ConsistentFormsAreExactForLinearFields) {
+    GradSetup s([](Real x, Real y) { return 2000 - 9810 * y + 300 * x; });
+    for (const GradientForm f : {GradientForm::Plain, GradientForm::MinI, GradientForm::Symmetric,
+                                 GradientForm::CmpsI, GradientForm::PndWeighted}) {
+        s.run(f);
+        for (const Index i : s.lat.interior(8 * s.l0)) {
+            EXPECT_NEAR(s.gx[static_cast<std::size_t>(i)], 300, 1e-6) << static_cast<int>(f);
+            EXPECT_NEAR(s.gy[static_cast<std::size_t>(i)], -9810, 1e-6) << static_cast<int>(f);
+        }
+    }
+}
+
+// The pairwise-antisymmetric Khayyer-Gotoh CMPS form subtracts p-hat_i + p-hat_j; for a linear
+// field p_j - p-hat_j is the same constant for every interior particle, so the pair term is
+// constant and its lattice sum vanishes: CMPS carries no force from a linear field on a perfect
+// lattice (the reason the engine's default is the consistent variant cmps_i).
+TEST(PressureGradient, KhayyerGotohCmpsVanishesForLinearFieldOnALattice) {
+    GradSetup s([](Real, Real y) { return 5000 - 9810 * y; });
+    s.run(GradientForm::Cmps);
+    for (const Index i : s.lat.interior(8 * s.l0)) {
+        EXPECT_NEAR(s.gx[static_cast<std::size_t>(i)], 0, 1e-6);
+        EXPECT_NEAR(s.gy[static_cast<std::size_t>(i)], 0, 1e-6);
+    }
+}
+
+TEST(PressureGradient, NeighbourMinimum) {
+    GradSetup s([](Real x, Real y) { return 100 * x + 10 * y; });
+    // p-hat is the minimum over the particle and its neighbours closer than re; lattice points
+    // at r = re (within round-off, where w = 0) are not neighbours. Checked by brute force.
+    for (const Index i : s.lat.interior(5 * s.l0)) {
+        Real m = s.p[static_cast<std::size_t>(i)];
+        for (Index j = 0; j < s.lat.size(); ++j) {
+            const Real dx = s.lat.x()[j] - s.lat.x()[i], dy = s.lat.y()[j] - s.lat.y()[i];
+            if (dx * dx + dy * dy < s.w.re2 * (1 - 1e-9)) m = std::min(m, s.p[static_cast<std::size_t>(j)]);
+        }
+        EXPECT_DOUBLE_EQ(s.pmin[static_cast<std::size_t>(i)], m);
+    }
+}
+
+TEST(PressureGradient, RepulsiveFormsPushApartAnIsolatedPair) {
+    // Two particles at distance l0 at p > 0 next to a free surface (p-hat = 0): the symmetric
+    // and CMPS forms push them apart, equally and oppositely.
+    ParticleStore st;
+    st.append(Kind::Fluid, 0.0, 0.0, -1);
+    st.append(Kind::Fluid, 0.01, 0.0, -1);
+    const CellGrid grid(-0.1, -0.1, 0.1, 0.1, 0.05, CellOrder::Morton);
+    CellList cl;
+    cl.sort_and_build(grid, st, st.data(RealField::X), st.data(RealField::Y));
+    const CubicWeight w(0.04);
+    const Real p[2] = {1000, 1000}, pmin[2] = {0, 0}, nd[2] = {1, 1};
+    Real gx[2], gy[2];
+    for (const GradientForm f : {GradientForm::Symmetric, GradientForm::CmpsI}) {
+        pressure_gradient(f, 2, st.data(RealField::X), st.data(RealField::Y), p, pmin, nd,
+                          st.data(IntField::Kind), cl.view(), w, 1.0, gx, gy);
+        const Index left = st.data(RealField::X)[0] < st.data(RealField::X)[1] ? 0 : 1;
+        // -grad p points away from the neighbour: grad p of the left particle points right.
+        EXPECT_GT(gx[left], 0) << static_cast<int>(f);
+        EXPECT_LT(gx[1 - left], 0) << static_cast<int>(f);
+        EXPECT_NEAR(gx[0], -gx[1], 1e-9);  // equal and opposite
+    }
+}
+
+}  // namespace wcmps::kernels

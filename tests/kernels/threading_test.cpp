@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: MIT
+// Every kernel is in gather form: the result must be bitwise identical for 1 and 2 threads.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <functional>
+#include <vector>
+
+#include "kernels/collision.hpp"
+#include "kernels/number_density.hpp"
+#include "kernels/pressure.hpp"
+#include "kernels/viscous.hpp"
+#include "kernels/weight.hpp"
+#include "tests/support/lattice.hpp"
+
+namespace wcmps::kernels {
+
+namespace {
+/// Run `f` with 1 and with 2 threads and return both outputs.
+std::pair<std::vector<Real>, std::vector<Real>> both(const std::function<std::vector<Real>()>& f) {
+    const int nt = omp_get_max_threads();
+    omp_set_num_threads(1);
+    auto a = f();
+    omp_set_num_threads(2);
+    auto b = f();
+    omp_set_num_threads(nt);
+    return {a, b};
+}
+
+struct Scene {
+    test::Lattice lat{60, 40, 0.01, 4.2 * 0.01, 0.3};  // jittered: no symmetric cancellation
+    CubicWeight w{0.04};
+    std::vector<Real> u, v, p, pmin, nd;
+    Scene() {
+        std::int32_t* kind = lat.store.data(IntField::Kind);
+        for (Index i = 0; i < lat.size(); ++i)
+            if (lat.y()[i] < 0.02) {
+                kind[i] = lat.y()[i] < 0.01 ? kDummy : kWall;
+                lat.store.data(RealField::WallNy)[i] = kind[i] == kWall ? -1.0 : 0.0;
+            }
+        u = lat.sample([](Real x, Real y) { return std::sin(40 * x) * y; });
+        v = lat.sample([](Real x, Real y) { return std::cos(30 * y) * x; });
+        p = lat.sample([](Real x, Real y) { return 1000 * (0.4 - y) + 50 * std::sin(90 * x); });
+        pmin.resize(p.size());
+        nd.resize(p.size());
+        neighbour_min(lat.size(), lat.x(), lat.y(), p.data(), lat.cells.view(), w.re, pmin.data());
+        number_density(lat.size(), lat.x(), lat.y(), lat.cells.view(), w, nd.data());
+    }
+    std::size_t n() const { return static_cast<std::size_t>(lat.size()); }
+};
+
+void expect_bitwise_equal(const std::vector<Real>& a, const std::vector<Real>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "index " << i;
+}
+}  // namespace
+
+TEST(Threading, NumberDensity) {
+    Scene s;
+    auto [a, b] = both([&] {
+        std::vector<Real> n(s.n());
+        number_density(s.lat.size(), s.lat.x(), s.lat.y(), s.lat.cells.view(), s.w, n.data());
+        return n;
+    });
+    expect_bitwise_equal(a, b);
+}
+
+TEST(Threading, PressureGradientEveryForm) {
+    Scene s;
+    for (const GradientForm f : {GradientForm::Plain, GradientForm::MinI, GradientForm::Symmetric,
+                                 GradientForm::Cmps, GradientForm::CmpsI, GradientForm::PndWeighted}) {
+        auto [a, b] = both([&] {
+            std::vector<Real> gx(s.n()), gy(s.n());
+            pressure_gradient(f, s.lat.size(), s.lat.x(), s.lat.y(), s.p.data(), s.pmin.data(),
+                              s.nd.data(), s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w,
+                              0.5, gx.data(), gy.data());
+            gx.insert(gx.end(), gy.begin(), gy.end());
+            return gx;
+        });
+        expect_bitwise_equal(a, b);
+    }
+}
+
+TEST(Threading, VelocityDerivativesAndSps) {
+    Scene s;
+    auto [a, b] = both([&] {
+        std::vector<Real> o(6 * s.n());
+        Real* q = o.data();
+        const std::size_t n = s.n();
+        velocity_derivatives(s.lat.size(), s.lat.x(), s.lat.y(), s.u.data(), s.v.data(),
+                             s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w, 3.0, 0.5,
+                             {q, q + n, q + 2 * n, q + 3 * n, q + 4 * n, q + 5 * n});
+        std::vector<Real> nut(n), gx(n), gy(n);
+        sps_eddy_viscosity(s.lat.size(), s.lat.store.data(IntField::Kind), q + 2 * n, q + 3 * n,
+                           q + 4 * n, q + 5 * n, 0.15, 0.01, nut.data());
+        scalar_gradient(s.lat.size(), s.lat.x(), s.lat.y(), nut.data(),
+                        s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w, 0.5, gx.data(),
+                        gy.data());
+        o.insert(o.end(), nut.begin(), nut.end());
+        o.insert(o.end(), gx.begin(), gx.end());
+        return o;
+    });
+    expect_bitwise_equal(a, b);
+}
+
+TEST(Threading, Collision) {
+    Scene s;
+    auto [a, b] = both([&] {
+        std::vector<Real> du(s.n()), dv(s.n());
+        collision(s.lat.size(), s.lat.x(), s.lat.y(), s.u.data(), s.v.data(),
+                  s.lat.store.data(IntField::Kind), s.lat.store.data(RealField::WallNx),
+                  s.lat.store.data(RealField::WallNy), s.lat.cells.view(), 0.008, 0.2, du.data(),
+                  dv.data());
+        du.insert(du.end(), dv.begin(), dv.end());
+        return du;
+    });
+    expect_bitwise_equal(a, b);
+}
+
+}  // namespace wcmps::kernels

@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: MIT
+#include "kernels/viscous.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kernels/lattice.hpp"
+#include "kernels/weight.hpp"
+#include "tests/support/lattice.hpp"
+
+namespace wcmps::kernels {
+
+namespace {
+struct Field2D {
+    Real l0 = 0.01;
+    test::Lattice lat{32, 28, 0.01, 4.2 * 0.01};
+    CubicWeight w{4 * 0.01};
+    LatticeConstants c = square_lattice_constants(w, l0);
+    Real grad_coef() const { return kDim / c.n0; }
+    Real lap_coef() const { return 2 * kDim / (c.lambda * c.n0); }
+    std::size_t n() const { return static_cast<std::size_t>(lat.size()); }
+};
+}  // namespace
+
+// The MPS gradient is exact for a linear field on a lattice interior: symmetry gives
+// sum w x^2/r^2 = sum w y^2/r^2 = n0/2 and cancels the cross terms (style.md §8.6).
+TEST(ScalarGradient, LinearFieldIsExactOnLatticeInterior) {
+    Field2D s;
+    const auto phi = s.lat.sample([](Real x, Real y) { return 3.0 * x - 7.5 * y + 2.0; });
+    std::vector<Real> gx(s.n()), gy(s.n());
+    scalar_gradient(s.lat.size(), s.lat.x(), s.lat.y(), phi.data(), nullptr, s.lat.cells.view(), s.w,
+                    s.grad_coef(), gx.data(), gy.data());
+    for (const Index i : s.lat.interior(4 * s.l0)) {
+        EXPECT_NEAR(gx[static_cast<std::size_t>(i)], 3.0, 1e-10);
+        EXPECT_NEAR(gy[static_cast<std::size_t>(i)], -7.5, 1e-10);
+    }
+}
+
+// lambda = sum w r^2 / n0 makes the Laplacian of a quadratic field exactly 2d.
+TEST(ScalarLaplacian, QuadraticFieldIsExactOnLatticeInterior) {
+    Field2D s;
+    const auto phi = s.lat.sample([](Real x, Real y) { return x * x + y * y + 0.3 * x; });
+    std::vector<Real> lap(s.n());
+    scalar_laplacian(s.lat.size(), s.lat.x(), s.lat.y(), phi.data(), nullptr, s.lat.cells.view(), s.w,
+                     s.lap_coef(), lap.data());
+    for (const Index i : s.lat.interior(4 * s.l0)) EXPECT_NEAR(lap[static_cast<std::size_t>(i)], 4.0, 1e-8);
+}
+
+TEST(ScalarLaplacian, AnisotropicQuadraticGivesTrace) {
+    Field2D s;
+    const auto phi = s.lat.sample([](Real x, Real y) { return 5 * x * x - 2 * y * y + x * y; });
+    std::vector<Real> lap(s.n());
+    scalar_laplacian(s.lat.size(), s.lat.x(), s.lat.y(), phi.data(), nullptr, s.lat.cells.view(), s.w,
+                     s.lap_coef(), lap.data());
+    // sum (phi_j - phi_i) w = 5 sum dx^2 w - 2 sum dy^2 w (odd and mixed terms cancel), and
+    // sum dx^2 w = sum dy^2 w = lambda n0 / 2: the trace 2 (5 - 2) = 6 is exact too.
+    for (const Index i : s.lat.interior(4 * s.l0)) EXPECT_NEAR(lap[static_cast<std::size_t>(i)], 6.0, 1e-8);
+}
+
+TEST(Divergence, LinearVelocityFieldIsExact) {
+    Field2D s;
+    const auto u = s.lat.sample([](Real x, Real y) { return 2 * x + 0.5 * y; });
+    const auto v = s.lat.sample([](Real x, Real y) { return -x + 4 * y; });
+    std::vector<Real> div(s.n());
+    divergence(s.lat.size(), s.lat.x(), s.lat.y(), u.data(), v.data(), nullptr, s.lat.cells.view(), s.w,
+               s.grad_coef(), div.data());
+    for (const Index i : s.lat.interior(4 * s.l0)) EXPECT_NEAR(div[static_cast<std::size_t>(i)], 6.0, 1e-10);
+}
+
+TEST(VelocityDerivatives, GradientAndLaplacianOfAKnownField) {
+    Field2D s;
+    // u = x^2 + 2 y, v = 3 x - y^2: grad u = (2x, 2), grad v = (3, -2y), lap u = 2, lap v = -2.
+    auto u = s.lat.sample([](Real x, Real y) { return x * x + 2 * y; });
+    auto v = s.lat.sample([](Real x, Real y) { return 3 * x - y * y; });
+    std::vector<Real> lu(s.n()), lv(s.n()), a(s.n()), b(s.n()), c(s.n()), d(s.n());
+    velocity_derivatives(s.lat.size(), s.lat.x(), s.lat.y(), u.data(), v.data(),
+                         s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w, s.lap_coef(),
+                         s.grad_coef(), {lu.data(), lv.data(), a.data(), b.data(), c.data(), d.data()});
+    for (const Index i : s.lat.interior(4 * s.l0)) {
+        const auto k = static_cast<std::size_t>(i);
+        EXPECT_NEAR(lu[k], 2.0, 1e-8);
+        EXPECT_NEAR(lv[k], -2.0, 1e-8);
+        EXPECT_NEAR(a[k], 2 * s.lat.x()[i], 1e-10);  // odd terms cancel: exact for quadratics
+        EXPECT_NEAR(b[k], 2.0, 1e-10);
+        EXPECT_NEAR(c[k], 3.0, 1e-10);
+        EXPECT_NEAR(d[k], -2 * s.lat.y()[i], 1e-10);
+    }
+}
+
+TEST(Sps, EddyViscosityOfSimpleShear) {
+    // u = G y: S_xy = G/2, |S| = sqrt(2 * 2 * (G/2)^2) = G, nu_t = (Cs l0)^2 G.
+    const Index n = 1;
+    const std::int32_t kind[1] = {kFluid};
+    const Real G = 4.0, dudx = 0, dudy = G, dvdx = 0, dvdy = 0;
+    Real nut = -1;
+    sps_eddy_viscosity(n, kind, &dudx, &dudy, &dvdx, &dvdy, 0.15, 0.01, &nut);
+    EXPECT_NEAR(nut, 0.15 * 0.01 * 0.15 * 0.01 * G, 1e-15);
+    Real ax = 0, ay = 0;
+    const Real gx = 0, gy = 2.0;  // grad nu_t
+    sps_acceleration(n, kind, &dudx, &dudy, &dvdx, &dvdy, &gx, &gy, &ax, &ay);
+    EXPECT_NEAR(ax, 2 * (G / 2) * gy, 1e-14);  // 2 S_xy d nu_t / dy
+    EXPECT_NEAR(ay, 0.0, 1e-14);
+}
+
+TEST(Sps, WallsGetNoEddyViscosity) {
+    const std::int32_t kind[2] = {kWall, kDummy};
+    const Real g[2] = {1, 1};
+    Real nut[2] = {5, 5};
+    sps_eddy_viscosity(2, kind, g, g, g, g, 0.15, 0.01, nut);
+    EXPECT_EQ(nut[0], 0.0);
+    EXPECT_EQ(nut[1], 0.0);
+}
+
+}  // namespace wcmps::kernels
