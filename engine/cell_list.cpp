@@ -139,16 +139,19 @@ void CellList::build_ranges(const CellGrid& grid, Index n) {
     nranges_.resize(static_cast<std::size_t>(nc));
     ranges_.resize(static_cast<std::size_t>(nc) * kMaxRangesPerCell);
     const Index* begin = cell_begin_.data();
-#pragma omp parallel for default(none) shared(grid, nc, begin) schedule(static)
+#pragma omp parallel for default(none) shared(grid, nc, begin, n) schedule(static)
     for (Index c = 0; c < nc; ++c) {
         for (Index i = begin[c]; i < begin[c + 1]; ++i) cell_of_[static_cast<std::size_t>(i)] = c;
         IndexRange* out = ranges_.data() + static_cast<std::ptrdiff_t>(c) * kMaxRangesPerCell;
         int k = 0;
         for (const Index s : grid.stencil_ranks(c)) {
-            const Index b = begin[s], e = begin[s + 1];
+            Index b = begin[s], e = begin[s + 1];
             if (b == e) continue;
-            if (k > 0 && out[k - 1].end == b) {
-                out[k - 1].end = e;  // ranks adjacent in memory: merge into one longer range
+            // Round outwards to whole blocks; ranges that then touch or overlap are merged.
+            b -= b % kRangeAlignment;
+            e = std::min(n, (e + kRangeAlignment - 1) / kRangeAlignment * kRangeAlignment);
+            if (k > 0 && out[k - 1].end >= b) {
+                out[k - 1].end = std::max(out[k - 1].end, e);
             } else {
                 out[k++] = {b, e};
             }

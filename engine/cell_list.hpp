@@ -31,6 +31,11 @@ struct IndexRange {
 };
 
 inline constexpr int kMaxRangesPerCell = 9;
+/// Stencil ranges start and end on multiples of this (except at the end of the arrays), so
+/// that kernels run whole SIMD blocks of 8 doubles. The extra candidates (and those in gaps
+/// that rounding merges) lie in cells outside the 3 x 3 stencil, at least one cell size away:
+/// the distance test gives them weight 0, and since ranges never overlap nothing counts twice.
+inline constexpr Index kRangeAlignment = 8;
 
 /// The read-only view that neighbour kernels receive.
 struct CellListView {
@@ -38,7 +43,8 @@ struct CellListView {
     const std::uint8_t* WCMPS_RESTRICT nranges = nullptr;  ///< ranges in each cell's stencil
     const IndexRange* WCMPS_RESTRICT ranges = nullptr;  ///< kMaxRangesPerCell per cell
 
-    /// Contiguous ranges of particles that may lie within one cell size of particle i.
+    /// Contiguous ranges of particles that include every particle within one cell size of
+    /// particle i (and some farther ones), aligned to kRangeAlignment, ascending, disjoint.
     std::span<const IndexRange> stencil(Index i) const {
         const Index c = cell_of[i];
         return {ranges + static_cast<std::ptrdiff_t>(c) * kMaxRangesPerCell,

@@ -25,7 +25,7 @@ enum class RealField : int {
     AyP,    ///< pressure acceleration y of the last corrector [m/s^2]
     WallNx, ///< wall-layer particles: outward unit normal of the wall (into the wall), x [1]
     WallNy, ///< y component; 0 for fluid and dummies
-    NuT,    ///< SPS eddy viscosity nu_t [m^2/s]
+    NuT,    ///< SPS eddy viscosity nu_t of the last step [m^2/s] (its gradient enters the next)
     DivU,   ///< velocity divergence at t^n (diagnostic) [1/s]
     // ---- scratch: valid only inside one step, never permuted, never checkpointed ----
     Xs,     ///< predicted position x* [m]
@@ -53,6 +53,7 @@ enum class IntField : int {
     Body,     ///< rigid body of wall/dummy particles: 0 tank, 1 gate; -1 for fluid
     Parent,   ///< dummies: original id of the wall-layer particle they take pressure from; else -1
     Surface,  ///< 1 if free-surface particle (n* < beta n0) in the last step, else 0
+    Near,     ///< 1 if the collision step may concern the particle (scratch)
     Cell,     ///< rank of the particle's cell in the current cell list (scratch)
     Count
 };
@@ -82,7 +83,7 @@ inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
     {"ay_p", "m/s^2", FieldRole::Persistent},
     {"wall_nx", "1", FieldRole::Persistent},
     {"wall_ny", "1", FieldRole::Persistent},
-    {"nu_t", "m^2/s", FieldRole::Derived},
+    {"nu_t", "m^2/s", FieldRole::Persistent},
     {"div_u", "1/s", FieldRole::Derived},
     {"x_star", "m", FieldRole::Scratch},
     {"y_star", "m", FieldRole::Scratch},
@@ -107,6 +108,7 @@ inline constexpr std::array<FieldInfo, kNumIntFields> kIntFieldInfo{{
     {"body", "1", FieldRole::Persistent},
     {"parent", "1", FieldRole::Persistent},
     {"free_surface", "1", FieldRole::Derived},
+    {"near", "1", FieldRole::Scratch},
     {"cell", "1", FieldRole::Scratch},
 }};
 

@@ -37,6 +37,14 @@ void ParticleStore::reorder(std::span<const Index> perm, bool all_fields) {
     }
 }
 
+void ParticleStore::copy_state_from(const ParticleStore& src) {
+    resize(src.size_);
+    for (int f = 0; f < kNumRealFields; ++f)
+        if (kRealFieldInfo[f].role != FieldRole::Scratch) real_[f] = src.real_[f];
+    for (int f = 0; f < kNumIntFields; ++f)
+        if (kIntFieldInfo[f].role != FieldRole::Scratch) int_[f] = src.int_[f];
+}
+
 void ParticleStore::compact(std::span<const std::uint8_t> keep) {
     if (static_cast<Index>(keep.size()) != size_)
         throw std::logic_error("ParticleStore::compact: mask size mismatch");

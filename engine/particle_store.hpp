@@ -40,6 +40,9 @@ public:
     /// Persistent (or to every field when `all_fields`). perm must be a permutation of [0, size).
     void reorder(std::span<const Index> perm, bool all_fields = false);
 
+    /// Copy size and every non-scratch field (Persistent and Derived) of `src`.
+    void copy_state_from(const ParticleStore& src);
+
     /// Keep only the particles with keep[i] != 0 (order preserved) in every field.
     void compact(std::span<const std::uint8_t> keep);
 

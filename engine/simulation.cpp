@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "engine/simulation.hpp"
 
+#include "kernels/collision.hpp"
+#include "kernels/lattice.hpp"
+#include "kernels/number_density.hpp"
+#include "kernels/viscous.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -8,30 +13,21 @@
 #include <limits>
 #include <sstream>
 
-#include "kernels/collision.hpp"
-#include "kernels/lattice.hpp"
-#include "kernels/number_density.hpp"
-#include "kernels/viscous.hpp"
-
 namespace wcmps {
 
 namespace {
 class ScopedTimer {
-public:
+  public:
     explicit ScopedTimer(double& acc) : acc_(acc), t0_(omp_get_wtime()) {}
     ~ScopedTimer() { acc_ += omp_get_wtime() - t0_; }
     ScopedTimer(const ScopedTimer&) = delete;
     ScopedTimer& operator=(const ScopedTimer&) = delete;
 
-private:
+  private:
     double& acc_;
     double t0_;
 };
 
-bool needs_pmin(kernels::GradientForm f) {
-    return f == kernels::GradientForm::MinI || f == kernels::GradientForm::Cmps ||
-           f == kernels::GradientForm::CmpsI;
-}
 }  // namespace
 
 Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
@@ -49,10 +45,10 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
     // Initial pressure: from the lattice number density (zero inside, as the lattice is n0).
     sort_cells(store_.data(RealField::X), store_.data(RealField::Y), false);
     const Index n = store_.size();
-    kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
-                            cells_.view(), w_, store_.data(RealField::N));
+    kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y), cells_.view(),
+                            w_, store_.data(RealField::N));
     compute_pressure(store_.data(RealField::Y));
-    backup_ = store_;
+    backup_.copy_state_from(store_);
 }
 
 void Simulation::derive() {
@@ -77,20 +73,21 @@ void Simulation::derive() {
     d_.stiffness = cfg_.rho0 * d_.c0 * d_.c0 / cfg_.gamma;
     d_.kappa = kernels::lattice_compression_exponent(w_, d_.l0);
     d_.scene = build_scene(cfg_, d_.re, d_.stiffness, d_.kappa, store_);
-    // The cell list is built at r^n and reused at r* and r^{n+1}: a skin of 0.2 l0 allows
-    // each particle to move 0.1 l0 per step (typically 0.02 l0 at C = 0.2); more triggers a
+    // The cell list is built at r^n and reused at r* and r^{n+1}: a skin of 0.1 l0 allows
+    // each particle to move 0.05 l0 per step (typically 0.02 l0 at C = 0.2); more triggers a
     // re-sort.
-    d_.skin = Real(0.2) * d_.l0;
+    d_.skin = Real(0.1) * d_.l0;
     d_.cell_size = d_.re + d_.skin;
     d_.dt_acoustic = cfg_.courant * d_.l0 / d_.c0;
-    d_.dt_body = cfg_.g > 0 ? Real(0.25) * std::sqrt(d_.l0 / cfg_.g)
-                            : std::numeric_limits<Real>::infinity();
+    d_.dt_body =
+        cfg_.g > 0 ? Real(0.25) * std::sqrt(d_.l0 / cfg_.g) : std::numeric_limits<Real>::infinity();
 }
 
 Index Simulation::count(Kind k) const {
     const std::int32_t* kind = store_.data(IntField::Kind);
     Index c = 0;
-    for (Index i = 0; i < store_.size(); ++i) c += kind[i] == static_cast<std::int32_t>(k);
+    for (Index i = 0; i < store_.size(); ++i)
+        c += kind[i] == static_cast<std::int32_t>(k);
     return c;
 }
 
@@ -135,7 +132,7 @@ void Simulation::sort_cells(const Real* x, const Real* y, bool all_fields) {
 
 void Simulation::step() {
     if (keep_backup_) {
-        backup_ = store_;
+        backup_.copy_state_from(store_);
         backup_time_ = t_;
         backup_step_ = steps_;
     }
@@ -182,22 +179,30 @@ void Simulation::step() {
     const CellListView cl = cells_.view();
 
     // ---- Predictor (method.md §1.6 step 2): viscous and SPS terms from u^n at r^n ----
+    Real* gxn = store_.data(RealField::DU);  // scratch: grad nu_t
+    Real* gyn = store_.data(RealField::DV);
     {
         ScopedTimer tm(times_.viscous);
-        kernels::velocity_derivatives(n, x, y, u, v, kind, cl, w_, d_.lap_coef, d_.grad_coef,
-                                      {lapu, lapv, dudx, dudy, dvdx, dvdy});
+        // One pass for lap u, grad u and, with SPS, grad nu_t. nu_t of the neighbours is that
+        // of the previous step (nu_t needs grad u of every neighbour first, which would cost a
+        // second pass): the SPS term 2 S.grad(nu_t) lags by one step of dt ~ 1e-4 s.
+        kernels::VelocityDerivatives out{lapu, lapv, dudx, dudy, dvdx, dvdy};
+        if (cfg_.sps) {
+            out.nut = nut;
+            out.gx_nut = gxn;
+            out.gy_nut = gyn;
+        }
+        kernels::velocity_derivatives(n, x, y, u, v, kind, cl, w_, d_.lap_coef, d_.grad_coef, out);
     }
     {
         ScopedTimer tm(times_.sps);
         Real nut_max = 0;
         if (cfg_.sps) {
             kernels::sps_eddy_viscosity(n, kind, dudx, dudy, dvdx, dvdy, cfg_.cs, d_.l0, nut);
-            Real* gxn = store_.data(RealField::DU);  // scratch for grad nu_t
-            Real* gyn = store_.data(RealField::DV);
-            kernels::scalar_gradient(n, x, y, nut, kind, cl, w_, d_.grad_coef, gxn, gyn);
             kernels::sps_acceleration(n, kind, dudx, dudy, dvdx, dvdy, gxn, gyn, axs, ays);
 #pragma omp parallel for default(none) shared(n, nut) reduction(max : nut_max) schedule(static)
-            for (Index i = 0; i < n; ++i) nut_max = std::max(nut_max, nut[i]);
+            for (Index i = 0; i < n; ++i)
+                nut_max = std::max(nut_max, nut[i]);
         } else {
             std::fill(nut, nut + n, Real(0));
             std::fill(axs, axs + n, Real(0));
@@ -210,9 +215,10 @@ void Simulation::step() {
         ScopedTimer tm(times_.predictor);
         const Real nu = cfg_.nu, g = cfg_.g, om = 1 - cfg_.theta;
         const Real vg = gate_velocity(t_);
-#pragma omp parallel for default(none)                                                        \
+#pragma omp parallel for default(none)                                                             \
     shared(n, x, y, u, v, kind, body, nut, lapu, lapv, dudx, dvdy, axs, ays, axp, ayp, xs, ys, us, \
-               vs, div, nu, g, om, dt, vg) reduction(max : disp2) schedule(static)
+           vs, div, nu, g, om, dt, vg) reduction(max                                               \
+                                                 : disp2) schedule(static)
         for (Index i = 0; i < n; ++i) {
             div[i] = dudx[i] + dvdy[i];
             if (kind[i] == kFluid) {
@@ -269,23 +275,38 @@ void Simulation::step() {
         ScopedTimer tm(times_.eos);
         compute_pressure(ys);
     }
-    if (needs_pmin(cfg_.gradient)) {
+    if (kernels::needs_separate_pmin(cfg_.gradient)) {
         ScopedTimer tm(times_.pmin);
         kernels::neighbour_min(n, xs, ys, p, cl2, d_.re, pmin);
     }
     // ---- Corrector (step 5): u^{n+1} = u* - theta dt grad p^{n+1} / rho0 at r* ----
+    // The same pass flags the particles the collision step may concern (another particle
+    // closer than the collision reach at r*), so that the collision pass visits only those.
+    const Real dc = cfg_.collision_distance * d_.l0;
+    std::int32_t* near = store_.data(IntField::Near);
     {
         ScopedTimer tm(times_.gradient);
+        kernels::GradientExtras ex;
+        if (!kernels::needs_separate_pmin(cfg_.gradient)) ex.p_min_out = pmin;
+        if (cfg_.collision) {
+            // A pair collides below d_c; a wall face acts on a particle within d_c of the
+            // wall-layer line, whose nearest wall particle is then within sqrt(d_c^2 + l0^2/4).
+            // 0.2 d_c of margin covers the motion from r* to r^{n+1} (checked below).
+            ex.near_flag = near;
+            ex.near =
+                std::max(dc, std::sqrt(dc * dc + Real(0.25) * d_.l0 * d_.l0)) + Real(0.2) * dc;
+        }
         kernels::pressure_gradient(cfg_.gradient, n, xs, ys, p, pmin, nd, kind, cl2, w_,
-                                   d_.grad_coef, axp, ayp);
+                                   d_.grad_coef, axp, ayp, ex);
     }
-    Real disp2b = 0;
+    Real disp2b = 0, shift2 = 0;
     {
         ScopedTimer tm(times_.corrector);
         const Real inv_rho = -1 / cfg_.rho0, th = cfg_.theta;
-#pragma omp parallel for default(none) \
-    shared(n, x, y, u, v, kind, xs, ys, us, vs, axp, ayp, inv_rho, th, dt) reduction(max : disp2b) \
-    schedule(static)
+#pragma omp parallel for default(none)                                     \
+    shared(n, x, y, u, v, kind, xs, ys, us, vs, axp, ayp, inv_rho, th, dt) \
+        reduction(max                                                      \
+                  : disp2b, shift2) schedule(static)
         for (Index i = 0; i < n; ++i) {
             if (kind[i] == kFluid) {
                 axp[i] *= inv_rho;  // store the pressure acceleration -grad p / rho0
@@ -295,6 +316,8 @@ void Simulation::step() {
                 const Real nx = x[i] + dt * u[i], ny = y[i] + dt * v[i];
                 const Real ddx = nx - x[i], ddy = ny - y[i];
                 disp2b = std::max(disp2b, ddx * ddx + ddy * ddy);
+                const Real sx = nx - xs[i], sy = ny - ys[i];  // r^{n+1} - r*
+                shift2 = std::max(shift2, sx * sx + sy * sy);
                 x[i] = nx;
                 y[i] = ny;
             } else {
@@ -307,23 +330,33 @@ void Simulation::step() {
     // ---- Collision (step 6) at r^{n+1} ----
     if (cfg_.collision) {
         ScopedTimer tm(times_.collision);
+        // The flags were set at r*; pairs may have closed by at most 2 |r^{n+1} - r*| since,
+        // which must stay below the 0.2 d_c margin, else every particle is visited.
+        const bool flags_valid = 4 * shift2 < (Real(0.2) * dc) * (Real(0.2) * dc);
         if (4 * disp2b > d_.skin * d_.skin) {
             sort_cells(x, y, true);
             ++resorts_;
-            x = store_.data(RealField::X);
-            y = store_.data(RealField::Y);
-            u = store_.data(RealField::U);
-            v = store_.data(RealField::V);
-            kind = store_.data(IntField::Kind);
         }
+        x = store_.data(RealField::X);
+        y = store_.data(RealField::Y);
+        u = store_.data(RealField::U);
+        v = store_.data(RealField::V);
+        kind = store_.data(IntField::Kind);
+        near = store_.data(IntField::Near);
+        targets_.clear();
+        for (Index i = 0; i < n; ++i)
+            if (kind[i] == kFluid && (!flags_valid || near[i])) targets_.push_back(i);
         Real* du = store_.data(RealField::DU);
         Real* dv = store_.data(RealField::DV);
         collisions_ += kernels::collision(n, x, y, u, v, kind, store_.data(RealField::WallNx),
-                                          store_.data(RealField::WallNy), cells_.view(),
-                                          cfg_.collision_distance * d_.l0,
-                                          cfg_.collision_restitution, du, dv);
-#pragma omp parallel for default(none) shared(n, x, y, u, v, du, dv, dt) schedule(static)
-        for (Index i = 0; i < n; ++i) {
+                                          store_.data(RealField::WallNy), cells_.view(), dc,
+                                          cfg_.collision_restitution, du, dv, targets_.data(),
+                                          static_cast<Index>(targets_.size()));
+        const Index nt = static_cast<Index>(targets_.size());
+        const Index* tg = targets_.data();
+#pragma omp parallel for default(none) shared(nt, tg, x, y, u, v, du, dv, dt) schedule(static)
+        for (Index k = 0; k < nt; ++k) {
+            const Index i = tg[k];
             u[i] += du[i];
             v[i] += dv[i];
             x[i] += dt * du[i];
@@ -349,10 +382,12 @@ void Simulation::compute_pressure(const Real* ys) {
     if (cfg_.dummy_pressure != DummyPressure::Wall) return;
     const std::int32_t* id = store_.data(IntField::Id);
     Index max_id = 0;
-    for (Index i = 0; i < n; ++i) max_id = std::max(max_id, id[i]);
+    for (Index i = 0; i < n; ++i)
+        max_id = std::max(max_id, id[i]);
     index_of_id_.assign(static_cast<std::size_t>(max_id) + 1, -1);
 #pragma omp parallel for default(none) shared(n, id) schedule(static)
-    for (Index i = 0; i < n; ++i) index_of_id_[static_cast<std::size_t>(id[i])] = i;
+    for (Index i = 0; i < n; ++i)
+        index_of_id_[static_cast<std::size_t>(id[i])] = i;
     kernels::dummy_pressure_from_parent(n, store_.data(IntField::Kind),
                                         store_.data(IntField::Parent), index_of_id_.data(), ys,
                                         cfg_.rho0 * cfg_.g, store_.data(RealField::P));
@@ -415,8 +450,9 @@ void Simulation::check_state() {
         for (Index i = 0; i < n; ++i)
             if (kind[i] == kFluid && !surf[i] && std::abs(nd[i] * inv_n0 - 1) == derr) worst = i;
         std::ostringstream os;
-        os << "density error |n*/n0 - 1| = " << derr << " exceeds limits.max_density_error = "
-           << cfg_.max_density_error << " (blow-up; lower time.courant or raise eos.sound_speed)";
+        os << "density error |n*/n0 - 1| = " << derr
+           << " exceeds limits.max_density_error = " << cfg_.max_density_error
+           << " (blow-up; lower time.courant or raise eos.sound_speed)";
         fail("density", worst, os.str());
     }
     if (u_max_ >= d_.c0) {
@@ -480,7 +516,8 @@ void Simulation::check_state() {
             if (kind[i] == kFluid) lost_.push_back({id[i], t_, x[i], y[i], why[w++]});
         outflow_ += static_cast<long>(outflow.size());
         std::vector<std::uint8_t> keep(static_cast<std::size_t>(n), 1);
-        for (Index i : all) keep[static_cast<std::size_t>(i)] = 0;
+        for (Index i : all)
+            keep[static_cast<std::size_t>(i)] = 0;
         store_.compact(keep);
     }
 }
@@ -489,7 +526,8 @@ void Simulation::remove_particles(const std::vector<Index>& idx,
                                   const std::vector<std::string>& /*why*/, bool /*outflow*/) {
     if (idx.empty()) return;
     std::vector<std::uint8_t> keep(static_cast<std::size_t>(store_.size()), 1);
-    for (Index i : idx) keep[static_cast<std::size_t>(i)] = 0;
+    for (Index i : idx)
+        keep[static_cast<std::size_t>(i)] = 0;
     store_.compact(keep);
 }
 

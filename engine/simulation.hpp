@@ -142,6 +142,7 @@ private:
     bool gate_removed_ = false;
     std::vector<LostParticle> lost_;
     std::vector<Index> index_of_id_;  ///< current index of each original id (-1: removed)
+    std::vector<Index> targets_;      ///< particles visited by the collision pass
     PhaseTimes times_;
 };
 

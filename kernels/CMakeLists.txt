@@ -8,3 +8,6 @@ add_library(wcmps_kernels
 )
 target_include_directories(wcmps_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wcmps_kernels PUBLIC wcmps_options PRIVATE wcmps_warnings)
+# The neighbour loops select instead of branching; without FP-trap semantics the vectoriser
+# may evaluate both sides (results are unchanged: no code here relies on FP exceptions).
+target_compile_options(wcmps_kernels PRIVATE -fno-trapping-math)

@@ -20,18 +20,19 @@
 /// normal velocity reversed with restitution e (n: the mean normal of those neighbours).
 #pragma once
 
-#include <cstdint>
-
 #include "engine/cell_list.hpp"
 #include "engine/types.hpp"
+
+#include <cstdint>
 
 namespace wcmps::kernels {
 
 /// Velocity changes du, dv [m/s] of fluid particles (0 for others).
-/// Returns the number of colliding pairs seen from fluid targets.
+/// Returns the number of colliding pairs seen from fluid targets. If `targets` is given, only
+/// the `n_targets` particles it lists are computed (du, dv of the others are not written).
 long long collision(Index n, const Real* x, const Real* y, const Real* u, const Real* v,
                     const std::int32_t* kind, const Real* wall_nx, const Real* wall_ny,
-                    const CellListView& cells, Real distance, Real restitution, Real* du,
-                    Real* dv);
+                    const CellListView& cells, Real distance, Real restitution, Real* du, Real* dv,
+                    const Index* targets = nullptr, Index n_targets = 0);
 
 }  // namespace wcmps::kernels

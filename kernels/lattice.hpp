@@ -7,15 +7,15 @@
 ///   lambda = sum_{j != i} |r_ij|^2 w(|r_ij|) / n0   (Koshizuka & Oka 1996)          [m^2]
 #pragma once
 
-#include <cmath>
-
 #include "engine/types.hpp"
+
+#include <cmath>
 
 namespace wcmps::kernels {
 
 struct LatticeConstants {
-    Real n0;      ///< number density of an interior particle [1]
-    Real lambda;  ///< Laplacian correction [m^2]
+    Real n0;         ///< number density of an interior particle [1]
+    Real lambda;     ///< Laplacian correction [m^2]
     int neighbours;  ///< lattice points within re (excluding the particle itself)
 };
 

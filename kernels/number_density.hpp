@@ -21,7 +21,7 @@ void number_density(Index n, const Real* x, const Real* y, const CellListView& c
 /// `others` is given, whose value is copied). Used to refresh only the fluid part.
 template <class Weight>
 void number_density_of_kind(Index n, const Real* x, const Real* y, const std::int32_t* kind,
-                            std::int32_t target_kind, const CellListView& cells,
-                            const Weight& w, Real* n_out);
+                            std::int32_t target_kind, const CellListView& cells, const Weight& w,
+                            Real* n_out);
 
 }  // namespace wcmps::kernels

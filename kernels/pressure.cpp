@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/pressure.hpp"
 
+#include "kernels/detail/neighbor_blocks.hpp"
+#include "kernels/weight.hpp"
+
 #include <cmath>
 #include <limits>
-
-#include "kernels/weight.hpp"
 
 namespace wcmps::kernels {
 
@@ -31,7 +32,7 @@ void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const 
     const bool dummy_p = eos.dummy_pressure;
     const Real gamma = eos.gamma;
 #pragma omp parallel for default(none) \
-    shared(n, nd, kind, p, surface, b, inv_n0, beta, pmin, dummy_p, gamma) schedule(static)
+    firstprivate(n, nd, kind, p, surface, b, inv_n0, beta, pmin, dummy_p, gamma) schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Real r = nd[i] * inv_n0;
         const bool carries = kind[i] != kDummy || dummy_p;
@@ -46,7 +47,7 @@ void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const 
 void dummy_pressure_from_parent(Index n, const std::int32_t* kind, const std::int32_t* parent,
                                 const Index* index_of_id, const Real* y, Real rho0_g, Real* p) {
     // Reads only wall-layer pressures and writes only dummies: no race.
-#pragma omp parallel for default(none) shared(n, kind, parent, index_of_id, y, rho0_g, p) \
+#pragma omp parallel for default(none) firstprivate(n, kind, parent, index_of_id, y, rho0_g, p) \
     schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kDummy) continue;
@@ -56,25 +57,29 @@ void dummy_pressure_from_parent(Index n, const std::int32_t* kind, const std::in
     }
 }
 
-void neighbour_min(Index n, const Real* x, const Real* y, const Real* p,
-                   const CellListView& cells, Real re, Real* p_min) {
+void neighbour_min(Index n, const Real* x, const Real* y, const Real* p, const CellListView& cells,
+                   Real re, Real* p_min) {
     // Neighbours at r = re within round-off (lattice points) have w = 0: exclude them so that
     // the minimum does not depend on the rounding of the positions.
     const Real re2 = re * re * (1 - 1e-9);
     const Real kInf = std::numeric_limits<Real>::infinity();
-#pragma omp parallel for default(none) shared(n, x, y, p, cells, re2, p_min, kInf) schedule(static)
+#pragma omp parallel for default(none) firstprivate(n, x, y, p, cells, re2, p_min, kInf) \
+    schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Real xi = x[i], yi = y[i];
-        Real m = p[i];
-        for (const IndexRange r : cells.stencil(i)) {
-#pragma omp simd reduction(min : m)
-            for (Index j = r.begin; j < r.end; ++j) {
+        Real m[detail::kLanes];
+        for (int l = 0; l < detail::kLanes; ++l)
+            m[l] = p[i];
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real pj = (dx * dx + dy * dy < re2) ? p[j] : kInf;
-                m = pj < m ? pj : m;
-            }
-        }
-        p_min[i] = m;
+                m[l] = pj < m[l] ? pj : m[l];
+            });
+        Real mm = m[0];
+        for (int l = 1; l < detail::kLanes; ++l)
+            mm = m[l] < mm ? m[l] : mm;
+        p_min[i] = mm;
     }
 }
 
@@ -96,87 +101,130 @@ inline Real pair_term(Real pi, Real pj, Real hi, Real hj, Real ni, Real nj) {
     }
 }
 
-template <GradientForm F, class Weight>
+/// One pass: the pressure gradient, and (for the forms that need only p-hat_i) the
+/// neighbourhood minimum in the same pass:
+///   sum_j (p_j - p-hat_i) e_ij      = sum_j p_j e_ij - p-hat_i sum_j e_ij            (MinI)
+///   sum_j (p_i + p_j - 2 p-hat_i) e = sum_j (p_i + p_j) e_ij - 2 p-hat_i sum_j e_ij  (CmpsI)
+/// with e_ij = (r_j - r_i) w_ij / r_ij^2. Optionally flags the particles that have another
+/// particle closer than `near`, so that the collision pass can skip the others.
+template <GradientForm F, bool kFlag, class Weight>
 void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
-                   const Real* WCMPS_RESTRICT p, const Real* WCMPS_RESTRICT h,
+                   const Real* WCMPS_RESTRICT p, const Real* WCMPS_RESTRICT h_in,
                    const Real* WCMPS_RESTRICT nd, const std::int32_t* WCMPS_RESTRICT kind,
-                   const CellListView& cells, const Weight& w, Real coef, Real* WCMPS_RESTRICT gx,
-                   Real* WCMPS_RESTRICT gy) {
+                   const CellListView& cells, const Weight& w, Real coef, const GradientExtras& ex,
+                   Real* WCMPS_RESTRICT gx, Real* WCMPS_RESTRICT gy) {
+    constexpr bool kFusedMin = (F == GradientForm::MinI || F == GradientForm::CmpsI);
     const Real re2 = w.re2;
-#pragma omp parallel for default(none) \
-    shared(n, x, y, p, h, nd, kind, cells, w, coef, gx, gy, re2) schedule(static)
+    const Real min_re2 = re2 * (1 - 1e-9);  // as neighbour_min: r = re within round-off excluded
+    const Real kInf = std::numeric_limits<Real>::infinity();
+    constexpr bool flag = kFlag;  // compile-time: no conditional loads in the simd loop
+    const Real near2 = ex.near * ex.near;
+    Real* WCMPS_RESTRICT h_out = ex.p_min_out;
+    std::int32_t* WCMPS_RESTRICT near_flag = ex.near_flag;
+#pragma omp parallel for default(none)                                                          \
+    firstprivate(n, x, y, p, h_in, nd, kind, cells, w, coef, gx, gy, re2, min_re2, kInf, near2, \
+                 h_out, near_flag) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             gx[i] = 0;
             gy[i] = 0;
+            if (h_out) h_out[i] = p[i];
+            if constexpr (flag) near_flag[i] = 0;
             continue;
         }
         const Real xi = x[i], yi = y[i], pi = p[i];
-        const Real hi =
-            (F == GradientForm::MinI || F == GradientForm::Cmps || F == GradientForm::CmpsI)
-                ? h[i]
-                : Real(0);
+        const Real hi = (F == GradientForm::Cmps) ? h_in[i] : Real(0);
         const Real ni = (F == GradientForm::PndWeighted) ? nd[i] : Real(1);
-        Real ax = 0, ay = 0;
-        for (const IndexRange r : cells.stencil(i)) {
-            // loads: 2-5 Real per candidate; out-of-range and self pairs get w = 0, and their
-            // r2 is replaced by re2 so that 1/r2 stays finite.
-#pragma omp simd reduction(+ : ax, ay)
-            for (Index j = r.begin; j < r.end; ++j) {
-                const Real dx = x[j] - xi, dy = y[j] - yi;
+        detail::Acc sx, sy, tx, ty, cl;
+        Real mn[detail::kLanes];
+        for (int l = 0; l < detail::kLanes; ++l)
+            mn[l] = pi;
+        // loads: 2-5 Real per candidate; out-of-range and self pairs get w = 0, and their r2 is
+        // replaced by re2 so that 1/r2 stays finite.
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+                const Real dx = x[j] - xi, dy = y[j] - yi, pj = p[j];
                 const Real r2 = dx * dx + dy * dy;
                 const bool in = (r2 > Real(0)) & (r2 < re2);
-                const Real wij = w.masked(r2);
-                const Real hj =
-                    (F == GradientForm::Cmps) ? h[j] : Real(0);
-                const Real nj = (F == GradientForm::PndWeighted) ? nd[j] : Real(1);
-                const Real s = pair_term<F>(pi, p[j], hi, hj, ni, nj) * wij / (in ? r2 : re2);
-                ax += s * dx;
-                ay += s * dy;
-            }
+                const Real e = w.masked(r2) / (in ? r2 : re2);
+                Real pair;
+                if constexpr (F == GradientForm::MinI) {
+                    pair = pj;
+                } else if constexpr (F == GradientForm::CmpsI) {
+                    pair = pi + pj;
+                } else {
+                    const Real hj = (F == GradientForm::Cmps) ? h_in[j] : Real(0);
+                    const Real nj = (F == GradientForm::PndWeighted) ? nd[j] : Real(1);
+                    pair = pair_term<F>(pi, pj, hi, hj, ni, nj);
+                }
+                sx.v[l] += pair * e * dx;
+                sy.v[l] += pair * e * dy;
+                if constexpr (kFusedMin) {
+                    tx.v[l] += e * dx;
+                    ty.v[l] += e * dy;
+                    const Real pm = r2 < min_re2 ? pj : kInf;
+                    mn[l] = pm < mn[l] ? pm : mn[l];
+                }
+                if constexpr (flag) cl.v[l] += ((r2 > Real(0)) & (r2 < near2)) ? Real(1) : Real(0);
+            });
+        Real ax = sx.sum(), ay = sy.sum();
+        const Real bx = tx.sum(), by = ty.sum(), close = cl.sum();
+        Real m = mn[0];
+        for (int l = 1; l < detail::kLanes; ++l)
+            m = mn[l] < m ? mn[l] : m;
+        if constexpr (F == GradientForm::MinI) {
+            ax -= m * bx;
+            ay -= m * by;
+        } else if constexpr (F == GradientForm::CmpsI) {
+            ax -= 2 * m * bx;
+            ay -= 2 * m * by;
         }
         gx[i] = coef * ax;
         gy[i] = coef * ay;
+        if (h_out) h_out[i] = kFusedMin ? m : (F == GradientForm::Cmps ? h_in[i] : pi);
+        if constexpr (flag) near_flag[i] = close > 0 ? 1 : 0;
     }
 }
 }  // namespace
 
+bool needs_separate_pmin(GradientForm form) {
+    return form == GradientForm::Cmps;
+}
+
 template <class Weight>
 void pressure_gradient(GradientForm form, Index n, const Real* x, const Real* y, const Real* p,
                        const Real* p_min, const Real* nd, const std::int32_t* kind,
-                       const CellListView& cells, const Weight& w, Real coef, Real* gx,
-                       Real* gy) {
+                       const CellListView& cells, const Weight& w, Real coef, Real* gx, Real* gy,
+                       const GradientExtras& ex) {
     switch (form) {
-        case GradientForm::Plain:
-            gradient_impl<GradientForm::Plain>(n, x, y, p, p_min, nd, kind, cells, w, coef, gx, gy);
-            break;
-        case GradientForm::MinI:
-            gradient_impl<GradientForm::MinI>(n, x, y, p, p_min, nd, kind, cells, w, coef, gx, gy);
-            break;
-        case GradientForm::Symmetric:
-            gradient_impl<GradientForm::Symmetric>(n, x, y, p, p_min, nd, kind, cells, w, coef, gx,
-                                                   gy);
-            break;
-        case GradientForm::Cmps:
-            gradient_impl<GradientForm::Cmps>(n, x, y, p, p_min, nd, kind, cells, w, coef, gx, gy);
-            break;
-        case GradientForm::CmpsI:
-            gradient_impl<GradientForm::CmpsI>(n, x, y, p, p_min, nd, kind, cells, w, coef, gx, gy);
-            break;
-        case GradientForm::PndWeighted:
-            gradient_impl<GradientForm::PndWeighted>(n, x, y, p, p_min, nd, kind, cells, w, coef,
-                                                     gx, gy);
-            break;
+#define WCMPS_CASE(F)                                                                              \
+    case GradientForm::F:                                                                          \
+        if (ex.near_flag)                                                                          \
+            gradient_impl<GradientForm::F, true>(n, x, y, p, p_min, nd, kind, cells, w, coef, ex,  \
+                                                 gx, gy);                                          \
+        else                                                                                       \
+            gradient_impl<GradientForm::F, false>(n, x, y, p, p_min, nd, kind, cells, w, coef, ex, \
+                                                  gx, gy);                                         \
+        break;
+        WCMPS_CASE(Plain)
+        WCMPS_CASE(MinI)
+        WCMPS_CASE(Symmetric)
+        WCMPS_CASE(Cmps)
+        WCMPS_CASE(CmpsI)
+        WCMPS_CASE(PndWeighted)
+#undef WCMPS_CASE
     }
 }
 
 template void pressure_gradient<CubicWeight>(GradientForm, Index, const Real*, const Real*,
                                              const Real*, const Real*, const Real*,
                                              const std::int32_t*, const CellListView&,
-                                             const CubicWeight&, Real, Real*, Real*);
+                                             const CubicWeight&, Real, Real*, Real*,
+                                             const GradientExtras&);
 template void pressure_gradient<KoshizukaWeight>(GradientForm, Index, const Real*, const Real*,
                                                  const Real*, const Real*, const Real*,
                                                  const std::int32_t*, const CellListView&,
-                                                 const KoshizukaWeight&, Real, Real*, Real*);
+                                                 const KoshizukaWeight&, Real, Real*, Real*,
+                                                 const GradientExtras&);
 
 }  // namespace wcmps::kernels

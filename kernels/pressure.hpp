@@ -4,10 +4,10 @@
 /// WC-MPS (method.md §1.2-§1.4).
 #pragma once
 
-#include <cstdint>
-
 #include "engine/cell_list.hpp"
 #include "engine/types.hpp"
+
+#include <cstdint>
 
 namespace wcmps::kernels {
 
@@ -16,11 +16,11 @@ namespace wcmps::kernels {
 /// followed by the free-surface rule n*_i < beta n0 -> p_i = 0 (method.md §1.3) and, if
 /// `clip_negative`, p_i = max(p_i, 0).
 struct EosParams {
-    Real rho0 = 1000;   ///< reference density [kg/m^3]
-    Real c0 = 20;       ///< artificial sound speed [m/s]
-    Real gamma = 7;     ///< Tait exponent [1]
-    Real n0 = 1;        ///< lattice number density [1]
-    Real beta = 0.97;   ///< free-surface threshold on n*/n0 [1]
+    Real rho0 = 1000;  ///< reference density [kg/m^3]
+    Real c0 = 20;      ///< artificial sound speed [m/s]
+    Real gamma = 7;    ///< Tait exponent [1]
+    Real n0 = 1;       ///< lattice number density [1]
+    Real beta = 0.97;  ///< free-surface threshold on n*/n0 [1]
     bool clip_negative = true;
     bool dummy_pressure = true;  ///< dummies get EOS pressure too (else p = 0)
 
@@ -43,8 +43,8 @@ void dummy_pressure_from_parent(Index n, const std::int32_t* kind, const std::in
                                 const Index* index_of_id, const Real* y, Real rho0_g, Real* p);
 
 /// p-hat_i = min(p_i, min_{j: r_ij < re} p_j)  [Pa] (Koshizuka et al. 1998).
-void neighbour_min(Index n, const Real* x, const Real* y, const Real* p,
-                   const CellListView& cells, Real re, Real* p_min);
+void neighbour_min(Index n, const Real* x, const Real* y, const Real* p, const CellListView& cells,
+                   Real re, Real* p_min);
 
 /// Pair term of the pressure gradient, method.md §1.4:
 ///   <grad p>_i = (d/n0) sum_j  P_ij (r_j - r_i) / r_ij^2  w_ij             [Pa/m]
@@ -57,11 +57,27 @@ enum class GradientForm {
     PndWeighted,  ///< P_ij = n_i p_j / n_j + n_j p_i / n_i
 };
 
+/// Optional extras of the gradient pass.
+struct GradientExtras {
+    Real* p_min_out = nullptr;          ///< p-hat_i [Pa] (computed in the pass for MinI, CmpsI)
+    std::int32_t* near_flag = nullptr;  ///< 1 if a collision may concern i (see below), else 0
+    const Real* wall_nx = nullptr;      ///< wall-layer outward normals (needed with near_flag)
+    const Real* wall_ny = nullptr;
+    Real near = 0;        ///< flag pairs closer than this [m]
+    Real wall_reach = 0;  ///< flag wall-layer neighbours within this whose line is < near [m]
+};
+
+/// True for the forms that need p-hat of the neighbours (Cmps): neighbour_min must run first.
+/// The others compute what they need in the gradient pass itself.
+bool needs_separate_pmin(GradientForm form);
+
 /// Pressure gradient for the targets of kind Fluid; other targets get 0. All particles act as
-/// sources j. `coef` = d / n0 [1]. p_min is needed by MinI and Cmps, nd by PndWeighted.
+/// sources j. `coef` = d / n0 [1]. `p_min` (from neighbour_min) is read by Cmps only, nd by
+/// PndWeighted.
 template <class Weight>
 void pressure_gradient(GradientForm form, Index n, const Real* x, const Real* y, const Real* p,
                        const Real* p_min, const Real* nd, const std::int32_t* kind,
-                       const CellListView& cells, const Weight& w, Real coef, Real* gx, Real* gy);
+                       const CellListView& cells, const Weight& w, Real coef, Real* gx, Real* gy,
+                       const GradientExtras& extras = {});
 
 }  // namespace wcmps::kernels

@@ -1,60 +1,83 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/viscous.hpp"
 
-#include <cmath>
-
+#include "kernels/detail/neighbor_blocks.hpp"
 #include "kernels/weight.hpp"
+
+#include <cmath>
 
 namespace wcmps::kernels {
 
-template <class Weight>
-void velocity_derivatives(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
-                          const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
-                          const std::int32_t* WCMPS_RESTRICT kind, const CellListView& cells,
-                          const Weight& w, Real lap_coef, Real grad_coef,
-                          const VelocityDerivatives& out) {
+namespace {
+template <bool kWithNut, class Weight>
+void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
+                               const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
+                               const std::int32_t* WCMPS_RESTRICT kind, const CellListView& cells,
+                               const Weight& w, Real lap_coef, Real grad_coef,
+                               const VelocityDerivatives& out) {
     const Real re2 = w.re2;
-#pragma omp parallel for default(none) \
-    shared(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, re2) schedule(static)
+    const Real* WCMPS_RESTRICT nut = out.nut;
+#pragma omp parallel for default(none) firstprivate(n, x, y, u, v, kind, cells, w, lap_coef, \
+                                                    grad_coef, out, re2, nut) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             out.lap_u[i] = out.lap_v[i] = 0;
             out.dudx[i] = out.dudy[i] = out.dvdx[i] = out.dvdy[i] = 0;
+            if constexpr (kWithNut) out.gx_nut[i] = out.gy_nut[i] = 0;
             continue;
         }
         const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
-        Real lu = 0, lv = 0, gxx = 0, gxy = 0, gyx = 0, gyy = 0;
-        for (const IndexRange r : cells.stencil(i)) {
-            // loads: 4 Real per candidate, 6 accumulators.
-#pragma omp simd reduction(+ : lu, lv, gxx, gxy, gyx, gyy)
-            for (Index j = r.begin; j < r.end; ++j) {
+        const Real nui = kWithNut ? nut[i] : Real(0);
+        detail::Acc lu, lv, gxx, gxy, gyx, gyy, nx, ny;
+        // loads: 4-5 Real per candidate, 6-8 accumulators.
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real r2 = dx * dx + dy * dy;
                 const bool in = (r2 > Real(0)) & (r2 < re2);
                 const Real wij = w.masked(r2);
                 const Real du = u[j] - ui, dv = v[j] - vi;
-                lu += du * wij;
-                lv += dv * wij;
+                lu.v[l] += du * wij;
+                lv.v[l] += dv * wij;
                 const Real s = wij / (in ? r2 : re2);
-                gxx += du * dx * s;
-                gxy += du * dy * s;
-                gyx += dv * dx * s;
-                gyy += dv * dy * s;
-            }
+                gxx.v[l] += du * dx * s;
+                gxy.v[l] += du * dy * s;
+                gyx.v[l] += dv * dx * s;
+                gyy.v[l] += dv * dy * s;
+                if constexpr (kWithNut) {
+                    const Real dn = (nut[j] - nui) * s;
+                    nx.v[l] += dn * dx;
+                    ny.v[l] += dn * dy;
+                }
+            });
+        out.lap_u[i] = lap_coef * lu.sum();
+        out.lap_v[i] = lap_coef * lv.sum();
+        out.dudx[i] = grad_coef * gxx.sum();
+        out.dudy[i] = grad_coef * gxy.sum();
+        out.dvdx[i] = grad_coef * gyx.sum();
+        out.dvdy[i] = grad_coef * gyy.sum();
+        if constexpr (kWithNut) {
+            out.gx_nut[i] = grad_coef * nx.sum();
+            out.gy_nut[i] = grad_coef * ny.sum();
         }
-        out.lap_u[i] = lap_coef * lu;
-        out.lap_v[i] = lap_coef * lv;
-        out.dudx[i] = grad_coef * gxx;
-        out.dudy[i] = grad_coef * gxy;
-        out.dvdx[i] = grad_coef * gyx;
-        out.dvdy[i] = grad_coef * gyy;
     }
+}
+}  // namespace
+
+template <class Weight>
+void velocity_derivatives(Index n, const Real* x, const Real* y, const Real* u, const Real* v,
+                          const std::int32_t* kind, const CellListView& cells, const Weight& w,
+                          Real lap_coef, Real grad_coef, const VelocityDerivatives& out) {
+    if (out.nut)
+        velocity_derivatives_impl<true>(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out);
+    else
+        velocity_derivatives_impl<false>(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out);
 }
 
 void sps_eddy_viscosity(Index n, const std::int32_t* kind, const Real* dudx, const Real* dudy,
                         const Real* dvdx, const Real* dvdy, Real cs, Real l0, Real* nu_t) {
     const Real c = (cs * l0) * (cs * l0);
-#pragma omp parallel for default(none) shared(n, kind, dudx, dudy, dvdx, dvdy, c, nu_t) \
+#pragma omp parallel for default(none) firstprivate(n, kind, dudx, dudy, dvdx, dvdy, c, nu_t) \
     schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Real sxx = dudx[i], syy = dvdy[i], sxy = Real(0.5) * (dudy[i] + dvdx[i]);
@@ -67,7 +90,7 @@ void sps_acceleration(Index n, const std::int32_t* kind, const Real* dudx, const
                       const Real* dvdx, const Real* dvdy, const Real* gx_nut, const Real* gy_nut,
                       Real* ax, Real* ay) {
 #pragma omp parallel for default(none) \
-    shared(n, kind, dudx, dudy, dvdx, dvdy, gx_nut, gy_nut, ax, ay) schedule(static)
+    firstprivate(n, kind, dudx, dudy, dvdx, dvdy, gx_nut, gy_nut, ax, ay) schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Real sxx = dudx[i], syy = dvdy[i], sxy = Real(0.5) * (dudy[i] + dvdx[i]);
         const bool f = kind[i] == kFluid;
@@ -81,28 +104,26 @@ void scalar_gradient(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RE
                      const Real* WCMPS_RESTRICT phi, const std::int32_t* kind,
                      const CellListView& cells, const Weight& w, Real coef, Real* gx, Real* gy) {
     const Real re2 = w.re2;
-#pragma omp parallel for default(none) shared(n, x, y, phi, kind, cells, w, coef, gx, gy, re2) \
-    schedule(static)
+#pragma omp parallel for default(none) \
+    firstprivate(n, x, y, phi, kind, cells, w, coef, gx, gy, re2) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind && kind[i] != kFluid) {
             gx[i] = gy[i] = 0;
             continue;
         }
         const Real xi = x[i], yi = y[i], pi = phi[i];
-        Real ax = 0, ay = 0;
-        for (const IndexRange r : cells.stencil(i)) {
-#pragma omp simd reduction(+ : ax, ay)
-            for (Index j = r.begin; j < r.end; ++j) {
+        detail::Acc ax, ay;
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real r2 = dx * dx + dy * dy;
                 const bool in = (r2 > Real(0)) & (r2 < re2);
                 const Real s = (phi[j] - pi) * w.masked(r2) / (in ? r2 : re2);
-                ax += s * dx;
-                ay += s * dy;
-            }
-        }
-        gx[i] = coef * ax;
-        gy[i] = coef * ay;
+                ax.v[l] += s * dx;
+                ay.v[l] += s * dy;
+            });
+        gx[i] = coef * ax.sum();
+        gy[i] = coef * ay.sum();
     }
 }
 
@@ -110,7 +131,7 @@ template <class Weight>
 void scalar_laplacian(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                       const Real* WCMPS_RESTRICT phi, const std::int32_t* kind,
                       const CellListView& cells, const Weight& w, Real coef, Real* lap) {
-#pragma omp parallel for default(none) shared(n, x, y, phi, kind, cells, w, coef, lap) \
+#pragma omp parallel for default(none) firstprivate(n, x, y, phi, kind, cells, w, coef, lap) \
     schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind && kind[i] != kFluid) {
@@ -118,15 +139,13 @@ void scalar_laplacian(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_R
             continue;
         }
         const Real xi = x[i], yi = y[i], pi = phi[i];
-        Real acc = 0;
-        for (const IndexRange r : cells.stencil(i)) {
-#pragma omp simd reduction(+ : acc)
-            for (Index j = r.begin; j < r.end; ++j) {
+        detail::Acc acc;
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
-                acc += (phi[j] - pi) * w.masked(dx * dx + dy * dy);
-            }
-        }
-        lap[i] = coef * acc;
+                acc.v[l] += (phi[j] - pi) * w.masked(dx * dx + dy * dy);
+            });
+        lap[i] = coef * acc.sum();
     }
 }
 
@@ -136,7 +155,7 @@ void divergence(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRIC
                 const std::int32_t* kind, const CellListView& cells, const Weight& w, Real coef,
                 Real* div) {
     const Real re2 = w.re2;
-#pragma omp parallel for default(none) shared(n, x, y, u, v, kind, cells, w, coef, div, re2) \
+#pragma omp parallel for default(none) firstprivate(n, x, y, u, v, kind, cells, w, coef, div, re2) \
     schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind && kind[i] != kFluid) {
@@ -144,21 +163,19 @@ void divergence(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRIC
             continue;
         }
         const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
-        Real acc = 0;
-        for (const IndexRange r : cells.stencil(i)) {
-#pragma omp simd reduction(+ : acc)
-            for (Index j = r.begin; j < r.end; ++j) {
+        detail::Acc acc;
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real r2 = dx * dx + dy * dy;
                 const bool in = (r2 > Real(0)) & (r2 < re2);
-                acc += ((u[j] - ui) * dx + (v[j] - vi) * dy) * w.masked(r2) / (in ? r2 : re2);
-            }
-        }
-        div[i] = coef * acc;
+                acc.v[l] += ((u[j] - ui) * dx + (v[j] - vi) * dy) * w.masked(r2) / (in ? r2 : re2);
+            });
+        div[i] = coef * acc.sum();
     }
 }
 
-#define WCMPS_INSTANTIATE(W)                                                                    \
+#define WCMPS_INSTANTIATE(W)                                                                     \
     template void velocity_derivatives<W>(Index, const Real*, const Real*, const Real*,          \
                                           const Real*, const std::int32_t*, const CellListView&, \
                                           const W&, Real, Real, const VelocityDerivatives&);     \

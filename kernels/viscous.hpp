@@ -5,10 +5,10 @@
 /// method.md §0, §1.5 and §2; paper.md "Governing equations".
 #pragma once
 
-#include <cstdint>
-
 #include "engine/cell_list.hpp"
 #include "engine/types.hpp"
+
+#include <cstdint>
 
 namespace wcmps::kernels {
 
@@ -16,10 +16,15 @@ namespace wcmps::kernels {
 struct VelocityDerivatives {
     Real* lap_u;  ///< <lap u>_i = (2d/(lambda n0)) sum_j (u_j - u_i) w_ij     [1/(m s)]
     Real* lap_v;
-    Real* dudx;   ///< <grad u>_i = (d/n0) sum_j (u_j - u_i)(r_j - r_i)/r_ij^2 w_ij   [1/s]
+    Real* dudx;  ///< <grad u>_i = (d/n0) sum_j (u_j - u_i)(r_j - r_i)/r_ij^2 w_ij   [1/s]
     Real* dudy;
     Real* dvdx;
     Real* dvdy;
+    /// Optional: the MPS gradient of a scalar (the eddy viscosity of the previous step) in the
+    /// same pass, <grad nu_t>_i = (d/n0) sum_j (nu_j - nu_i)(r_j - r_i)/r_ij^2 w_ij  [m/s].
+    const Real* nut = nullptr;
+    Real* gx_nut = nullptr;
+    Real* gy_nut = nullptr;
 };
 
 /// One neighbour pass computing the Laplacian and the gradient of velocity for fluid targets

@@ -7,9 +7,9 @@
 /// loop over a contiguous range of neighbours vectorises.
 #pragma once
 
-#include <cmath>
-
 #include "engine/types.hpp"
+
+#include <cmath>
 
 namespace wcmps::kernels {
 
@@ -41,8 +41,7 @@ struct KoshizukaWeight {
     Real inv_re;
     Real re2;
 
-    explicit KoshizukaWeight(Real radius)
-        : re(radius), inv_re(1 / radius), re2(radius * radius) {}
+    explicit KoshizukaWeight(Real radius) : re(radius), inv_re(1 / radius), re2(radius * radius) {}
 
     Real of_r(Real r) const { return (r > 0 && r < re) ? re / r - Real(1) : Real(0); }
     Real masked(Real r2) const {

@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <array>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -57,9 +59,9 @@ TEST(TimeStep, MinimumOfAcousticAdvectiveViscousAndBodyLimits) {
     EXPECT_DOUBLE_EQ(sim.derived().dt_acoustic, 0.25 * 0.01 / 20.0);
     EXPECT_NEAR(sim.derived().dt_body, 0.25 * std::sqrt(0.01 / 9.81), 1e-15);
     EXPECT_DOUBLE_EQ(sim.next_dt(), 0.25 * 0.01 / 20.0);
-    // A huge viscosity makes the viscous limit bind.
-    const Simulation visc(load_case_text(kStill, "still", ".", {"physics.viscosity=0.1"}));
-    EXPECT_DOUBLE_EQ(visc.next_dt(), 0.125 * 0.01 * 0.01 / 0.1);
+    // A huge viscosity makes the viscous limit bind (0.125 l0^2 / nu = 2.5e-5 s < 1e-4 s).
+    const Simulation visc(load_case_text(kStill, "still", ".", {"physics.viscosity=0.5"}));
+    EXPECT_DOUBLE_EQ(visc.next_dt(), 0.125 * 0.01 * 0.01 / 0.5);
     // The last step lands on time.end exactly.
     Simulation sh(load_case_text(kStill, "still", ".", {"time.end=0.00015"}));
     sh.step();
@@ -77,41 +79,44 @@ TEST(Derived, SoundSpeedFromTheWaterHeightWhenAbsent) {
     EXPECT_EQ(sim.derived().scene.wall_layers, 4);
 }
 
-// A still tank holds p = rho0 g (H - y): time-averaged over the last 0.5 s of a 1.5 s run, the
-// interior pressure (below the surface layer of thickness re, where the free-surface rule sets
-// p = 0) must match hydrostatics. Tolerances: WC-MPS pressure carries acoustic and
-// particle-scale noise of a few per cent of rho0 g H (measured 5 % instantaneous RMS at
-// l0 = 1/30 H, c0 = 20 m/s); the average over 0.5 s (7 acoustic periods 4H/c0) must be within
-// 3 % RMS and 2 % in the mean, and the surface must stay within half a spacing of H.
+// A still tank holds p = rho0 g (H - y). WC-MPS pressure carries undamped acoustic and
+// particle-scale noise (about 5 % of rho0 g H instantaneous RMS here, the subject of the
+// oscillation statistics), so "settles" is judged on the pressure of each particle averaged over
+// the last 0.5 s of a 1.5 s run (7 acoustic periods 4H/c0), below the surface layer of thickness
+// re where the free-surface rule sets p = 0. Bounds: the mean within 2 % of hydrostatic, and an
+// RMS departure below 4 % of rho0 g H. The RMS is dominated by the first two rows at the walls,
+// where the fixed wall lattice and the compressed fluid lattice do not match (measured 2.6 % in
+// all, 1.8 % in the interior); the surface must stay within half a spacing of H.
 TEST(StillTank, SettlesToHydrostaticPressure) {
     Simulation sim(load_case_text(kStill, "still", ".", {"time.end=1.5"}));
     const Real H = 0.3, rho_g = 1000 * 9.81;
-    std::vector<Real> sum_err;
-    int frames = 0;
-    Real rms_sum = 0, mean_sum = 0;
+    std::map<std::int32_t, std::array<Real, 3>> mean;  // id -> sum of y, p, samples
     while (sim.time() < 1.5 - 1e-9) {
         sim.step();
-        if (sim.time() < 1.0 || sim.steps() % 50 != 0) continue;
+        if (sim.time() < 1.0 || sim.steps() % 20 != 0) continue;
         const ParticleStore& s = sim.particles();
-        Real se = 0, sp = 0, sh = 0;
-        int n = 0;
         for (Index i = 0; i < s.size(); ++i) {
-            const Real y = s.data(RealField::Y)[i];
-            if (s.data(IntField::Kind)[i] != kFluid || y > H - 0.05) continue;
-            const Real ph = rho_g * (H - y);
-            se += (s.data(RealField::P)[i] - ph) * (s.data(RealField::P)[i] - ph);
-            sp += s.data(RealField::P)[i];
-            sh += ph;
-            ++n;
+            if (s.data(IntField::Kind)[i] != kFluid) continue;
+            auto& m = mean[s.data(IntField::Id)[i]];
+            m[0] += s.data(RealField::Y)[i];
+            m[1] += s.data(RealField::P)[i];
+            m[2] += 1;
         }
-        rms_sum += std::sqrt(se / n) / (rho_g * H);
-        mean_sum += sp / sh;
-        ++frames;
     }
-    ASSERT_GT(frames, 10);
-    const Real rms = rms_sum / frames, mean = mean_sum / frames;
-    EXPECT_LT(rms, 0.03) << "time-averaged RMS departure from hydrostatics / (rho0 g H)";
-    EXPECT_NEAR(mean, 1.0, 0.02) << "mean pressure / hydrostatic";
+    Real se = 0, sp = 0, sh = 0;
+    int n = 0;
+    for (const auto& [id, m] : mean) {
+        const Real y = m[0] / m[2], p = m[1] / m[2];
+        if (y > H - 0.05) continue;
+        const Real ph = rho_g * (H - y);
+        se += (p - ph) * (p - ph);
+        sp += p;
+        sh += ph;
+        ++n;
+    }
+    ASSERT_GT(n, 800);
+    EXPECT_LT(std::sqrt(se / n) / (rho_g * H), 0.04) << "RMS departure from hydrostatics";
+    EXPECT_NEAR(sp / sh, 1.0, 0.02) << "mean pressure / hydrostatic";
     Real top = 0;
     const ParticleStore& s = sim.particles();
     for (Index i = 0; i < s.size(); ++i)
@@ -162,27 +167,30 @@ TEST(BlowUp, TooLowSoundSpeedIsDetectedAsADensityError) {
 }
 
 TEST(Escape, ParticleThroughAWallStopsTheRunOrIsRemovedWithinTheBudget) {
+    // A particle moved behind the left wall, outside the tank but inside the grid (the wall
+    // itself stops real particles: see the next test): only the detection is tested here.
     for (const int budget : {0, 3}) {
         CaseConfig c = load_case_text(kStill, "still", ".",
-                                      {"limits.max_lost_particles=" + std::to_string(budget)});
+                                      {"limits.max_lost_particles=" + std::to_string(budget),
+                                       "mps.collision=false"});
         Simulation sim(c);
-        // Shoot one fluid particle at the left wall at 0.6 c0: it crosses in a few steps.
         ParticleStore& s = sim.particles();
         Index shot = -1;
-        for (Index i = 0; i < s.size(); ++i)
+        for (Index i = 0; i < s.size() && shot < 0; ++i)
             if (s.data(IntField::Kind)[i] == kFluid && s.data(RealField::X)[i] < 0.006 &&
-                s.data(RealField::Y)[i] > 0.1 && shot < 0)
+                s.data(RealField::Y)[i] > 0.1)
                 shot = i;
         ASSERT_GE(shot, 0);
         const std::int32_t id = s.data(IntField::Id)[shot];
-        s.data(RealField::U)[shot] = -12.0;
-        s.data(RealField::X)[shot] = -0.004;  // already inside the wall layer's half spacing
+        s.data(RealField::U)[shot] = -1.0;
+        s.data(RealField::X)[shot] = -0.06;
         try {
-            for (int k = 0; k < 5; ++k) sim.step();
+            for (int k = 0; k < 20; ++k) sim.step();
             ASSERT_EQ(budget, 3) << "escape not detected";
             ASSERT_EQ(sim.lost().size(), 1u);
             EXPECT_EQ(sim.lost()[0].id, id);
             EXPECT_EQ(sim.lost()[0].reason, "through the left wall");
+            EXPECT_LT(sim.lost()[0].x, -0.05);
             EXPECT_EQ(sim.count(Kind::Fluid), 1199);
         } catch (const SimulationFailure& e) {
             ASSERT_EQ(budget, 0) << e.what();
@@ -191,6 +199,17 @@ TEST(Escape, ParticleThroughAWallStopsTheRunOrIsRemovedWithinTheBudget) {
             EXPECT_NE(std::string(e.what()).find("through the left wall"), std::string::npos);
         }
     }
+}
+
+TEST(Escape, WallFaceCollisionKeepsAParticleShotAtTheWallInside) {
+    Simulation sim(load_case_text(kStill, "still", "."));
+    ParticleStore& s = sim.particles();
+    for (Index i = 0; i < s.size(); ++i)
+        if (s.data(IntField::Kind)[i] == kFluid && s.data(RealField::X)[i] < 0.006)
+            s.data(RealField::U)[i] = -3.0;  // the whole first column into the left wall
+    for (int k = 0; k < 200; ++k) sim.step();
+    EXPECT_TRUE(sim.lost().empty());
+    EXPECT_EQ(sim.count(Kind::Fluid), 1200);
 }
 
 // Gather-form kernels and a stable counting sort: a whole run gives bitwise the same particles

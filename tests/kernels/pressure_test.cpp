@@ -129,26 +129,32 @@ TEST(PressureGradient, NeighbourMinimum) {
     }
 }
 
-TEST(PressureGradient, RepulsiveFormsPushApartAnIsolatedPair) {
-    // Two particles at distance l0 at p > 0 next to a free surface (p-hat = 0): the symmetric
-    // and CMPS forms push them apart, equally and oppositely.
+TEST(PressureGradient, RepulsiveFormsPushApartAPairNextToTheFreeSurface) {
+    // A and B at distance l0 with p = 1000 Pa, and a free-surface particle C (p = 0) above
+    // their midpoint, so that p-hat = 0: the symmetric and CMPS forms push A and B apart, with
+    // equal and opposite x components (C's contributions mirror each other).
     ParticleStore st;
     st.append(Kind::Fluid, 0.0, 0.0, -1);
     st.append(Kind::Fluid, 0.01, 0.0, -1);
+    st.append(Kind::Fluid, 0.005, 0.02, -1);
     const CellGrid grid(-0.1, -0.1, 0.1, 0.1, 0.05, CellOrder::Morton);
     CellList cl;
     cl.sort_and_build(grid, st, st.data(RealField::X), st.data(RealField::Y));
     const CubicWeight w(0.04);
-    const Real p[2] = {1000, 1000}, pmin[2] = {0, 0}, nd[2] = {1, 1};
-    Real gx[2], gy[2];
-    for (const GradientForm f : {GradientForm::Symmetric, GradientForm::CmpsI}) {
-        pressure_gradient(f, 2, st.data(RealField::X), st.data(RealField::Y), p, pmin, nd,
+    Real p[3], pmin[3] = {0, 0, 0}, nd[3] = {1, 1, 1}, gx[3], gy[3];
+    Index a = -1, b = -1;
+    for (Index i = 0; i < 3; ++i) {
+        const Real x = st.data(RealField::X)[i], y = st.data(RealField::Y)[i];
+        p[i] = y > 0.01 ? 0.0 : 1000.0;
+        if (y < 0.01) (x < 0.005 ? a : b) = i;
+    }
+    for (const GradientForm f : {GradientForm::Symmetric, GradientForm::CmpsI, GradientForm::MinI}) {
+        pressure_gradient(f, 3, st.data(RealField::X), st.data(RealField::Y), p, pmin, nd,
                           st.data(IntField::Kind), cl.view(), w, 1.0, gx, gy);
-        const Index left = st.data(RealField::X)[0] < st.data(RealField::X)[1] ? 0 : 1;
         // -grad p points away from the neighbour: grad p of the left particle points right.
-        EXPECT_GT(gx[left], 0) << static_cast<int>(f);
-        EXPECT_LT(gx[1 - left], 0) << static_cast<int>(f);
-        EXPECT_NEAR(gx[0], -gx[1], 1e-9);  // equal and opposite
+        EXPECT_GT(gx[a], 0) << static_cast<int>(f);
+        EXPECT_LT(gx[b], 0) << static_cast<int>(f);
+        EXPECT_NEAR(gx[a], -gx[b], 1e-9 * std::abs(gx[a]));
     }
 }
 
