@@ -57,9 +57,9 @@ struct ProbeConfig {
     Real x = 0;            ///< gauge position (depth) [m]
     Real y = 0;            ///< sensor centre height (wall_pressure) [m]
     Real diameter = 0;     ///< sensor diameter (wall_pressure) [m]
-    Real width = 0;        ///< strip width for depth/column_height [m] (0: 2 l0)
+    Real width = 0;        ///< strip width for depth/column_height [m] (0: 4 l0)
     WallSide wall = WallSide::Right;
-    DepthMethod method = DepthMethod::Surface;
+    DepthMethod method = DepthMethod::Volume;
     PressureSource source = PressureSource::Wall;
     std::string reference;            ///< experimental series (CSV, relative to the case folder)
     std::string peer_file;            ///< other solvers' series: <case_dir>/peers/*/<peer_file>

@@ -393,7 +393,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
                                                 : ProbeKind::Depth;
             pc.width = real_at(b, "width");
             pc.wall = str_at(b, "wall") == "left" ? WallSide::Left : WallSide::Right;
-            pc.method = str_at(b, "method") == "volume" ? DepthMethod::Volume : DepthMethod::Surface;
+            pc.method = str_at(b, "method") == "surface" ? DepthMethod::Surface : DepthMethod::Volume;
             pc.source = str_at(b, "source") == "fluid" ? PressureSource::Fluid : PressureSource::Wall;
             pc.reference = str_at(b, "reference");
             pc.peer_file = str_at(b, "peer_file");

@@ -19,8 +19,8 @@ enum class RealField : int {
     Y,      ///< position y [m]
     U,      ///< velocity x [m/s]
     V,      ///< velocity y [m/s]
-    P,      ///< pressure [Pa]
-    N,      ///< particle number density at the predicted positions n* [1]
+    P,      ///< pressure [Pa] (recomputed from n* every step)
+    N,      ///< particle number density at the predicted positions n* [1] (every step)
     AxP,    ///< pressure acceleration x of the last corrector, -grad(p)_x / rho0 [m/s^2]
     AyP,    ///< pressure acceleration y of the last corrector [m/s^2]
     WallNx, ///< wall-layer particles: outward unit normal of the wall (into the wall), x [1]
@@ -36,8 +36,7 @@ enum class RealField : int {
     LapU,   ///< Laplacian of u [1/(m s)]
     LapV,   ///< Laplacian of v [1/(m s)]
     Dudx,   ///< velocity gradient du/dx [1/s]
-    Dudy,   ///< du/dy [1/s]
-    Dvdx,   ///< dv/dx [1/s]
+    Shear,  ///< du/dy + dv/dx [1/s]
     Dvdy,   ///< dv/dy [1/s]
     AxS,    ///< SPS acceleration 2 S.grad(nu_t), x [m/s^2]
     AyS,    ///< SPS acceleration, y [m/s^2]
@@ -77,8 +76,8 @@ inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
     {"y", "m", FieldRole::Persistent},
     {"u", "m/s", FieldRole::Persistent},
     {"v", "m/s", FieldRole::Persistent},
-    {"p", "Pa", FieldRole::Persistent},
-    {"n", "1", FieldRole::Persistent},
+    {"p", "Pa", FieldRole::Derived},
+    {"n", "1", FieldRole::Derived},
     {"ax_p", "m/s^2", FieldRole::Persistent},
     {"ay_p", "m/s^2", FieldRole::Persistent},
     {"wall_nx", "1", FieldRole::Persistent},
@@ -93,8 +92,7 @@ inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
     {"lap_u", "1/(m s)", FieldRole::Scratch},
     {"lap_v", "1/(m s)", FieldRole::Scratch},
     {"du_dx", "1/s", FieldRole::Scratch},
-    {"du_dy", "1/s", FieldRole::Scratch},
-    {"dv_dx", "1/s", FieldRole::Scratch},
+    {"shear_rate", "1/s", FieldRole::Scratch},
     {"dv_dy", "1/s", FieldRole::Scratch},
     {"ax_sps", "m/s^2", FieldRole::Scratch},
     {"ay_sps", "m/s^2", FieldRole::Scratch},

@@ -82,7 +82,7 @@ Real probe_front(const ParticleStore& s, Real l0) {
 ProbeSet::ProbeSet(const CaseConfig& c, const SceneInfo& scene)
     : probes_(c.probes), l0_(c.spacing), length_(scene.length) {
     for (ProbeConfig& p : probes_)
-        if (p.width <= 0) p.width = 2 * l0_;
+        if (p.width <= 0) p.width = 4 * l0_;
 }
 
 std::vector<std::string> ProbeSet::columns() const {

@@ -131,7 +131,9 @@ void Simulation::sort_cells(const Real* x, const Real* y, bool all_fields) {
 }
 
 void Simulation::step() {
-    if (keep_backup_) {
+    // The last good state is kept every kBackupInterval steps: a copy per step would cost 5 %
+    // of a step at 10^4 particles, and a state a few steps old diagnoses a blow-up as well.
+    if (keep_backup_ && steps_ % kBackupInterval == 0) {
         backup_.copy_state_from(store_);
         backup_time_ = t_;
         backup_step_ = steps_;
@@ -164,8 +166,7 @@ void Simulation::step() {
     Real* lapu = store_.data(RealField::LapU);
     Real* lapv = store_.data(RealField::LapV);
     Real* dudx = store_.data(RealField::Dudx);
-    Real* dudy = store_.data(RealField::Dudy);
-    Real* dvdx = store_.data(RealField::Dvdx);
+    Real* shear = store_.data(RealField::Shear);
     Real* dvdy = store_.data(RealField::Dvdy);
     Real* axs = store_.data(RealField::AxS);
     Real* ays = store_.data(RealField::AyS);
@@ -186,7 +187,7 @@ void Simulation::step() {
         // One pass for lap u, grad u and, with SPS, grad nu_t. nu_t of the neighbours is that
         // of the previous step (nu_t needs grad u of every neighbour first, which would cost a
         // second pass): the SPS term 2 S.grad(nu_t) lags by one step of dt ~ 1e-4 s.
-        kernels::VelocityDerivatives out{lapu, lapv, dudx, dudy, dvdx, dvdy};
+        kernels::VelocityDerivatives out{lapu, lapv, dudx, shear, dvdy};
         if (cfg_.sps) {
             out.nut = nut;
             out.gx_nut = gxn;
@@ -198,8 +199,8 @@ void Simulation::step() {
         ScopedTimer tm(times_.sps);
         Real nut_max = 0;
         if (cfg_.sps) {
-            kernels::sps_eddy_viscosity(n, kind, dudx, dudy, dvdx, dvdy, cfg_.cs, d_.l0, nut);
-            kernels::sps_acceleration(n, kind, dudx, dudy, dvdx, dvdy, gxn, gyn, axs, ays);
+            kernels::sps_eddy_viscosity(n, kind, dudx, shear, dvdy, cfg_.cs, d_.l0, nut);
+            kernels::sps_acceleration(n, kind, dudx, shear, dvdy, gxn, gyn, axs, ays);
 #pragma omp parallel for default(none) shared(n, nut) reduction(max : nut_max) schedule(static)
             for (Index i = 0; i < n; ++i)
                 nut_max = std::max(nut_max, nut[i]);

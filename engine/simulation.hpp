@@ -75,6 +75,8 @@ struct PhaseTimes {
 
 class Simulation {
 public:
+    static constexpr long kBackupInterval = 20;  ///< steps between copies of the last good state
+
     explicit Simulation(const CaseConfig& cfg);
 
     /// Advance one time step. Throws SimulationFailure on a blow-up or too many lost particles

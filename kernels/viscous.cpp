@@ -22,13 +22,13 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             out.lap_u[i] = out.lap_v[i] = 0;
-            out.dudx[i] = out.dudy[i] = out.dvdx[i] = out.dvdy[i] = 0;
+            out.dudx[i] = out.shear[i] = out.dvdy[i] = 0;
             if constexpr (kWithNut) out.gx_nut[i] = out.gy_nut[i] = 0;
             continue;
         }
         const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
         const Real nui = kWithNut ? nut[i] : Real(0);
-        detail::Acc lu, lv, gxx, gxy, gyx, gyy, nx, ny;
+        detail::Acc lu, lv, gxx, gsh, gyy, nx, ny;
         // loads: 4-5 Real per candidate, 6-8 accumulators.
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
@@ -41,8 +41,7 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                 lv.v[l] += dv * wij;
                 const Real s = wij / (in ? r2 : re2);
                 gxx.v[l] += du * dx * s;
-                gxy.v[l] += du * dy * s;
-                gyx.v[l] += dv * dx * s;
+                gsh.v[l] += (du * dy + dv * dx) * s;
                 gyy.v[l] += dv * dy * s;
                 if constexpr (kWithNut) {
                     const Real dn = (nut[j] - nui) * s;
@@ -53,8 +52,7 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
         out.lap_u[i] = lap_coef * lu.sum();
         out.lap_v[i] = lap_coef * lv.sum();
         out.dudx[i] = grad_coef * gxx.sum();
-        out.dudy[i] = grad_coef * gxy.sum();
-        out.dvdx[i] = grad_coef * gyx.sum();
+        out.shear[i] = grad_coef * gsh.sum();
         out.dvdy[i] = grad_coef * gyy.sum();
         if constexpr (kWithNut) {
             out.gx_nut[i] = grad_coef * nx.sum();
@@ -74,25 +72,25 @@ void velocity_derivatives(Index n, const Real* x, const Real* y, const Real* u, 
         velocity_derivatives_impl<false>(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out);
 }
 
-void sps_eddy_viscosity(Index n, const std::int32_t* kind, const Real* dudx, const Real* dudy,
-                        const Real* dvdx, const Real* dvdy, Real cs, Real l0, Real* nu_t) {
+void sps_eddy_viscosity(Index n, const std::int32_t* kind, const Real* dudx, const Real* shear,
+                        const Real* dvdy, Real cs, Real l0, Real* nu_t) {
     const Real c = (cs * l0) * (cs * l0);
-#pragma omp parallel for default(none) firstprivate(n, kind, dudx, dudy, dvdx, dvdy, c, nu_t) \
+#pragma omp parallel for default(none) firstprivate(n, kind, dudx, shear, dvdy, c, nu_t) \
     schedule(static)
     for (Index i = 0; i < n; ++i) {
-        const Real sxx = dudx[i], syy = dvdy[i], sxy = Real(0.5) * (dudy[i] + dvdx[i]);
+        const Real sxx = dudx[i], syy = dvdy[i], sxy = Real(0.5) * shear[i];
         const Real ss = sxx * sxx + syy * syy + 2 * sxy * sxy;  // S_ab S_ab
         nu_t[i] = kind[i] == kFluid ? c * std::sqrt(2 * ss) : Real(0);
     }
 }
 
-void sps_acceleration(Index n, const std::int32_t* kind, const Real* dudx, const Real* dudy,
-                      const Real* dvdx, const Real* dvdy, const Real* gx_nut, const Real* gy_nut,
-                      Real* ax, Real* ay) {
+void sps_acceleration(Index n, const std::int32_t* kind, const Real* dudx, const Real* shear,
+                      const Real* dvdy, const Real* gx_nut, const Real* gy_nut, Real* ax,
+                      Real* ay) {
 #pragma omp parallel for default(none) \
-    firstprivate(n, kind, dudx, dudy, dvdx, dvdy, gx_nut, gy_nut, ax, ay) schedule(static)
+    firstprivate(n, kind, dudx, shear, dvdy, gx_nut, gy_nut, ax, ay) schedule(static)
     for (Index i = 0; i < n; ++i) {
-        const Real sxx = dudx[i], syy = dvdy[i], sxy = Real(0.5) * (dudy[i] + dvdx[i]);
+        const Real sxx = dudx[i], syy = dvdy[i], sxy = Real(0.5) * shear[i];
         const bool f = kind[i] == kFluid;
         ax[i] = f ? 2 * (sxx * gx_nut[i] + sxy * gy_nut[i]) : Real(0);
         ay[i] = f ? 2 * (sxy * gx_nut[i] + syy * gy_nut[i]) : Real(0);

@@ -16,9 +16,8 @@ namespace wcmps::kernels {
 struct VelocityDerivatives {
     Real* lap_u;  ///< <lap u>_i = (2d/(lambda n0)) sum_j (u_j - u_i) w_ij     [1/(m s)]
     Real* lap_v;
-    Real* dudx;  ///< <grad u>_i = (d/n0) sum_j (u_j - u_i)(r_j - r_i)/r_ij^2 w_ij   [1/s]
-    Real* dudy;
-    Real* dvdx;
+    Real* dudx;   ///< <grad u>_i = (d/n0) sum_j (u_j - u_i)(r_j - r_i)/r_ij^2 w_ij   [1/s]
+    Real* shear;  ///< du/dy + dv/dx = 2 S_xy (the only use of the off-diagonal terms)  [1/s]
     Real* dvdy;
     /// Optional: the MPS gradient of a scalar (the eddy viscosity of the previous step) in the
     /// same pass, <grad nu_t>_i = (d/n0) sum_j (nu_j - nu_i)(r_j - r_i)/r_ij^2 w_ij  [m/s].
@@ -37,13 +36,14 @@ void velocity_derivatives(Index n, const Real* x, const Real* y, const Real* u, 
 
 /// Smagorinsky eddy viscosity of the SPS model (Gotoh et al. 2001, method.md §2):
 ///   nu_t = (Cs l0)^2 |S|,  |S| = sqrt(2 S_ab S_ab),  S_ab = (du_a/dx_b + du_b/dx_a)/2   [m^2/s]
-void sps_eddy_viscosity(Index n, const std::int32_t* kind, const Real* dudx, const Real* dudy,
-                        const Real* dvdx, const Real* dvdy, Real cs, Real l0, Real* nu_t);
+/// `shear` = du/dy + dv/dx.
+void sps_eddy_viscosity(Index n, const std::int32_t* kind, const Real* dudx, const Real* shear,
+                        const Real* dvdy, Real cs, Real l0, Real* nu_t);
 
 /// SPS acceleration beyond nu_t lap u (method.md §2): a_a = 2 S_ab (d nu_t / dx_b)   [m/s^2]
-void sps_acceleration(Index n, const std::int32_t* kind, const Real* dudx, const Real* dudy,
-                      const Real* dvdx, const Real* dvdy, const Real* gx_nut, const Real* gy_nut,
-                      Real* ax, Real* ay);
+void sps_acceleration(Index n, const std::int32_t* kind, const Real* dudx, const Real* shear,
+                      const Real* dvdy, const Real* gx_nut, const Real* gy_nut, Real* ax,
+                      Real* ay);
 
 /// MPS gradient of a scalar field (method.md §0):
 ///   <grad phi>_i = (d/n0) sum_j (phi_j - phi_i)(r_j - r_i)/r_ij^2 w_ij

@@ -70,7 +70,7 @@ static void BM_ViscousLaplacian(benchmark::State& state) {
     Threads t(static_cast<int>(state.range(1)));
     for (auto _ : state) {
         kernels::VelocityDerivatives out{b.out_a.data(), b.out_b.data(), b.out_c.data(),
-                                         b.out_d.data(), b.out_e.data(), b.out_f.data()};
+                                         b.out_d.data(), b.out_e.data()};
         out.nut = b.store.data(RealField::NuT);
         out.gx_nut = b.out_g.data();
         out.gy_nut = b.out_h.data();

@@ -66,7 +66,7 @@ TEST(CellList, SortGroupsParticlesByCellRank) {
 TEST(CellList, SortIsStableAndPermutesEveryField) {
     ParticleStore s = random_particles(500, 0.3, 0.3, 5);
     for (Index i = 0; i < s.size(); ++i) {
-        s.data(RealField::P)[i] = 10.0 * i;
+        s.data(RealField::V)[i] = 10.0 * i;
         s.data(RealField::U)[i] = -1.0 * i;
     }
     const CellGrid grid(0, 0, 0.3, 0.3, 0.04, CellOrder::Morton);
@@ -74,7 +74,7 @@ TEST(CellList, SortIsStableAndPermutesEveryField) {
     cl.sort_and_build(grid, s, s.data(RealField::X), s.data(RealField::Y));
     const std::int32_t* id = s.data(IntField::Id);
     for (Index i = 0; i < s.size(); ++i) {
-        EXPECT_EQ(s.data(RealField::P)[i], 10.0 * id[i]);
+        EXPECT_EQ(s.data(RealField::V)[i], 10.0 * id[i]);
         EXPECT_EQ(s.data(RealField::U)[i], -1.0 * id[i]);
         // Stable: inside a cell the original order (= id) is kept.
         if (i > 0 && cl.view().cell_of[i] == cl.view().cell_of[i - 1]) {

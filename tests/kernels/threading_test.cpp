@@ -84,15 +84,19 @@ TEST(Threading, PressureGradientEveryForm) {
 TEST(Threading, VelocityDerivativesAndSps) {
     Scene s;
     auto [a, b] = both([&] {
-        std::vector<Real> o(6 * s.n());
+        std::vector<Real> o(7 * s.n());
         Real* q = o.data();
         const std::size_t n = s.n();
+        VelocityDerivatives out{q, q + n, q + 2 * n, q + 3 * n, q + 4 * n};
+        out.nut = s.p.data();
+        out.gx_nut = q + 5 * n;
+        out.gy_nut = q + 6 * n;
         velocity_derivatives(s.lat.size(), s.lat.x(), s.lat.y(), s.u.data(), s.v.data(),
                              s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w, 3.0, 0.5,
-                             {q, q + n, q + 2 * n, q + 3 * n, q + 4 * n, q + 5 * n});
+                             out);
         std::vector<Real> nut(n), gx(n), gy(n);
         sps_eddy_viscosity(s.lat.size(), s.lat.store.data(IntField::Kind), q + 2 * n, q + 3 * n,
-                           q + 4 * n, q + 5 * n, 0.15, 0.01, nut.data());
+                           q + 4 * n, 0.15, 0.01, nut.data());
         scalar_gradient(s.lat.size(), s.lat.x(), s.lat.y(), nut.data(),
                         s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w, 0.5, gx.data(),
                         gy.data());

@@ -73,18 +73,25 @@ TEST(VelocityDerivatives, GradientAndLaplacianOfAKnownField) {
     // u = x^2 + 2 y, v = 3 x - y^2: grad u = (2x, 2), grad v = (3, -2y), lap u = 2, lap v = -2.
     auto u = s.lat.sample([](Real x, Real y) { return x * x + 2 * y; });
     auto v = s.lat.sample([](Real x, Real y) { return 3 * x - y * y; });
-    std::vector<Real> lu(s.n()), lv(s.n()), a(s.n()), b(s.n()), c(s.n()), d(s.n());
+    // nu = 3 x + y as the scalar of the optional gradient: grad = (3, 1).
+    const auto nu = s.lat.sample([](Real x, Real y) { return 3 * x + y; });
+    std::vector<Real> lu(s.n()), lv(s.n()), a(s.n()), b(s.n()), d(s.n()), gx(s.n()), gy(s.n());
+    VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
+    out.nut = nu.data();
+    out.gx_nut = gx.data();
+    out.gy_nut = gy.data();
     velocity_derivatives(s.lat.size(), s.lat.x(), s.lat.y(), u.data(), v.data(),
                          s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w, s.lap_coef(),
-                         s.grad_coef(), {lu.data(), lv.data(), a.data(), b.data(), c.data(), d.data()});
+                         s.grad_coef(), out);
     for (const Index i : s.lat.interior(4 * s.l0)) {
         const auto k = static_cast<std::size_t>(i);
         EXPECT_NEAR(lu[k], 2.0, 1e-8);
         EXPECT_NEAR(lv[k], -2.0, 1e-8);
         EXPECT_NEAR(a[k], 2 * s.lat.x()[i], 1e-10);  // odd terms cancel: exact for quadratics
-        EXPECT_NEAR(b[k], 2.0, 1e-10);
-        EXPECT_NEAR(c[k], 3.0, 1e-10);
+        EXPECT_NEAR(b[k], 2.0 + 3.0, 1e-10);         // du/dy + dv/dx
         EXPECT_NEAR(d[k], -2 * s.lat.y()[i], 1e-10);
+        EXPECT_NEAR(gx[k], 3.0, 1e-10);
+        EXPECT_NEAR(gy[k], 1.0, 1e-10);
     }
 }
 
@@ -92,13 +99,13 @@ TEST(Sps, EddyViscosityOfSimpleShear) {
     // u = G y: S_xy = G/2, |S| = sqrt(2 * 2 * (G/2)^2) = G, nu_t = (Cs l0)^2 G.
     const Index n = 1;
     const std::int32_t kind[1] = {kFluid};
-    const Real G = 4.0, dudx = 0, dudy = G, dvdx = 0, dvdy = 0;
+    const Real G = 4.0, dudx = 0, shear = G, dvdy = 0;
     Real nut = -1;
-    sps_eddy_viscosity(n, kind, &dudx, &dudy, &dvdx, &dvdy, 0.15, 0.01, &nut);
+    sps_eddy_viscosity(n, kind, &dudx, &shear, &dvdy, 0.15, 0.01, &nut);
     EXPECT_NEAR(nut, 0.15 * 0.01 * 0.15 * 0.01 * G, 1e-15);
     Real ax = 0, ay = 0;
     const Real gx = 0, gy = 2.0;  // grad nu_t
-    sps_acceleration(n, kind, &dudx, &dudy, &dvdx, &dvdy, &gx, &gy, &ax, &ay);
+    sps_acceleration(n, kind, &dudx, &shear, &dvdy, &gx, &gy, &ax, &ay);
     EXPECT_NEAR(ax, 2 * (G / 2) * gy, 1e-14);  // 2 S_xy d nu_t / dy
     EXPECT_NEAR(ay, 0.0, 1e-14);
 }
@@ -107,7 +114,7 @@ TEST(Sps, WallsGetNoEddyViscosity) {
     const std::int32_t kind[2] = {kWall, kDummy};
     const Real g[2] = {1, 1};
     Real nut[2] = {5, 5};
-    sps_eddy_viscosity(2, kind, g, g, g, g, 0.15, 0.01, nut);
+    sps_eddy_viscosity(2, kind, g, g, g, 0.15, 0.01, nut);
     EXPECT_EQ(nut[0], 0.0);
     EXPECT_EQ(nut[1], 0.0);
 }
