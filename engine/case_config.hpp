@@ -7,12 +7,12 @@
 /// reported in the summary. The keys, units, defaults and ranges are in case_schema.hpp.
 #pragma once
 
+#include "engine/types.hpp"
+#include "kernels/pressure.hpp"
+
 #include <optional>
 #include <string>
 #include <vector>
-
-#include "engine/types.hpp"
-#include "kernels/pressure.hpp"
 
 namespace wcmps {
 
@@ -31,8 +31,8 @@ enum class DummyPressure {
 };
 
 struct TankConfig {
-    Real length = 0;   ///< inner length [m], left wall at x = 0
-    Real height = 0;   ///< wall height [m], floor at y = 0
+    Real length = 0;  ///< inner length [m], left wall at x = 0
+    Real height = 0;  ///< wall height [m], floor at y = 0
     EndKind right = EndKind::Wall;
     bool truncate = true;  ///< cut the channel where the water cannot reach before time.end
 };
@@ -54,17 +54,17 @@ enum class PressureSource { Wall, Fluid };
 struct ProbeConfig {
     std::string name;
     ProbeKind kind = ProbeKind::Depth;
-    Real x = 0;            ///< gauge position (depth) [m]
-    Real y = 0;            ///< sensor centre height (wall_pressure) [m]
-    Real diameter = 0;     ///< sensor diameter (wall_pressure) [m]
-    Real width = 0;        ///< strip width for depth/column_height [m] (0: 4 l0)
+    Real x = 0;         ///< gauge position (depth) [m]
+    Real y = 0;         ///< sensor centre height (wall_pressure) [m]
+    Real diameter = 0;  ///< sensor diameter (wall_pressure) [m]
+    Real width = 0;     ///< strip width for depth/column_height [m] (0: 4 l0)
     WallSide wall = WallSide::Right;
     DepthMethod method = DepthMethod::Volume;
     PressureSource source = PressureSource::Wall;
-    std::string reference;            ///< experimental series (CSV, relative to the case folder)
-    std::string peer_file;            ///< other solvers' series: <case_dir>/peers/*/<peer_file>
-    Real reference_t_scale = 1;       ///< seconds per unit of the reference's time column
-    Real reference_value_scale = 1;   ///< SI units per unit of the reference's value column
+    std::string reference;           ///< experimental series (CSV, relative to the case folder)
+    std::string peer_file;           ///< other solvers' series: <case_dir>/peers/*/<peer_file>
+    Real reference_t_scale = 1;      ///< seconds per unit of the reference's time column
+    Real reference_value_scale = 1;  ///< SI units per unit of the reference's value column
 };
 
 struct CaseConfig {
@@ -77,11 +77,11 @@ struct CaseConfig {
     std::vector<WaterBlock> water;
     GateConfig gate;
 
-    Real spacing = 0;       ///< l0 [m]
+    Real spacing = 0;              ///< l0 [m]
     bool hydrostatic_init = true;  ///< compress the initial lattice to hydrostatic density
-    Real rho0 = 1000;       ///< [kg/m^3]
-    Real nu = 1e-6;         ///< kinematic viscosity [m^2/s]
-    Real g = 9.81;          ///< gravity (acts in -y) [m/s^2]
+    Real rho0 = 1000;              ///< [kg/m^3]
+    Real nu = 1e-6;                ///< kinematic viscosity [m^2/s]
+    Real g = 9.81;                 ///< gravity (acts in -y) [m/s^2]
 
     std::optional<Real> sound_speed;  ///< c0 [m/s]; derived when absent
     Real gamma = 7;
@@ -95,7 +95,7 @@ struct CaseConfig {
     bool collision = true;
     Real collision_distance = 0.5;  ///< in l0
     Real collision_restitution = 0.2;
-    int wall_layers = 0;            ///< 0: derived from re
+    int wall_layers = 0;  ///< 0: derived from re
 
     bool sps = true;
     Real cs = 0.15;

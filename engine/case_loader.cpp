@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/case_loader.hpp"
 
+#include "engine/case_schema.hpp"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -9,8 +11,6 @@
 #include <fstream>
 #include <sstream>
 #include <vector>
-
-#include "engine/case_schema.hpp"
 
 namespace wcmps {
 
@@ -21,7 +21,8 @@ std::vector<std::string> split_path(std::string_view path) {
     std::size_t b = 0;
     while (true) {
         const std::size_t e = path.find('.', b);
-        out.emplace_back(path.substr(b, e == std::string_view::npos ? std::string_view::npos : e - b));
+        out.emplace_back(
+            path.substr(b, e == std::string_view::npos ? std::string_view::npos : e - b));
         if (e == std::string_view::npos) break;
         b = e + 1;
     }
@@ -38,13 +39,15 @@ bool matches(std::string_view pattern, const std::vector<std::string>& segs) {
 
 std::string join(const std::vector<std::string>& segs) {
     std::string s;
-    for (std::size_t i = 0; i < segs.size(); ++i) s += (i ? "." : "") + segs[i];
+    for (std::size_t i = 0; i < segs.size(); ++i)
+        s += (i ? "." : "") + segs[i];
     return s;
 }
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
     std::vector<std::size_t> d(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+    for (std::size_t j = 0; j <= b.size(); ++j)
+        d[j] = j;
     for (std::size_t i = 1; i <= a.size(); ++i) {
         std::size_t prev = d[0];
         d[0] = i;
@@ -97,7 +100,8 @@ void check_leaves(const toml::table& t, std::vector<std::string>& segs, std::str
             check_leaves(*sub, segs, source);
         } else {
             bool known = false;
-            for (const KeySpec& s : case_schema()) known = known || matches(s.path, segs);
+            for (const KeySpec& s : case_schema())
+                known = known || matches(s.path, segs);
             if (!known) {
                 // A table where the schema has a leaf, or a leaf nobody declared.
                 std::string msg = where(node, source) + ": unknown key '" + join(segs) + "'";
@@ -130,7 +134,8 @@ void apply_override(toml::table& root, const std::string& spec) {
     const std::string text = spec.substr(eq + 1);
     const auto segs = split_path(key);
     bool known = false;
-    for (const KeySpec& s : case_schema()) known = known || matches(s.path, segs);
+    for (const KeySpec& s : case_schema())
+        known = known || matches(s.path, segs);
     if (!known) {
         std::string msg = "--set " + spec + ": unknown key '" + key + "'";
         const std::string sug = suggestion(segs);
@@ -182,8 +187,9 @@ bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& pare
             if (spec.min_open ? !(v > spec.min) : !(v >= spec.min)) {
                 std::ostringstream lim;
                 lim << spec.min;
-                fail(at, path, std::string("must be ") + (spec.min_open ? "> " : ">= ") +
-                                   lim.str() + " (got " + got.str() + ")");
+                fail(at, path,
+                     std::string("must be ") + (spec.min_open ? "> " : ">= ") + lim.str() +
+                         " (got " + got.str() + ")");
             }
             if (!(v <= spec.max)) {
                 std::ostringstream lim;
@@ -198,7 +204,8 @@ bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& pare
             const auto v = static_cast<double>(i->get());
             if (v < spec.min || v > spec.max) {
                 std::ostringstream os;
-                os << "must be in [" << spec.min << ", " << spec.max << "] (got " << i->get() << ")";
+                os << "must be in [" << spec.min << ", " << spec.max << "] (got " << i->get()
+                   << ")";
                 fail(at, path, os.str());
             }
             break;
@@ -213,10 +220,12 @@ bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& pare
                 std::string choices(spec.choices);
                 std::vector<std::string> list;
                 std::stringstream ss(choices);
-                for (std::string item; std::getline(ss, item, '|');) list.push_back(item);
+                for (std::string item; std::getline(ss, item, '|');)
+                    list.push_back(item);
                 if (std::find(list.begin(), list.end(), s->get()) == list.end()) {
                     std::string allowed;
-                    for (const auto& c : list) allowed += (allowed.empty() ? "" : ", ") + c;
+                    for (const auto& c : list)
+                        allowed += (allowed.empty() ? "" : ", ") + c;
                     fail(at, path, "'" + s->get() + "' is not one of: " + allowed);
                 }
             }
@@ -239,8 +248,8 @@ void resolve(toml::table& root, std::string_view source) {
                         if (!node.is_table()) {
                             auto ns = names;
                             ns.emplace_back(k.str());
-                            fail(where(node, source), join(ns), "must be a table, e.g. [" +
-                                                                    join(ns) + "]");
+                            fail(where(node, source), join(ns),
+                                 "must be a table, e.g. [" + join(ns) + "]");
                         }
                         auto ns = names;
                         ns.emplace_back(k.str());
@@ -253,14 +262,15 @@ void resolve(toml::table& root, std::string_view source) {
                     if (!n) {
                         // Optional sections: gate, water, probes, reference may be absent;
                         // other sections are created so that their defaults can be filled.
-                        const bool optional_section = segs[i] == "gate" || segs[i] == "water" ||
-                                                      segs[i] == "probes";
+                        const bool optional_section =
+                            segs[i] == "gate" || segs[i] == "water" || segs[i] == "probes";
                         if (optional_section) continue;
                         t->insert(segs[i], toml::table{});
                         n = t->get(segs[i]);
                     }
                     if (!n->is_table())
-                        fail(where(*n, source), join(ns), "must be a table, e.g. [" + join(ns) + "]");
+                        fail(where(*n, source), join(ns),
+                             "must be a table, e.g. [" + join(ns) + "]");
                     next.emplace_back(n->as_table(), ns);
                 }
             }
@@ -340,8 +350,9 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     const Real L = c.tank.length, H = c.tank.height;
     auto ratio_check = [&](Real extent, std::string_view key) {
         if (extent / l0 > 2.0e5)
-            fail(source, key, "is more than 200000 particle spacings: reduce it or coarsen "
-                              "particles.spacing");
+            fail(source, key,
+                 "is more than 200000 particle spacings: reduce it or coarsen "
+                 "particles.spacing");
     };
     ratio_check(L, "tank.length");
     ratio_check(H, "tank.height");
@@ -355,11 +366,11 @@ CaseConfig build(const toml::table& t, std::string_view source) {
             if (!(blk.x_max > blk.x_min)) fail(source, key + ".x_max", "must exceed x_min");
             if (!(blk.y_max > blk.y_min)) fail(source, key + ".y_max", "must exceed y_min");
             if (blk.x_max > L + 1e-12)
-                fail(source, key + ".x_max", "lies outside the tank (tank.length = " +
-                                                 std::to_string(L) + " m)");
+                fail(source, key + ".x_max",
+                     "lies outside the tank (tank.length = " + std::to_string(L) + " m)");
             if (blk.y_max > H + 1e-12)
-                fail(source, key + ".y_max", "lies above the tank walls (tank.height = " +
-                                                 std::to_string(H) + " m)");
+                fail(source, key + ".y_max",
+                     "lies above the tank walls (tank.height = " + std::to_string(H) + " m)");
             if (blk.x_max - blk.x_min < l0 || blk.y_max - blk.y_min < l0)
                 fail(source, key, "is thinner than one particle spacing");
             c.water.push_back(blk);
@@ -370,7 +381,8 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     if (const toml::table* g = t["gate"].as_table()) {
         c.gate.enabled = true;
         for (const char* req : {"x", "height", "lift_speed"})
-            if (!g->get(req)) fail(source, std::string("gate.") + req, "is required when [gate] is given");
+            if (!g->get(req))
+                fail(source, std::string("gate.") + req, "is required when [gate] is given");
         c.gate.x = real_at(*g, "x");
         c.gate.height = real_at(*g, "height");
         c.gate.lift_speed = real_at(*g, "lift_speed");
@@ -393,8 +405,10 @@ CaseConfig build(const toml::table& t, std::string_view source) {
                                                 : ProbeKind::Depth;
             pc.width = real_at(b, "width");
             pc.wall = str_at(b, "wall") == "left" ? WallSide::Left : WallSide::Right;
-            pc.method = str_at(b, "method") == "surface" ? DepthMethod::Surface : DepthMethod::Volume;
-            pc.source = str_at(b, "source") == "fluid" ? PressureSource::Fluid : PressureSource::Wall;
+            pc.method =
+                str_at(b, "method") == "surface" ? DepthMethod::Surface : DepthMethod::Volume;
+            pc.source =
+                str_at(b, "source") == "fluid" ? PressureSource::Fluid : PressureSource::Wall;
             pc.reference = str_at(b, "reference");
             pc.peer_file = str_at(b, "peer_file");
             pc.reference_t_scale = real_at(b, "reference_t_scale");
@@ -435,7 +449,8 @@ CaseConfig load_case_text(std::string_view text, std::string_view source, std::s
     }
     std::vector<std::string> segs;
     check_leaves(root, segs, source);
-    for (const std::string& s : overrides) apply_override(root, s);
+    for (const std::string& s : overrides)
+        apply_override(root, s);
     resolve(root, source);
     CaseConfig c = build(root, source);
     c.source_path = std::string(source);

@@ -5,12 +5,12 @@
 /// names the key and the problem.
 #pragma once
 
-#include <vector>
+#include "engine/case_config.hpp"
+
 #include <stdexcept>
 #include <string>
 #include <string_view>
-
-#include "engine/case_config.hpp"
+#include <vector>
 
 namespace wcmps {
 

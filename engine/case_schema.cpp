@@ -87,16 +87,22 @@ constexpr std::array kSchema{
 
 std::string type_name(KeyType t) {
     switch (t) {
-        case KeyType::Number: return "number";
-        case KeyType::Integer: return "integer";
-        case KeyType::Boolean: return "bool";
-        case KeyType::Text: return "string";
+        case KeyType::Number:
+            return "number";
+        case KeyType::Integer:
+            return "integer";
+        case KeyType::Boolean:
+            return "bool";
+        case KeyType::Text:
+            return "string";
     }
     return "?";
 }
 }  // namespace
 
-std::span<const KeySpec> case_schema() { return kSchema; }
+std::span<const KeySpec> case_schema() {
+    return kSchema;
+}
 
 std::string schema_markdown() {
     std::ostringstream os;
@@ -122,7 +128,8 @@ std::string schema_markdown() {
                 r << "<= " << k.max;
             allowed = r.str();
         }
-        const std::string def = k.def.empty() ? "required" : (k.def == "-" ? "optional" : std::string(k.def));
+        const std::string def =
+            k.def.empty() ? "required" : (k.def == "-" ? "optional" : std::string(k.def));
         os << "| `" << path << "` | " << type_name(k.type) << " | " << k.unit << " | " << def
            << " | " << allowed << " | " << k.doc << " |\n";
     }

@@ -22,7 +22,7 @@ struct KeySpec {
     std::string_view def;   ///< default as TOML literal; "" = required; "-" = optional, no default
     double min = -std::numeric_limits<double>::infinity();
     double max = std::numeric_limits<double>::infinity();
-    bool min_open = false;  ///< min excluded
+    bool min_open = false;     ///< min excluded
     std::string_view choices;  ///< for strings: "a|b|c" ("" = any)
     std::string_view doc;
 };

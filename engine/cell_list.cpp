@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include "engine/cell_list.hpp"
 
+#include "engine/morton.hpp"
+#include "engine/particle_store.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
-
-#include "engine/morton.hpp"
-#include "engine/particle_store.hpp"
 
 namespace wcmps {
 
@@ -34,10 +34,12 @@ CellGrid::CellGrid(Real x0, Real y0, Real x1, Real y1, Real cell_size, CellOrder
                     : static_cast<std::uint64_t>(cy * nx_ + cx);
     std::vector<Index> by_key(nc);
     std::iota(by_key.begin(), by_key.end(), 0);
-    std::sort(by_key.begin(), by_key.end(),
-              [&](Index a, Index b) { return key[static_cast<std::size_t>(a)] < key[static_cast<std::size_t>(b)]; });
+    std::sort(by_key.begin(), by_key.end(), [&](Index a, Index b) {
+        return key[static_cast<std::size_t>(a)] < key[static_cast<std::size_t>(b)];
+    });
     rank_.assign(nc, 0);
-    for (std::size_t r = 0; r < nc; ++r) rank_[static_cast<std::size_t>(by_key[r])] = static_cast<Index>(r);
+    for (std::size_t r = 0; r < nc; ++r)
+        rank_[static_cast<std::size_t>(by_key[r])] = static_cast<Index>(r);
 
     stencil_.assign(nc * kMaxRangesPerCell, 0);
     stencil_count_.assign(nc, 0);
@@ -91,7 +93,8 @@ BinResult CellList::sort_and_build(const CellGrid& grid, ParticleStore& store, c
         const Index b = static_cast<Index>(static_cast<long long>(n) * t / tn);
         const Index e = static_cast<Index>(static_cast<long long>(n) * (t + 1) / tn);
         Index* h = hist_.data() + static_cast<std::ptrdiff_t>(t) * nc;
-        for (Index i = b; i < e; ++i) ++h[rank_[static_cast<std::size_t>(i)]];
+        for (Index i = b; i < e; ++i)
+            ++h[rank_[static_cast<std::size_t>(i)]];
 #pragma omp barrier
 #pragma omp single
         {
@@ -108,7 +111,8 @@ BinResult CellList::sort_and_build(const CellGrid& grid, ParticleStore& store, c
             }
             cell_begin_[static_cast<std::size_t>(nc)] = offset;
         }
-        for (Index i = b; i < e; ++i) perm_[static_cast<std::size_t>(h[rank_[static_cast<std::size_t>(i)]]++)] = i;
+        for (Index i = b; i < e; ++i)
+            perm_[static_cast<std::size_t>(h[rank_[static_cast<std::size_t>(i)]]++)] = i;
     }
     store.reorder(perm_, all_fields);
     build_ranges(grid, n);
@@ -141,7 +145,8 @@ void CellList::build_ranges(const CellGrid& grid, Index n) {
     const Index* begin = cell_begin_.data();
 #pragma omp parallel for default(none) shared(grid, nc, begin, n) schedule(static)
     for (Index c = 0; c < nc; ++c) {
-        for (Index i = begin[c]; i < begin[c + 1]; ++i) cell_of_[static_cast<std::size_t>(i)] = c;
+        for (Index i = begin[c]; i < begin[c + 1]; ++i)
+            cell_of_[static_cast<std::size_t>(i)] = c;
         IndexRange* out = ranges_.data() + static_cast<std::ptrdiff_t>(c) * kMaxRangesPerCell;
         int k = 0;
         for (const Index s : grid.stencil_ranks(c)) {

@@ -8,13 +8,13 @@
 /// memory are merged). Kernels see only `CellListView`.
 #pragma once
 
+#include "engine/aligned.hpp"
+#include "engine/types.hpp"
+
 #include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
-
-#include "engine/aligned.hpp"
-#include "engine/types.hpp"
 
 namespace wcmps {
 
@@ -39,9 +39,9 @@ inline constexpr Index kRangeAlignment = 8;
 
 /// The read-only view that neighbour kernels receive.
 struct CellListView {
-    const Index* WCMPS_RESTRICT cell_of = nullptr;      ///< rank of each particle's cell
+    const Index* WCMPS_RESTRICT cell_of = nullptr;         ///< rank of each particle's cell
     const std::uint8_t* WCMPS_RESTRICT nranges = nullptr;  ///< ranges in each cell's stencil
-    const IndexRange* WCMPS_RESTRICT ranges = nullptr;  ///< kMaxRangesPerCell per cell
+    const IndexRange* WCMPS_RESTRICT ranges = nullptr;     ///< kMaxRangesPerCell per cell
 
     /// Contiguous ranges of particles that include every particle within one cell size of
     /// particle i (and some farther ones), aligned to kRangeAlignment, ascending, disjoint.
@@ -54,7 +54,7 @@ struct CellListView {
 
 /// Geometry of the background grid: covers [x0, x0 + nx h) x [y0, y0 + ny h).
 class CellGrid {
-public:
+  public:
     CellGrid() = default;
     /// `cell_size` must be at least the largest interaction radius (plus a skin).
     CellGrid(Real x0, Real y0, Real x1, Real y1, Real cell_size, CellOrder order);
@@ -87,12 +87,12 @@ public:
                 static_cast<std::size_t>(stencil_count_[static_cast<std::size_t>(rank)])};
     }
 
-private:
+  private:
     Real x0_ = 0, y0_ = 0, h_ = 1, inv_h_ = 1;
     Index nx_ = 0, ny_ = 0;
     CellOrder order_ = CellOrder::Morton;
-    std::vector<Index> rank_;           // (cy * nx + cx) -> rank
-    std::vector<Index> stencil_;        // rank -> sorted stencil ranks, stride 9
+    std::vector<Index> rank_;     // (cy * nx + cx) -> rank
+    std::vector<Index> stencil_;  // rank -> sorted stencil ranks, stride 9
     std::vector<std::uint8_t> stencil_count_;
 };
 
@@ -103,7 +103,7 @@ struct BinResult {
 
 /// The cell-linked list over particles sorted by cell rank.
 class CellList {
-public:
+  public:
     /// Compute the cell rank of every particle from (x, y), stable-sort all particles by it
     /// (counting sort: the order inside a cell is the previous order, so the result is unique
     /// and independent of the thread count), permute every persistent field of `store` (every
@@ -116,22 +116,20 @@ public:
     /// rank (e.g. a lattice created in cell order). Returns false if they are not.
     bool build_sorted(const CellGrid& grid, const Real* x, const Real* y, Index n);
 
-    CellListView view() const {
-        return {cell_of_.data(), nranges_.data(), ranges_.data()};
-    }
+    CellListView view() const { return {cell_of_.data(), nranges_.data(), ranges_.data()}; }
     const AlignedVector<Index>& cell_begin() const { return cell_begin_; }
     std::span<const Index> permutation() const { return perm_; }
 
-private:
+  private:
     void build_ranges(const CellGrid& grid, Index n);
 
-    AlignedVector<Index> rank_;       // per particle (before sort)
-    AlignedVector<Index> perm_;       // gather permutation of the last sort
-    AlignedVector<Index> cell_begin_; // CSR over ranks, size num_cells + 1
-    AlignedVector<Index> cell_of_;    // per sorted particle
+    AlignedVector<Index> rank_;        // per particle (before sort)
+    AlignedVector<Index> perm_;        // gather permutation of the last sort
+    AlignedVector<Index> cell_begin_;  // CSR over ranks, size num_cells + 1
+    AlignedVector<Index> cell_of_;     // per sorted particle
     AlignedVector<std::uint8_t> nranges_;
     AlignedVector<IndexRange> ranges_;
-    std::vector<Index> hist_;         // per thread x per cell
+    std::vector<Index> hist_;  // per thread x per cell
 };
 
 }  // namespace wcmps

@@ -15,18 +15,18 @@ namespace wcmps {
 
 /// Real-valued per-particle fields.
 enum class RealField : int {
-    X,      ///< position x [m]
-    Y,      ///< position y [m]
-    U,      ///< velocity x [m/s]
-    V,      ///< velocity y [m/s]
-    P,      ///< pressure [Pa] (recomputed from n* every step)
-    N,      ///< particle number density at the predicted positions n* [1] (every step)
-    AxP,    ///< pressure acceleration x of the last corrector, -grad(p)_x / rho0 [m/s^2]
-    AyP,    ///< pressure acceleration y of the last corrector [m/s^2]
-    WallNx, ///< wall-layer particles: outward unit normal of the wall (into the wall), x [1]
-    WallNy, ///< y component; 0 for fluid and dummies
-    NuT,    ///< SPS eddy viscosity nu_t of the last step [m^2/s] (its gradient enters the next)
-    DivU,   ///< velocity divergence at t^n (diagnostic) [1/s]
+    X,       ///< position x [m]
+    Y,       ///< position y [m]
+    U,       ///< velocity x [m/s]
+    V,       ///< velocity y [m/s]
+    P,       ///< pressure [Pa] (recomputed from n* every step)
+    N,       ///< particle number density at the predicted positions n* [1] (every step)
+    AxP,     ///< pressure acceleration x of the last corrector, -grad(p)_x / rho0 [m/s^2]
+    AyP,     ///< pressure acceleration y of the last corrector [m/s^2]
+    WallNx,  ///< wall-layer particles: outward unit normal of the wall (into the wall), x [1]
+    WallNy,  ///< y component; 0 for fluid and dummies
+    NuT,     ///< SPS eddy viscosity nu_t of the last step [m^2/s] (its gradient enters the next)
+    DivU,    ///< velocity divergence at t^n (diagnostic) [1/s]
     // ---- scratch: valid only inside one step, never permuted, never checkpointed ----
     Xs,     ///< predicted position x* [m]
     Ys,     ///< predicted position y* [m]
@@ -72,32 +72,19 @@ inline constexpr int kNumRealFields = static_cast<int>(RealField::Count);
 inline constexpr int kNumIntFields = static_cast<int>(IntField::Count);
 
 inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
-    {"x", "m", FieldRole::Persistent},
-    {"y", "m", FieldRole::Persistent},
-    {"u", "m/s", FieldRole::Persistent},
-    {"v", "m/s", FieldRole::Persistent},
-    {"p", "Pa", FieldRole::Derived},
-    {"n", "1", FieldRole::Derived},
-    {"ax_p", "m/s^2", FieldRole::Persistent},
-    {"ay_p", "m/s^2", FieldRole::Persistent},
-    {"wall_nx", "1", FieldRole::Persistent},
-    {"wall_ny", "1", FieldRole::Persistent},
-    {"nu_t", "m^2/s", FieldRole::Persistent},
-    {"div_u", "1/s", FieldRole::Derived},
-    {"x_star", "m", FieldRole::Scratch},
-    {"y_star", "m", FieldRole::Scratch},
-    {"u_star", "m/s", FieldRole::Scratch},
-    {"v_star", "m/s", FieldRole::Scratch},
-    {"p_min", "Pa", FieldRole::Scratch},
-    {"lap_u", "1/(m s)", FieldRole::Scratch},
-    {"lap_v", "1/(m s)", FieldRole::Scratch},
-    {"du_dx", "1/s", FieldRole::Scratch},
-    {"shear_rate", "1/s", FieldRole::Scratch},
-    {"dv_dy", "1/s", FieldRole::Scratch},
-    {"ax_sps", "m/s^2", FieldRole::Scratch},
-    {"ay_sps", "m/s^2", FieldRole::Scratch},
-    {"du_coll", "m/s", FieldRole::Scratch},
-    {"dv_coll", "m/s", FieldRole::Scratch},
+    {"x", "m", FieldRole::Persistent},         {"y", "m", FieldRole::Persistent},
+    {"u", "m/s", FieldRole::Persistent},       {"v", "m/s", FieldRole::Persistent},
+    {"p", "Pa", FieldRole::Derived},           {"n", "1", FieldRole::Derived},
+    {"ax_p", "m/s^2", FieldRole::Persistent},  {"ay_p", "m/s^2", FieldRole::Persistent},
+    {"wall_nx", "1", FieldRole::Persistent},   {"wall_ny", "1", FieldRole::Persistent},
+    {"nu_t", "m^2/s", FieldRole::Persistent},  {"div_u", "1/s", FieldRole::Derived},
+    {"x_star", "m", FieldRole::Scratch},       {"y_star", "m", FieldRole::Scratch},
+    {"u_star", "m/s", FieldRole::Scratch},     {"v_star", "m/s", FieldRole::Scratch},
+    {"p_min", "Pa", FieldRole::Scratch},       {"lap_u", "1/(m s)", FieldRole::Scratch},
+    {"lap_v", "1/(m s)", FieldRole::Scratch},  {"du_dx", "1/s", FieldRole::Scratch},
+    {"shear_rate", "1/s", FieldRole::Scratch}, {"dv_dy", "1/s", FieldRole::Scratch},
+    {"ax_sps", "m/s^2", FieldRole::Scratch},   {"ay_sps", "m/s^2", FieldRole::Scratch},
+    {"du_coll", "m/s", FieldRole::Scratch},    {"dv_coll", "m/s", FieldRole::Scratch},
 }};
 
 inline constexpr std::array<FieldInfo, kNumIntFields> kIntFieldInfo{{
@@ -110,7 +97,11 @@ inline constexpr std::array<FieldInfo, kNumIntFields> kIntFieldInfo{{
     {"cell", "1", FieldRole::Scratch},
 }};
 
-constexpr const FieldInfo& info(RealField f) { return kRealFieldInfo[static_cast<int>(f)]; }
-constexpr const FieldInfo& info(IntField f) { return kIntFieldInfo[static_cast<int>(f)]; }
+constexpr const FieldInfo& info(RealField f) {
+    return kRealFieldInfo[static_cast<int>(f)];
+}
+constexpr const FieldInfo& info(IntField f) {
+    return kIntFieldInfo[static_cast<int>(f)];
+}
 
 }  // namespace wcmps

@@ -36,7 +36,11 @@ constexpr std::uint64_t encode(std::uint32_t ix, std::uint32_t iy) {
     return spread_bits(ix) | (spread_bits(iy) << 1);
 }
 
-constexpr std::uint32_t decode_x(std::uint64_t code) { return compact_bits(code); }
-constexpr std::uint32_t decode_y(std::uint64_t code) { return compact_bits(code >> 1); }
+constexpr std::uint32_t decode_x(std::uint64_t code) {
+    return compact_bits(code);
+}
+constexpr std::uint32_t decode_y(std::uint64_t code) {
+    return compact_bits(code >> 1);
+}
 
 }  // namespace wcmps::morton

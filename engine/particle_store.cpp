@@ -7,8 +7,10 @@
 namespace wcmps {
 
 void ParticleStore::resize(Index n) {
-    for (auto& a : real_) a.resize(static_cast<std::size_t>(n), Real(0));
-    for (auto& a : int_) a.resize(static_cast<std::size_t>(n), 0);
+    for (auto& a : real_)
+        a.resize(static_cast<std::size_t>(n), Real(0));
+    for (auto& a : int_)
+        a.resize(static_cast<std::size_t>(n), 0);
     size_ = n;
 }
 
@@ -16,7 +18,8 @@ namespace {
 template <class T>
 void permute_into(const T* WCMPS_RESTRICT src, T* WCMPS_RESTRICT dst, const Index* perm, Index n) {
 #pragma omp parallel for default(none) shared(src, dst, perm, n) schedule(static)
-    for (Index i = 0; i < n; ++i) dst[i] = src[perm[i]];
+    for (Index i = 0; i < n; ++i)
+        dst[i] = src[perm[i]];
 }
 }  // namespace
 
@@ -52,8 +55,10 @@ void ParticleStore::compact(std::span<const std::uint8_t> keep) {
     for (Index i = 0; i < size_; ++i) {
         if (!keep[static_cast<std::size_t>(i)]) continue;
         if (m != i) {
-            for (auto& a : real_) a[static_cast<std::size_t>(m)] = a[static_cast<std::size_t>(i)];
-            for (auto& a : int_) a[static_cast<std::size_t>(m)] = a[static_cast<std::size_t>(i)];
+            for (auto& a : real_)
+                a[static_cast<std::size_t>(m)] = a[static_cast<std::size_t>(i)];
+            for (auto& a : int_)
+                a[static_cast<std::size_t>(m)] = a[static_cast<std::size_t>(i)];
         }
         ++m;
     }

@@ -3,18 +3,18 @@
 /// \brief Owning structure-of-arrays storage of all particles, one aligned array per field.
 #pragma once
 
-#include <array>
-#include <cstdint>
-#include <span>
-
 #include "engine/aligned.hpp"
 #include "engine/fields.hpp"
 #include "engine/types.hpp"
 
+#include <array>
+#include <cstdint>
+#include <span>
+
 namespace wcmps {
 
 class ParticleStore {
-public:
+  public:
     ParticleStore() = default;
     explicit ParticleStore(Index n) { resize(n); }
 
@@ -49,7 +49,7 @@ public:
     /// Append one particle; all fields zero except the ones given.
     Index append(Kind kind, Real x, Real y, std::int32_t body);
 
-private:
+  private:
     Index size_ = 0;
     std::array<AlignedVector<Real>, kNumRealFields> real_;
     std::array<AlignedVector<std::int32_t>, kNumIntFields> int_;

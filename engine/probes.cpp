@@ -65,7 +65,8 @@ Real probe_front(const ParticleStore& s, Real l0) {
         std::vector<std::pair<Real, Real>> c;
         for (Index i = 0; i < s.size(); ++i)
             if (kind[i] == kFluid && x[i] > xmax - band) c.emplace_back(x[i], y[i]);
-        std::sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+        std::sort(c.begin(), c.end(),
+                  [](const auto& a, const auto& b) { return a.first > b.first; });
         for (std::size_t k = 0; k < c.size(); ++k) {
             if (c[k].first < xmax - band + Real(1.5) * l0) break;  // neighbours may lie outside
             for (std::size_t m = 0; m < c.size(); ++m) {
@@ -89,10 +90,18 @@ std::vector<std::string> ProbeSet::columns() const {
     std::vector<std::string> cols{"t_s"};
     for (const ProbeConfig& p : probes_) {
         switch (p.kind) {
-            case ProbeKind::Depth: cols.push_back(p.name + "_depth_m"); break;
-            case ProbeKind::WallPressure: cols.push_back(p.name + "_pressure_Pa"); break;
-            case ProbeKind::Front: cols.push_back(p.name + "_x_m"); break;
-            case ProbeKind::ColumnHeight: cols.push_back(p.name + "_height_m"); break;
+            case ProbeKind::Depth:
+                cols.push_back(p.name + "_depth_m");
+                break;
+            case ProbeKind::WallPressure:
+                cols.push_back(p.name + "_pressure_Pa");
+                break;
+            case ProbeKind::Front:
+                cols.push_back(p.name + "_x_m");
+                break;
+            case ProbeKind::ColumnHeight:
+                cols.push_back(p.name + "_height_m");
+                break;
         }
     }
     return cols;
@@ -110,10 +119,12 @@ std::vector<Real> ProbeSet::evaluate(const ParticleStore& s) const {
                 out.push_back(
                     probe_wall_pressure(s, p.wall, length_, p.y, p.diameter, l0_, p.source));
                 break;
-            case ProbeKind::Front: out.push_back(probe_front(s, l0_)); break;
+            case ProbeKind::Front:
+                out.push_back(probe_front(s, l0_));
+                break;
             case ProbeKind::ColumnHeight: {
-                const Real xg = p.wall == WallSide::Left ? Real(0.5) * p.width
-                                                         : length_ - Real(0.5) * p.width;
+                const Real xg =
+                    p.wall == WallSide::Left ? Real(0.5) * p.width : length_ - Real(0.5) * p.width;
                 out.push_back(probe_depth(s, xg, p.width, l0_, p.method));
                 break;
             }

@@ -4,12 +4,12 @@
 /// pressure averaged over a sensor's diameter, surge-front position, residual column height.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include "engine/case_config.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/scene.hpp"
+
+#include <string>
+#include <vector>
 
 namespace wcmps {
 
@@ -30,7 +30,7 @@ Real probe_wall_pressure(const ParticleStore& s, WallSide wall, Real length, Rea
 Real probe_front(const ParticleStore& s, Real l0);
 
 class ProbeSet {
-public:
+  public:
     ProbeSet(const CaseConfig& c, const SceneInfo& scene);
 
     /// CSV header names: t_s, then <probe>_<quantity>_<unit>.
@@ -39,7 +39,7 @@ public:
     std::vector<Real> evaluate(const ParticleStore& s) const;
     const std::vector<ProbeConfig>& probes() const { return probes_; }
 
-private:
+  private:
     std::vector<ProbeConfig> probes_;
     Real l0_, length_;
 };

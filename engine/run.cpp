@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "engine/run.hpp"
 
-#include <omp.h>
-#include <unistd.h>
+#include "engine/case_loader.hpp"
+#include "engine/io/snapshot_writer.hpp"
+#include "engine/probes.hpp"
+#include "engine/simulation.hpp"
 
 #include <nlohmann/json.hpp>
+#include <omp.h>
 #include <toml++/toml.h>
 
 #include <chrono>
@@ -14,11 +17,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
-
-#include "engine/case_loader.hpp"
-#include "engine/io/snapshot_writer.hpp"
-#include "engine/probes.hpp"
-#include "engine/simulation.hpp"
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -63,7 +62,7 @@ void write_text_atomic(const fs::path& path, const std::string& text) {
 
 /// Probe rows at a uniform interval, linearly interpolated between time steps.
 class ProbeRecorder {
-public:
+  public:
     ProbeRecorder(const fs::path& path, const ProbeSet& probes, Real interval)
         : probes_(probes), interval_(interval) {
         file_ = std::fopen(path.string().c_str(), "w");
@@ -92,7 +91,8 @@ public:
             const Real ts = static_cast<Real>(next_) * interval_;
             const Real a = t > prev_t_ ? (ts - prev_t_) / (t - prev_t_) : Real(1);
             std::vector<Real> v(cur.size());
-            for (std::size_t k = 0; k < cur.size(); ++k) v[k] = prev_[k] + a * (cur[k] - prev_[k]);
+            for (std::size_t k = 0; k < cur.size(); ++k)
+                v[k] = prev_[k] + a * (cur[k] - prev_[k]);
             row(ts, v);
             ++next_;
         }
@@ -101,10 +101,11 @@ public:
     }
     void flush() { std::fflush(file_); }
 
-private:
+  private:
     void row(Real t, const std::vector<Real>& v) {
         std::fprintf(file_, "%.7f", t);
-        for (const Real x : v) std::fprintf(file_, ",%.7g", x);
+        for (const Real x : v)
+            std::fprintf(file_, ",%.7g", x);
         std::fprintf(file_, "\n");
     }
     const ProbeSet& probes_;
@@ -123,7 +124,9 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
     json j;
     j["engine"] = {{"name", "wcmps"}, {"version", "0.1.0"}, {"method", "WC-MPS"}};
     j["status"] = status;
-    j["case"] = {{"name", cfg.name}, {"description", cfg.description}, {"source", cfg.source_path},
+    j["case"] = {{"name", cfg.name},
+                 {"description", cfg.description},
+                 {"source", cfg.source_path},
                  {"case_dir", cfg.case_dir}};
     j["parameters"] = toml_to_json(cfg.toml_text);
     j["derived"] = {
@@ -157,32 +160,39 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
     const double mass1 = sim.count(Kind::Fluid) * cfg.rho0 * d.l0 * d.l0;
     json lost = json::array();
     for (const LostParticle& p : sim.lost())
-        lost.push_back({{"id", p.id}, {"t_s", p.t}, {"x_m", p.x}, {"y_m", p.y}, {"reason", p.reason}});
-    j["run"] = {{"steps", sim.steps()},
-                {"simulated_time_s", sim.time()},
-                {"end_time_s", cfg.t_end},
-                {"wall_time_s", wall},
-                {"threads", omp_get_max_threads()},
-                {"particle_steps", particle_steps},
-                {"particle_steps_per_s", wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0},
-                {"dt_min_s", sim.dt_min()},
-                {"dt_max_s", sim.dt_max_seen()},
-                {"resorts", sim.resorts()},
-                {"collision_pairs", sim.collisions()},
-                {"peak_density_error", sim.peak_density_error()},
-                {"final_density_error", sim.density_error()},
-                {"fluid_mass_initial_kg_per_m", mass0},
-                {"fluid_mass_final_kg_per_m", mass1},
-                {"particles_lost", sim.lost().size()},
-                {"lost", lost},
-                {"outflow_particles", sim.outflow_count()},
-                {"snapshots", snapshots}};
+        lost.push_back(
+            {{"id", p.id}, {"t_s", p.t}, {"x_m", p.x}, {"y_m", p.y}, {"reason", p.reason}});
+    j["run"] = {
+        {"steps", sim.steps()},
+        {"simulated_time_s", sim.time()},
+        {"end_time_s", cfg.t_end},
+        {"wall_time_s", wall},
+        {"threads", omp_get_max_threads()},
+        {"particle_steps", particle_steps},
+        {"particle_steps_per_s", wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0},
+        {"dt_min_s", sim.dt_min()},
+        {"dt_max_s", sim.dt_max_seen()},
+        {"resorts", sim.resorts()},
+        {"collision_pairs", sim.collisions()},
+        {"peak_density_error", sim.peak_density_error()},
+        {"final_density_error", sim.density_error()},
+        {"fluid_mass_initial_kg_per_m", mass0},
+        {"fluid_mass_final_kg_per_m", mass1},
+        {"particles_lost", sim.lost().size()},
+        {"lost", lost},
+        {"outflow_particles", sim.outflow_count()},
+        {"snapshots", snapshots}};
     const PhaseTimes& pt = sim.phase_times();
-    j["phase_times_s"] = {{"sort_and_cell_list", pt.sort}, {"viscous", pt.viscous},
-                          {"sps", pt.sps},         {"predictor", pt.predictor},
-                          {"number_density", pt.density}, {"eos", pt.eos},
-                          {"p_min", pt.pmin},      {"pressure_gradient", pt.gradient},
-                          {"corrector", pt.corrector}, {"collision", pt.collision},
+    j["phase_times_s"] = {{"sort_and_cell_list", pt.sort},
+                          {"viscous", pt.viscous},
+                          {"sps", pt.sps},
+                          {"predictor", pt.predictor},
+                          {"number_density", pt.density},
+                          {"eos", pt.eos},
+                          {"p_min", pt.pmin},
+                          {"pressure_gradient", pt.gradient},
+                          {"corrector", pt.corrector},
+                          {"collision", pt.collision},
                           {"checks", pt.checks}};
     json probes = json::array();
     const ProbeSet ps(cfg, d.scene);
@@ -199,10 +209,14 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
     j["probes"] = probes;
     j["reference_time_origin_s"] = cfg.reference_time_origin;
     if (failure) {
-        j["failure"] = {{"kind", failure->kind}, {"message", failure->message},
-                        {"t_s", failure->t},     {"step", failure->step},
-                        {"particle_id", failure->id}, {"x_m", failure->x},
-                        {"y_m", failure->y},     {"last_good_snapshot", "snapshots/last_good.h5"},
+        j["failure"] = {{"kind", failure->kind},
+                        {"message", failure->message},
+                        {"t_s", failure->t},
+                        {"step", failure->step},
+                        {"particle_id", failure->id},
+                        {"x_m", failure->x},
+                        {"y_m", failure->y},
+                        {"last_good_snapshot", "snapshots/last_good.h5"},
                         {"last_good_time_s", sim.last_good_time()}};
     }
     j["outputs"] = {{"probes", "probes.csv"}, {"xdmf", "particles.xdmf"}, {"case", "case.toml"}};
@@ -217,10 +231,12 @@ void print_banner(const Simulation& sim, const CaseConfig& cfg) {
               << " dummy" << (s.n_gate ? " (" + std::to_string(s.n_gate) + " in the gate)" : "")
               << "; " << s.wall_layers << " wall layers (1 wall + " << s.wall_layers - 1
               << " dummy)\n"
-              << "  l0 = " << d.l0 << " m, re = " << cfg.re_over_l0 << " l0, n0 = "
-              << fmt("%.4f", d.n0) << ", lambda = " << fmt("%.4f", d.lambda / (d.l0 * d.l0))
-              << " l0^2 (lattice, " << d.lattice_neighbours << " neighbours)\n"
-              << "  c0 = " << fmt("%.3g", d.c0) << " m/s" << (d.c0_derived ? " (derived: 20 sqrt(gH))" : "")
+              << "  l0 = " << d.l0 << " m, re = " << cfg.re_over_l0
+              << " l0, n0 = " << fmt("%.4f", d.n0)
+              << ", lambda = " << fmt("%.4f", d.lambda / (d.l0 * d.l0)) << " l0^2 (lattice, "
+              << d.lattice_neighbours << " neighbours)\n"
+              << "  c0 = " << fmt("%.3g", d.c0) << " m/s"
+              << (d.c0_derived ? " (derived: 20 sqrt(gH))" : "")
               << ", B = " << fmt("%.4g", d.stiffness) << " Pa, dt = " << fmt("%.3g", d.dt_acoustic)
               << " s (C = " << cfg.courant << " acoustic limit), end time " << cfg.t_end << " s, "
               << omp_get_max_threads() << " threads\n";
@@ -240,7 +256,8 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     fs::remove_all(staging, ec);
     if (!fs::create_directories(staging / "snapshots", ec) || ec) {
         result.exit_code = kExitIoError;
-        result.message = "cannot create the output folder " + staging.string() + ": " + ec.message();
+        result.message =
+            "cannot create the output folder " + staging.string() + ": " + ec.message();
         return result;
     }
 
@@ -267,7 +284,8 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         if (sim.time() + 1e-12 >= next_snap || force) {
             std::snprintf(name, sizeof name, "snap_%05d", snap_index++);
             snapshot(sim.particles(), sim.time(), sim.steps(), name);
-            while (next_snap <= sim.time() + 1e-12) next_snap += cfg.snapshot_interval;
+            while (next_snap <= sim.time() + 1e-12)
+                next_snap += cfg.snapshot_interval;
         }
     };
     maybe_snapshot(false);
@@ -326,9 +344,9 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     }
     recorder.flush();
     const double wall = elapsed();
-    const auto summary = summary_json(sim, cfg, wall, particle_steps,
-                                      failure ? "failed" : "completed", failure,
-                                      static_cast<int>(snaps.size()));
+    const auto summary =
+        summary_json(sim, cfg, wall, particle_steps, failure ? "failed" : "completed", failure,
+                     static_cast<int>(snaps.size()));
     write_text_atomic(staging / "summary.json", summary.dump(2) + "\n");
 
     if (failure) {
@@ -341,13 +359,12 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         std::cerr << "wcmps: run stopped: " << failure->message << "\n"
                   << "wcmps: last good state (t = " << sim.last_good_time()
                   << " s) and the failed state are in " << result.out_dir
-                  << "/snapshots; earlier results in " << final_dir.string()
-                  << " are untouched\n";
+                  << "/snapshots; earlier results in " << final_dir.string() << " are untouched\n";
         return result;
     }
     // Swap the complete results into place; the previous ones are removed only afterwards.
-    const fs::path old = parent / ("." + final_dir.filename().string() + ".old-" +
-                                   std::to_string(getpid()));
+    const fs::path old =
+        parent / ("." + final_dir.filename().string() + ".old-" + std::to_string(getpid()));
     if (fs::exists(final_dir)) fs::rename(final_dir, old);
     fs::rename(staging, final_dir);
     fs::remove_all(old, ec);
@@ -356,8 +373,8 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         std::cerr << "wcmps: done in " << fmt("%.1f", wall) << " s, "
                   << fmt("%.2f", wall > 0 ? static_cast<double>(particle_steps) / wall / 1e6 : 0.0)
                   << " M particle-steps/s, peak density error "
-                  << fmt("%.3g", sim.peak_density_error()) << "; results in "
-                  << final_dir.string() << "\n";
+                  << fmt("%.3g", sim.peak_density_error()) << "; results in " << final_dir.string()
+                  << "\n";
     return result;
 }
 

@@ -5,9 +5,9 @@
 /// earlier result (it is kept beside it as <out>.failed).
 #pragma once
 
-#include <string>
-
 #include "engine/case_config.hpp"
+
+#include <string>
 
 namespace wcmps {
 
@@ -19,15 +19,15 @@ struct RunOptions {
 
 enum ExitCode : int {
     kExitOk = 0,
-    kExitBadInput = 2,   ///< malformed or impossible case (CaseError)
-    kExitBlowUp = 3,     ///< the run stopped: blow-up or escaping particles
-    kExitIoError = 4,    ///< could not write the results
+    kExitBadInput = 2,  ///< malformed or impossible case (CaseError)
+    kExitBlowUp = 3,    ///< the run stopped: blow-up or escaping particles
+    kExitIoError = 4,   ///< could not write the results
 };
 
 struct RunResult {
     int exit_code = kExitOk;
-    std::string out_dir;   ///< where the results are (the .failed folder after a failure)
-    std::string message;   ///< failure message, empty on success
+    std::string out_dir;  ///< where the results are (the .failed folder after a failure)
+    std::string message;  ///< failure message, empty on success
 };
 
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt);

@@ -26,7 +26,8 @@ Index lattice_count(Real extent, Real l0) {
 
 Real water_height(const CaseConfig& c) {
     Real h = 0;
-    for (const WaterBlock& b : c.water) h = std::max(h, b.y_max - b.y_min);
+    for (const WaterBlock& b : c.water)
+        h = std::max(h, b.y_max - b.y_min);
     return h;
 }
 
@@ -65,8 +66,8 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
             std::ostringstream os;
             os << "channel truncated from " << c.tank.length << " m to " << cut
                << " m: the front, at most 1.2 x 2 sqrt(g H) = "
-               << 2.4 * std::sqrt(c.g * s.water_height) << " m/s (Ritter), cannot pass x = "
-               << reach << " m before t = " << t_end << " s";
+               << 2.4 * std::sqrt(c.g * s.water_height)
+               << " m/s (Ritter), cannot pass x = " << reach << " m before t = " << t_end << " s";
             s.truncation_note = os.str();
         }
     }
@@ -106,7 +107,8 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
                 bool dup = false;
                 for (const WaterBlock& prev : c.water) {
                     if (&prev == &b) break;
-                    dup = dup || (x > prev.x_min && x < prev.x_max && y > prev.y_min && y < prev.y_max);
+                    dup = dup ||
+                          (x > prev.x_min && x < prev.x_max && y > prev.y_min && y < prev.y_max);
                 }
                 if (!dup) add(Kind::Fluid, x, y, -1);
             }
@@ -119,14 +121,16 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
     const Index ny_wall = lattice_count(H, l0);
     // Bottom, including the corner blocks below the side walls.
     std::vector<Real> xs;
-    for (int k = layers; k >= 1; --k) xs.push_back(-(k - Real(0.5)) * l0);
+    for (int k = layers; k >= 1; --k)
+        xs.push_back(-(k - Real(0.5)) * l0);
     for (Index i = 0;; ++i) {
         const Real x = (i + Real(0.5)) * l0;
         if (x >= L) break;
         xs.push_back(x);
     }
     if (right_wall)
-        for (int k = 1; k <= layers; ++k) xs.push_back(L + (k - Real(0.5)) * l0);
+        for (int k = 1; k <= layers; ++k)
+            xs.push_back(L + (k - Real(0.5)) * l0);
     for (int k = 1; k <= layers; ++k) {
         const Real y = -(k - Real(0.5)) * l0;
         for (const Real x : xs) {
@@ -172,7 +176,7 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
                 nx[i] = x[i] < gx0 + h + 1e-9 ? Real(1) : Real(-1);
                 continue;
             }
-            const bool floor = y[i] < 0, left = x[i] < 0, right = x[i] > L;
+            const bool floor = y[i] < 0, left = x[i]<0, right = x[i]> L;
             if (floor && left) {
                 nx[i] = -r2;
                 ny[i] = -r2;
@@ -216,7 +220,8 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
                     if (it == walls.end()) continue;
                     for (const Index j : it->second) {
                         if (body[j] != body[i]) continue;
-                        const Real d2 = (x[j] - x[i]) * (x[j] - x[i]) + (y[j] - y[i]) * (y[j] - y[i]);
+                        const Real d2 =
+                            (x[j] - x[i]) * (x[j] - x[i]) + (y[j] - y[i]) * (y[j] - y[i]);
                         if (d2 < best - 1e-12 * l0 * l0) {
                             best = d2;
                             arg = j;

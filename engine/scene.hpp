@@ -5,21 +5,21 @@
 /// wall layer is a closed ring, corners included) and an optional gate.
 #pragma once
 
-#include <string>
-
 #include "engine/case_config.hpp"
 #include "engine/particle_store.hpp"
+
+#include <string>
 
 namespace wcmps {
 
 struct SceneInfo {
-    int wall_layers = 0;        ///< wall layer + dummy layers
-    Real length = 0;            ///< modelled inner tank length [m] (after truncation)
+    int wall_layers = 0;  ///< wall layer + dummy layers
+    Real length = 0;      ///< modelled inner tank length [m] (after truncation)
     bool truncated = false;
     std::string truncation_note;
-    Real water_height = 0;      ///< tallest water column H [m]
+    Real water_height = 0;  ///< tallest water column H [m]
     Index n_fluid = 0, n_wall = 0, n_dummy = 0, n_gate = 0;
-    Real fluid_area = 0;        ///< n_fluid l0^2 [m^2]
+    Real fluid_area = 0;  ///< n_fluid l0^2 [m^2]
     // Box of the background grid (open above: higher particles share its top row); a fluid
     // particle leaving [x_lo, x_hi] x [y_lo, inf) (the centre lines of the wall layers) has
     // escaped the tank. Gate particles above y_hi are removed.

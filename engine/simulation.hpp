@@ -5,10 +5,6 @@
 /// pressure-gradient corrector; optional collision; checks for blow-up and escaping particles.
 #pragma once
 
-#include <stdexcept>
-#include <string>
-#include <vector>
-
 #include "engine/case_config.hpp"
 #include "engine/cell_list.hpp"
 #include "engine/particle_store.hpp"
@@ -16,25 +12,29 @@
 #include "kernels/pressure.hpp"
 #include "kernels/weight.hpp"
 
+#include <stdexcept>
+#include <string>
+#include <vector>
+
 namespace wcmps {
 
 /// Everything the engine derives from the case (printed at start, recorded in the summary).
 struct Derived {
-    Real l0 = 0;          ///< particle spacing [m]
-    Real re = 0;          ///< effective radius [m]
-    Real n0 = 0;          ///< lattice number density [1]
-    Real lambda = 0;      ///< Laplacian correction [m^2]
+    Real l0 = 0;      ///< particle spacing [m]
+    Real re = 0;      ///< effective radius [m]
+    Real n0 = 0;      ///< lattice number density [1]
+    Real lambda = 0;  ///< Laplacian correction [m^2]
     int lattice_neighbours = 0;
-    Real kappa = 1;       ///< lattice compression exponent, n ~ s^-kappa [1]
-    Real c0 = 0;          ///< sound speed [m/s]
+    Real kappa = 1;  ///< lattice compression exponent, n ~ s^-kappa [1]
+    Real c0 = 0;     ///< sound speed [m/s]
     bool c0_derived = false;
-    Real stiffness = 0;   ///< Tait B = rho0 c0^2 / gamma [Pa]
-    Real grad_coef = 0;   ///< d / n0 [1]
-    Real lap_coef = 0;    ///< 2d / (lambda n0) [1/m^2]
-    Real cell_size = 0;   ///< background cell size = re + skin [m]
-    Real skin = 0;        ///< allowed displacement margin of the cell list [m]
-    Real dt_acoustic = 0; ///< C l0 / c0 [s]
-    Real dt_body = 0;     ///< 0.25 sqrt(l0/g) [s]
+    Real stiffness = 0;    ///< Tait B = rho0 c0^2 / gamma [Pa]
+    Real grad_coef = 0;    ///< d / n0 [1]
+    Real lap_coef = 0;     ///< 2d / (lambda n0) [1/m^2]
+    Real cell_size = 0;    ///< background cell size = re + skin [m]
+    Real skin = 0;         ///< allowed displacement margin of the cell list [m]
+    Real dt_acoustic = 0;  ///< C l0 / c0 [s]
+    Real dt_body = 0;      ///< 0.25 sqrt(l0/g) [s]
     SceneInfo scene;
 };
 
@@ -46,7 +46,7 @@ struct LostParticle {
 
 /// Why a run stopped early: what, when and where.
 struct Failure {
-    std::string kind;     ///< "nan", "escape", "density", "velocity"
+    std::string kind;  ///< "nan", "escape", "density", "velocity"
     std::string message;
     Real t = 0;
     long step = 0;
@@ -55,11 +55,11 @@ struct Failure {
 };
 
 class SimulationFailure : public std::runtime_error {
-public:
+  public:
     explicit SimulationFailure(Failure f) : std::runtime_error(f.message), failure_(std::move(f)) {}
     const Failure& failure() const { return failure_; }
 
-private:
+  private:
     Failure failure_;
 };
 
@@ -74,7 +74,7 @@ struct PhaseTimes {
 };
 
 class Simulation {
-public:
+  public:
     static constexpr long kBackupInterval = 20;  ///< steps between copies of the last good state
 
     explicit Simulation(const CaseConfig& cfg);
@@ -99,7 +99,7 @@ public:
     Real dt_min() const { return dt_min_; }
     Real dt_max_seen() const { return dt_max_seen_; }
     Real u_max() const { return u_max_; }
-    Real density_error() const { return density_error_; }          ///< last step
+    Real density_error() const { return density_error_; }            ///< last step
     Real peak_density_error() const { return peak_density_error_; }  ///< over the run
     long long collisions() const { return collisions_; }
     long resorts() const { return resorts_; }
@@ -113,7 +113,7 @@ public:
     /// The time step the next call to step() will take [s].
     Real next_dt() const;
 
-private:
+  private:
     void derive();
     void sort_cells(const Real* x, const Real* y, bool all_fields);
     void check_state();

@@ -13,8 +13,8 @@
 
 namespace wcmps {
 
-using Real = double;          ///< all physical quantities, SI units
-using Index = std::int32_t;   ///< particle and cell indices
+using Real = double;            ///< all physical quantities, SI units
+using Index = std::int32_t;     ///< particle and cell indices
 inline constexpr int kDim = 2;  ///< space dimension d of the MPS operators (method.md §0)
 
 /// What a particle is. Values are stored in the Kind field (int32).

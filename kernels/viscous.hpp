@@ -42,8 +42,7 @@ void sps_eddy_viscosity(Index n, const std::int32_t* kind, const Real* dudx, con
 
 /// SPS acceleration beyond nu_t lap u (method.md §2): a_a = 2 S_ab (d nu_t / dx_b)   [m/s^2]
 void sps_acceleration(Index n, const std::int32_t* kind, const Real* dudx, const Real* shear,
-                      const Real* dvdy, const Real* gx_nut, const Real* gy_nut, Real* ax,
-                      Real* ay);
+                      const Real* dvdy, const Real* gx_nut, const Real* gy_nut, Real* ax, Real* ay);
 
 /// MPS gradient of a scalar field (method.md §0):
 ///   <grad phi>_i = (d/n0) sum_j (phi_j - phi_i)(r_j - r_i)/r_ij^2 w_ij

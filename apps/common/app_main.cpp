@@ -1,20 +1,19 @@
 // SPDX-License-Identifier: MIT
 #include "apps/common/app_main.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include "engine/case_loader.hpp"
+#include "engine/case_schema.hpp"
+#include "engine/run.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
 #include <iostream>
+#include <spawn.h>
 #include <string>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <vector>
-
-#include "engine/case_loader.hpp"
-#include "engine/case_schema.hpp"
-#include "engine/run.hpp"
 
 extern char** environ;
 
@@ -32,7 +31,8 @@ void draw_plots(const std::string& out_dir, bool quiet) {
     std::vector<std::string> args{WCMPS_PYTHON, script, out_dir};
     if (quiet) args.emplace_back("--quiet");
     std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
+    for (auto& a : args)
+        argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = 0;
     if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
@@ -54,14 +54,17 @@ int app_main(const AppInfo& info, int argc, char** argv) {
     std::vector<std::string> sets;
     bool quiet = false, no_plots = false, list_keys = false, print_case = false;
     cli.add_option("--case", case_file, "case file (TOML), see cases/README.md");
-    cli.add_option("--set", sets, "override any case key, KEY=VALUE (repeatable), e.g. --set time.end=0.5")
+    cli.add_option("--set", sets,
+                   "override any case key, KEY=VALUE (repeatable), e.g. --set time.end=0.5")
         ->expected(1)
         ->take_all();
     cli.add_option("--out", out_dir, "output folder (default: out/<case.name>)");
     cli.add_flag("--quiet", quiet, "no banner and no progress line");
     cli.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
-    cli.add_flag("--list-keys", list_keys, "print every case key (unit, default, meaning) and exit");
-    cli.add_flag("--print-case", print_case, "print the resolved case (all defaults filled) and exit");
+    cli.add_flag("--list-keys", list_keys,
+                 "print every case key (unit, default, meaning) and exit");
+    cli.add_flag("--print-case", print_case,
+                 "print the resolved case (all defaults filled) and exit");
     try {
         cli.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -7,11 +7,11 @@
 namespace wcmps::app {
 
 struct AppInfo {
-    const char* name;           ///< executable name
-    const char* description;    ///< one line for --help
-    const char* default_name;   ///< embedded case name
-    const char* default_dir;    ///< its folder (reference data)
-    const char* default_text;   ///< its TOML text
+    const char* name;          ///< executable name
+    const char* description;   ///< one line for --help
+    const char* default_name;  ///< embedded case name
+    const char* default_dir;   ///< its folder (reference data)
+    const char* default_text;  ///< its TOML text
 };
 
 /// Parse the command line, run the case, draw the plots. Returns the process exit status:

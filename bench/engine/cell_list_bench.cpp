@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Morton sort (counting sort by cell rank + permutation of every field) and cell-list build.
-#include <benchmark/benchmark.h>
-
 #include "bench/support/fixtures.hpp"
+
+#include <benchmark/benchmark.h>
 
 namespace wcmps::bench {
 

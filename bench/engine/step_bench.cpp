@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 // A whole WC-MPS step on the Zhou dam break scaled to N particles (l0 from N).
-#include <benchmark/benchmark.h>
-
-#include <cmath>
-
 #include "bench/support/fixtures.hpp"
 #include "engine/case_loader.hpp"
 #include "engine/simulation.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
 
 namespace wcmps::bench {
 
@@ -19,8 +19,10 @@ static void BM_WholeStep(benchmark::State& state) {
                                   {"particles.spacing=" + std::to_string(l0), "time.end=100"});
     Simulation sim(c);
     sim.keep_last_good(false);
-    for (int k = 0; k < 20; ++k) sim.step();  // leave the lattice
-    for (auto _ : state) sim.step();
+    for (int k = 0; k < 20; ++k)
+        sim.step();  // leave the lattice
+    for (auto _ : state)
+        sim.step();
     state.counters["particles"] = sim.particles().size();
     set_rates(state, sim.particles().size(), 0);
 }

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
 // Neighbour kernels at 1e4, 1e5, 1e6 particles, 1 and 2 threads.
-#include <benchmark/benchmark.h>
-
-#include <memory>
-
 #include "bench/support/fixtures.hpp"
 #include "kernels/collision.hpp"
 #include "kernels/number_density.hpp"
 #include "kernels/pressure.hpp"
 #include "kernels/viscous.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
 
 namespace wcmps::bench {
 
@@ -95,8 +95,11 @@ static void BM_Collision(benchmark::State& state) {
     set_rates(state, b.size(), b.pairs());
 }
 
-#define WCMPS_KERNEL_BENCH(fn) \
-    BENCHMARK(fn)->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})->UseRealTime()->Unit(benchmark::kMicrosecond)
+#define WCMPS_KERNEL_BENCH(fn)                            \
+    BENCHMARK(fn)                                         \
+        ->ArgsProduct({{10000, 100000, 1000000}, {1, 2}}) \
+        ->UseRealTime()                                   \
+        ->Unit(benchmark::kMicrosecond)
 WCMPS_KERNEL_BENCH(BM_NumberDensity);
 WCMPS_KERNEL_BENCH(BM_PressureGradientCmpsI);
 WCMPS_KERNEL_BENCH(BM_PressureGradientCmpsIWithCollisionFlags);

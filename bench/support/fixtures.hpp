@@ -5,6 +5,11 @@
 /// Morton, row-major or random order, with their cell list and the MPS constants.
 #pragma once
 
+#include "engine/cell_list.hpp"
+#include "engine/particle_store.hpp"
+#include "kernels/lattice.hpp"
+#include "kernels/weight.hpp"
+
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -14,11 +19,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include "engine/cell_list.hpp"
-#include "engine/particle_store.hpp"
-#include "kernels/lattice.hpp"
-#include "kernels/weight.hpp"
 
 namespace wcmps::bench {
 

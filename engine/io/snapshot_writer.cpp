@@ -22,7 +22,7 @@ hid_t checked(hid_t id, const std::string& what) {
 
 /// RAII for HDF5 handles.
 class Handle {
-public:
+  public:
     Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
     ~Handle() {
         if (id_ >= 0) close_(id_);
@@ -31,7 +31,7 @@ public:
     Handle& operator=(const Handle&) = delete;
     operator hid_t() const { return id_; }
 
-private:
+  private:
     hid_t id_;
     herr_t (*close_)(hid_t);
 };
@@ -53,9 +53,8 @@ void scalar_attribute(hid_t obj, const char* name, hid_t type, T value) {
     check(H5Awrite(attr, type, &value), name);
 }
 
-void dataset(hid_t file, const std::string& name, hid_t mem_type, hid_t file_type,
-             const void* data, hsize_t n, hsize_t cols, const std::string& unit,
-             const std::string& what) {
+void dataset(hid_t file, const std::string& name, hid_t mem_type, hid_t file_type, const void* data,
+             hsize_t n, hsize_t cols, const std::string& unit, const std::string& what) {
     const hsize_t dims[2] = {n, cols};
     Handle space(checked(H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr), "space"), H5Sclose);
     Handle ds(checked(H5Dcreate2(file, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT,

@@ -4,10 +4,10 @@
 /// with its SI unit as an attribute) and the XDMF index that ParaView opens as a time series.
 #pragma once
 
+#include "engine/particle_store.hpp"
+
 #include <string>
 #include <vector>
-
-#include "engine/particle_store.hpp"
 
 namespace wcmps::io {
 

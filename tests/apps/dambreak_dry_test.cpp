@@ -1,9 +1,6 @@
 // SPDX-License-Identifier: MIT
 // apps/dambreak_dry as a user runs it: exit status, messages and outputs.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -12,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -26,7 +25,8 @@ Result run(const std::string& args) {
     FILE* p = popen(cmd.c_str(), "r");
     std::string out;
     std::array<char, 4096> buf{};
-    while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+    while (p && fgets(buf.data(), buf.size(), p))
+        out += buf.data();
     const int st = p ? pclose(p) : -1;
     return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }

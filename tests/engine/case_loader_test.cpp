@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "engine/case_loader.hpp"
 
+#include "engine/case_schema.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include "engine/case_schema.hpp"
 
 namespace wcmps {
 
@@ -77,9 +77,10 @@ TEST(CaseLoader, EverySchemaDefaultParsesAndRespectsItsRange) {
 }
 
 TEST(CaseLoader, SetOverridesUseTheSchemaKeyNames) {
-    const CaseConfig c = load(kMinimal, {"time.end=0.5", "particles.spacing=0.02",
-                                         "eos.sound_speed=25", "mps.gradient=cmps",
-                                         "sps.enabled=false", "probes.g.kind=depth", "probes.g.x=0.5"});
+    const CaseConfig c =
+        load(kMinimal,
+             {"time.end=0.5", "particles.spacing=0.02", "eos.sound_speed=25", "mps.gradient=cmps",
+              "sps.enabled=false", "probes.g.kind=depth", "probes.g.x=0.5"});
     EXPECT_DOUBLE_EQ(c.t_end, 0.5);
     EXPECT_DOUBLE_EQ(c.spacing, 0.02);
     ASSERT_TRUE(c.sound_speed);
@@ -168,7 +169,8 @@ TEST(CaseLoader, FileThatDoesNotExist) {
 }
 
 TEST(CaseLoader, ShippedZhouCaseLoads) {
-    const CaseConfig c = load_case_file(std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml");
+    const CaseConfig c =
+        load_case_file(std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml");
     EXPECT_EQ(c.name, "zhou_1999");
     EXPECT_DOUBLE_EQ(c.tank.length, 3.22);
     EXPECT_EQ(c.probes.size(), 4u);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/cell_list.hpp"
 
+#include "engine/particle_store.hpp"
+
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -9,8 +11,6 @@
 #include <set>
 #include <vector>
 
-#include "engine/particle_store.hpp"
-
 namespace wcmps {
 
 namespace {
@@ -18,7 +18,8 @@ ParticleStore random_particles(Index n, Real lx, Real ly, unsigned seed) {
     ParticleStore s;
     std::mt19937 rng(seed);
     std::uniform_real_distribution<Real> ux(0, lx), uy(0, ly);
-    for (Index i = 0; i < n; ++i) s.append(Kind::Fluid, ux(rng), uy(rng), -1);
+    for (Index i = 0; i < n; ++i)
+        s.append(Kind::Fluid, ux(rng), uy(rng), -1);
     return s;
 }
 }  // namespace
@@ -29,7 +30,8 @@ TEST(CellList, FindsExactlyTheBruteForceNeighbourSet) {
         const Real h = 0.047;
         const CellGrid grid(-0.01, -0.01, 1.01, 0.61, h, order);
         CellList cl;
-        ASSERT_TRUE(cl.sort_and_build(grid, s, s.data(RealField::X), s.data(RealField::Y)).outside.empty());
+        ASSERT_TRUE(
+            cl.sort_and_build(grid, s, s.data(RealField::X), s.data(RealField::Y)).outside.empty());
         const Real* x = s.data(RealField::X);
         const Real* y = s.data(RealField::Y);
         const CellListView v = cl.view();
@@ -37,7 +39,8 @@ TEST(CellList, FindsExactlyTheBruteForceNeighbourSet) {
             std::set<Index> found, brute;
             for (const IndexRange r : v.stencil(i))
                 for (Index j = r.begin; j < r.end; ++j)
-                    if (j != i && (x[j] - x[i]) * (x[j] - x[i]) + (y[j] - y[i]) * (y[j] - y[i]) < h * h) {
+                    if (j != i &&
+                        (x[j] - x[i]) * (x[j] - x[i]) + (y[j] - y[i]) * (y[j] - y[i]) < h * h) {
                         EXPECT_TRUE(found.insert(j).second) << "particle listed twice";
                     }
             for (Index j = 0; j < s.size(); ++j)
@@ -113,7 +116,8 @@ TEST(CellList, NeighboursAboveTheGridAreStillFound) {
     s.append(Kind::Fluid, 0.51, 0.95, -1);
     const CellGrid grid(0, 0, 1, 1, 0.1, CellOrder::Morton);
     CellList cl;
-    ASSERT_TRUE(cl.sort_and_build(grid, s, s.data(RealField::X), s.data(RealField::Y)).outside.empty());
+    ASSERT_TRUE(
+        cl.sort_and_build(grid, s, s.data(RealField::X), s.data(RealField::Y)).outside.empty());
     int close_pairs = 0;
     for (Index i = 0; i < 3; ++i)
         for (const IndexRange r : cl.view().stencil(i))
@@ -129,7 +133,8 @@ TEST(CellGrid, MortonRanksAreAPermutationInZOrder) {
     const CellGrid grid(0, 0, 0.4, 0.4, 0.1, CellOrder::Morton);  // 4 x 4 cells
     std::vector<Index> ranks;
     for (Index cy = 0; cy < 4; ++cy)
-        for (Index cx = 0; cx < 4; ++cx) ranks.push_back(grid.rank_of(0.05 + 0.1 * cx, 0.05 + 0.1 * cy));
+        for (Index cx = 0; cx < 4; ++cx)
+            ranks.push_back(grid.rank_of(0.05 + 0.1 * cx, 0.05 + 0.1 * cy));
     const std::vector<Index> z{0, 1, 4, 5, 2, 3, 6, 7, 8, 9, 12, 13, 10, 11, 14, 15};
     EXPECT_EQ(ranks, z);
 }
@@ -144,7 +149,8 @@ TEST(CellList, ResultIsIndependentOfThreadCount) {
     omp_set_num_threads(std::max(2, nt));
     cb.sort_and_build(grid, b, b.data(RealField::X), b.data(RealField::Y));
     omp_set_num_threads(nt);
-    for (Index i = 0; i < a.size(); ++i) ASSERT_EQ(a.data(IntField::Id)[i], b.data(IntField::Id)[i]);
+    for (Index i = 0; i < a.size(); ++i)
+        ASSERT_EQ(a.data(IntField::Id)[i], b.data(IntField::Id)[i]);
 }
 
 }  // namespace wcmps

@@ -32,10 +32,11 @@ TEST(Morton, DecodeInvertsEncode) {
 
 TEST(Morton, ZOrderOfA4x4Block) {
     // The 4 x 4 block is traversed as four 2 x 2 Z's.
-    const std::uint64_t expected[4][4] = {{0, 1, 4, 5}, {2, 3, 6, 7}, {8, 9, 12, 13},
-                                          {10, 11, 14, 15}};
+    const std::uint64_t expected[4][4] = {
+        {0, 1, 4, 5}, {2, 3, 6, 7}, {8, 9, 12, 13}, {10, 11, 14, 15}};
     for (std::uint32_t y = 0; y < 4; ++y)
-        for (std::uint32_t x = 0; x < 4; ++x) EXPECT_EQ(encode(x, y), expected[y][x]);
+        for (std::uint32_t x = 0; x < 4; ++x)
+            EXPECT_EQ(encode(x, y), expected[y][x]);
 }
 
 static_assert(encode(3, 5) == 39, "encode is constexpr");

@@ -12,8 +12,10 @@ namespace {
 /// Fill every field of particle i with a value that encodes (field, id).
 void fill(ParticleStore& s) {
     for (Index i = 0; i < s.size(); ++i) {
-        for (int f = 0; f < kNumRealFields; ++f) s.data(static_cast<RealField>(f))[i] = 1000.0 * f + i;
-        for (int f = 0; f < kNumIntFields; ++f) s.data(static_cast<IntField>(f))[i] = 1000 * f + i;
+        for (int f = 0; f < kNumRealFields; ++f)
+            s.data(static_cast<RealField>(f))[i] = 1000.0 * f + i;
+        for (int f = 0; f < kNumIntFields; ++f)
+            s.data(static_cast<IntField>(f))[i] = 1000 * f + i;
     }
 }
 }  // namespace

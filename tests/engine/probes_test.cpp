@@ -10,7 +10,8 @@ namespace {
 ParticleStore column(Real x0, int cols, int rows, Real l0) {
     ParticleStore s;
     for (int j = 0; j < rows; ++j)
-        for (int i = 0; i < cols; ++i) s.append(Kind::Fluid, x0 + (i + 0.5) * l0, (j + 0.5) * l0, -1);
+        for (int i = 0; i < cols; ++i)
+            s.append(Kind::Fluid, x0 + (i + 0.5) * l0, (j + 0.5) * l0, -1);
     return s;
 }
 }  // namespace
@@ -45,7 +46,8 @@ TEST(Probes, WallPressureAveragesOverTheSensorDiameter) {
     // Sensor centred at 0.105 m, diameter 0.05 m: rows 8..12 (y = 0.085 .. 0.125): 10000 Pa.
     EXPECT_NEAR(probe_wall_pressure(s, WallSide::Right, L, 0.105, 0.05, l0, PressureSource::Wall),
                 10000.0, 1e-9);
-    EXPECT_EQ(probe_wall_pressure(s, WallSide::Left, L, 0.105, 0.05, l0, PressureSource::Wall), 0.0);
+    EXPECT_EQ(probe_wall_pressure(s, WallSide::Left, L, 0.105, 0.05, l0, PressureSource::Wall),
+              0.0);
 }
 
 TEST(Probes, FrontSkipsIsolatedDrops) {
@@ -55,6 +57,28 @@ TEST(Probes, FrontSkipsIsolatedDrops) {
     EXPECT_NEAR(probe_front(s, l0), 0.295, 1e-12);
     s.append(Kind::Fluid, 0.61, 0.005, -1);  // now a pair: it counts
     EXPECT_NEAR(probe_front(s, l0), 0.61, 1e-12);
+}
+
+TEST(Probes, ColumnHeightReadsTheStripAtTheWall) {
+    // A residual column of 0.3 m at the left wall and a 0.05 m layer beyond: the column-height
+    // gauge takes the strip [0, 4 l0] next to the wall.
+    const Real l0 = 0.01;
+    ParticleStore s = column(0.0, 6, 30, l0);
+    for (int j = 0; j < 5; ++j)
+        for (int i = 6; i < 40; ++i)
+            s.append(Kind::Fluid, (i + 0.5) * l0, (j + 0.5) * l0, -1);
+    CaseConfig c;
+    c.spacing = l0;
+    ProbeConfig h;
+    h.name = "H";
+    h.kind = ProbeKind::ColumnHeight;
+    h.wall = WallSide::Left;
+    c.probes = {h};
+    SceneInfo scene;
+    scene.length = 1.0;
+    const ProbeSet set(c, scene);
+    EXPECT_NEAR(set.evaluate(s)[0], 0.30, 1e-12);
+    EXPECT_EQ(set.columns()[1], "H_height_m");
 }
 
 TEST(Probes, SetColumnsNameProbeQuantityAndUnit) {

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "engine/scene.hpp"
 
+#include "engine/case_loader.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
-
-#include "engine/case_loader.hpp"
 
 namespace wcmps {
 
@@ -32,7 +32,8 @@ end = 10.0
 }
 std::size_t count(const ParticleStore& s, Kind k) {
     std::size_t c = 0;
-    for (Index i = 0; i < s.size(); ++i) c += s.data(IntField::Kind)[i] == static_cast<std::int32_t>(k);
+    for (Index i = 0; i < s.size(); ++i)
+        c += s.data(IntField::Kind)[i] == static_cast<std::int32_t>(k);
     return c;
 }
 }  // namespace
@@ -41,7 +42,7 @@ TEST(Scene, DerivedWallLayersCoverTheSupport) {
     EXPECT_EQ(derived_wall_layers(0.04, 0.01, 0), 4);   // re = 4 l0: 1 wall + 3 dummy
     EXPECT_EQ(derived_wall_layers(0.031, 0.01, 0), 4);  // at least 4
     EXPECT_EQ(derived_wall_layers(0.05, 0.01, 0), 5);
-    EXPECT_EQ(derived_wall_layers(0.04, 0.01, 6), 6);   // requested
+    EXPECT_EQ(derived_wall_layers(0.04, 0.01, 6), 6);  // requested
 }
 
 TEST(Scene, CountsOfFluidWallAndDummyParticles) {
@@ -81,7 +82,8 @@ TEST(Scene, EveryDummyHasTheNearestWallParticleAsParent) {
     ParticleStore s;
     build_scene(small_case(), 0.04, 1e5, 1.0, s);
     std::map<std::int32_t, Index> by_id;
-    for (Index i = 0; i < s.size(); ++i) by_id[s.data(IntField::Id)[i]] = i;
+    for (Index i = 0; i < s.size(); ++i)
+        by_id[s.data(IntField::Id)[i]] = i;
     for (Index i = 0; i < s.size(); ++i) {
         if (s.data(IntField::Kind)[i] != kDummy) {
             EXPECT_EQ(s.data(IntField::Parent)[i], -1);
@@ -113,15 +115,18 @@ TEST(Scene, HydrostaticRowHeightCompressesByTheEquationOfState) {
     EXPECT_DOUBLE_EQ(hydrostatic_row_height(0.3, 0.6, 0.0, 7.0), 0.3);
     const Real a = 1000 * 9.81 / 1.75e5, D = 0.6, g = 7;
     const Real e = 1e-6, eta = 0.2;
-    const Real slope = (hydrostatic_row_height(eta + e, D, a, g) - hydrostatic_row_height(eta - e, D, a, g)) / (2 * e);
+    const Real slope =
+        (hydrostatic_row_height(eta + e, D, a, g) - hydrostatic_row_height(eta - e, D, a, g)) /
+        (2 * e);
     EXPECT_NEAR(slope, std::pow(1 + a * (D - eta), -1 / g), 1e-8);
     EXPECT_LT(hydrostatic_row_height(D, D, a, g), D);  // the column shrinks
 }
 
 TEST(Scene, GateIsAPlateWithWallFacesAndMovesAsBody1) {
     ParticleStore s;
-    const CaseConfig c = small_case({"gate.x=0.2", "gate.height=0.15", "gate.lift_speed=1.5",
-                                     "water.b.x_min=0.2", "water.b.x_max=0.5", "water.b.y_max=0.02"});
+    const CaseConfig c =
+        small_case({"gate.x=0.2", "gate.height=0.15", "gate.lift_speed=1.5", "water.b.x_min=0.2",
+                    "water.b.x_max=0.5", "water.b.y_max=0.02"});
     const SceneInfo info = build_scene(c, 0.04, 1e5, 1.0, s);
     EXPECT_EQ(info.n_gate, 4 * 15);
     for (Index i = 0; i < s.size(); ++i) {

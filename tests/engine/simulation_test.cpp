@@ -4,6 +4,8 @@
 // independence of the thread count.
 #include "engine/simulation.hpp"
 
+#include "engine/case_loader.hpp"
+
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -12,8 +14,6 @@
 #include <map>
 #include <string>
 #include <vector>
-
-#include "engine/case_loader.hpp"
 
 namespace wcmps {
 
@@ -36,7 +36,9 @@ sound_speed = 20.0
 end = 1.0
 )";
 
-std::string zhou_path() { return std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml"; }
+std::string zhou_path() {
+    return std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
+}
 
 Real total_energy(const Simulation& sim) {
     const ParticleStore& s = sim.particles();
@@ -73,7 +75,8 @@ TEST(Derived, SoundSpeedFromTheWaterHeightWhenAbsent) {
     const std::string text = kStill.substr(0, kStill.find("[eos]")) + "[time]\nend = 1.0\n";
     const Simulation sim(load_case_text(text, "still", "."));
     EXPECT_TRUE(sim.derived().c0_derived);
-    EXPECT_NEAR(sim.derived().c0, 20 * std::sqrt(9.81 * 0.3), 1e-12);  // 10 u_max, u_max = 2 sqrt(gH)
+    EXPECT_NEAR(sim.derived().c0, 20 * std::sqrt(9.81 * 0.3),
+                1e-12);  // 10 u_max, u_max = 2 sqrt(gH)
     EXPECT_NEAR(sim.derived().stiffness, 1000 * sim.derived().c0 * sim.derived().c0 / 7, 1e-6);
     EXPECT_NEAR(sim.derived().n0, 4.1983, 5e-5);
     EXPECT_EQ(sim.derived().scene.wall_layers, 4);
@@ -151,15 +154,17 @@ TEST(CoarseDamBreak, ConservesParticlesAndMassAndStaysBounded) {
 }
 
 TEST(BlowUp, TooLowSoundSpeedIsDetectedAsADensityError) {
-    CaseConfig c = load_case_file(zhou_path(), {"particles.spacing=0.03", "eos.sound_speed=1.0",
-                                                "time.end=1.0"});
+    CaseConfig c = load_case_file(
+        zhou_path(), {"particles.spacing=0.03", "eos.sound_speed=1.0", "time.end=1.0"});
     Simulation sim(c);
     try {
-        while (sim.time() < c.t_end) sim.step();
+        while (sim.time() < c.t_end)
+            sim.step();
         FAIL() << "no blow-up detected";
     } catch (const SimulationFailure& e) {
         EXPECT_EQ(e.failure().kind, "density");
-        EXPECT_NE(std::string(e.what()).find("exceeds limits.max_density_error"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("exceeds limits.max_density_error"),
+                  std::string::npos);
         EXPECT_GT(e.failure().t, 0.0);
         EXPECT_GE(e.failure().id, 0);
         EXPECT_LT(sim.last_good_time(), sim.time());
@@ -170,9 +175,9 @@ TEST(Escape, ParticleThroughAWallStopsTheRunOrIsRemovedWithinTheBudget) {
     // A particle moved behind the left wall, outside the tank but inside the grid (the wall
     // itself stops real particles: see the next test): only the detection is tested here.
     for (const int budget : {0, 3}) {
-        CaseConfig c = load_case_text(kStill, "still", ".",
-                                      {"limits.max_lost_particles=" + std::to_string(budget),
-                                       "mps.collision=false"});
+        CaseConfig c = load_case_text(
+            kStill, "still", ".",
+            {"limits.max_lost_particles=" + std::to_string(budget), "mps.collision=false"});
         Simulation sim(c);
         ParticleStore& s = sim.particles();
         Index shot = -1;
@@ -185,7 +190,8 @@ TEST(Escape, ParticleThroughAWallStopsTheRunOrIsRemovedWithinTheBudget) {
         s.data(RealField::U)[shot] = -1.0;
         s.data(RealField::X)[shot] = -0.06;
         try {
-            for (int k = 0; k < 20; ++k) sim.step();
+            for (int k = 0; k < 20; ++k)
+                sim.step();
             ASSERT_EQ(budget, 3) << "escape not detected";
             ASSERT_EQ(sim.lost().size(), 1u);
             EXPECT_EQ(sim.lost()[0].id, id);
@@ -207,7 +213,8 @@ TEST(Escape, WallFaceCollisionKeepsAParticleShotAtTheWallInside) {
     for (Index i = 0; i < s.size(); ++i)
         if (s.data(IntField::Kind)[i] == kFluid && s.data(RealField::X)[i] < 0.006)
             s.data(RealField::U)[i] = -3.0;  // the whole first column into the left wall
-    for (int k = 0; k < 200; ++k) sim.step();
+    for (int k = 0; k < 200; ++k)
+        sim.step();
     EXPECT_TRUE(sim.lost().empty());
     EXPECT_EQ(sim.count(Kind::Fluid), 1200);
 }
@@ -219,7 +226,8 @@ TEST(Threads, WholeRunIsIndependentOfTheThreadCount) {
     auto run = [&](int threads) {
         omp_set_num_threads(threads);
         Simulation sim(c);
-        for (int k = 0; k < 400; ++k) sim.step();
+        for (int k = 0; k < 400; ++k)
+            sim.step();
         return sim.particles();
     };
     const int nt = omp_get_max_threads();
@@ -227,7 +235,8 @@ TEST(Threads, WholeRunIsIndependentOfTheThreadCount) {
     omp_set_num_threads(nt);
     ASSERT_EQ(a.size(), b.size());
     for (const RealField f : {RealField::X, RealField::Y, RealField::U, RealField::V, RealField::P})
-        for (Index i = 0; i < a.size(); ++i) ASSERT_EQ(a.data(f)[i], b.data(f)[i]) << info(f).name;
+        for (Index i = 0; i < a.size(); ++i)
+            ASSERT_EQ(a.data(f)[i], b.data(f)[i]) << info(f).name;
 }
 
 }  // namespace wcmps

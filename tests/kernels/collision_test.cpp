@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/collision.hpp"
 
+#include "engine/particle_store.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
-
-#include "engine/particle_store.hpp"
 
 namespace wcmps::kernels {
 
@@ -37,9 +37,10 @@ TEST(Collision, HeadOnPairReversesApproachWithRestitution) {
     const Real* u = p.s.data(RealField::U);
     const Real* x = p.s.data(RealField::X);
     const Index a = x[0] < x[1] ? 0 : 1, b = 1 - a;
-    const Real ua = u[a] + du[static_cast<std::size_t>(a)], ub = u[b] + du[static_cast<std::size_t>(b)];
-    EXPECT_NEAR(ua + ub, 0.0, 1e-14);          // momentum conserved
-    EXPECT_NEAR(ub - ua, 0.2 * 2.0, 1e-14);    // separating at e times the approach speed
+    const Real ua = u[a] + du[static_cast<std::size_t>(a)],
+               ub = u[b] + du[static_cast<std::size_t>(b)];
+    EXPECT_NEAR(ua + ub, 0.0, 1e-14);        // momentum conserved
+    EXPECT_NEAR(ub - ua, 0.2 * 2.0, 1e-14);  // separating at e times the approach speed
     EXPECT_NEAR(dv[0], 0.0, 1e-15);
 }
 
@@ -49,13 +50,14 @@ TEST(Collision, SeparatingOrDistantPairsAreUntouched) {
     p.s.append(Kind::Fluid, 0.004, 0.0, -1);
     p.s.append(Kind::Fluid, 0.5, 0.5, -1);
     p.s.append(Kind::Fluid, 0.51, 0.5, -1);  // approaching, but farther than the distance
-    p.s.data(RealField::U)[0] = -1.0;       // 0 and 1 separate
+    p.s.data(RealField::U)[0] = -1.0;        // 0 and 1 separate
     p.s.data(RealField::U)[1] = 1.0;
     p.s.data(RealField::U)[2] = 1.0;
     p.sort();
     std::vector<Real> du, dv;
     EXPECT_EQ(p.run(0.005, 0.2, du, dv), 0);
-    for (const Real d : du) EXPECT_EQ(d, 0.0);
+    for (const Real d : du)
+        EXPECT_EQ(d, 0.0);
 }
 
 TEST(Collision, FixedWallTakesTheWholeImpulse) {
@@ -94,7 +96,8 @@ TEST(Collision, ParticleSlidingIntoTheGapBetweenWallParticlesIsReflected) {
     for (Index i = 0; i < p.s.size(); ++i)
         if (p.s.data(IntField::Kind)[i] == kFluid) p.s.data(RealField::U)[i] = -0.5;
     p.run(0.005, 0.2, du, dv);
-    for (const Real d : du) EXPECT_EQ(d, 0.0);
+    for (const Real d : du)
+        EXPECT_EQ(d, 0.0);
 }
 
 TEST(Collision, ConservesMomentumOfARandomCloud) {

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/lattice.hpp"
 
+#include "kernels/weight.hpp"
+
 #include <gtest/gtest.h>
 
-#include "kernels/weight.hpp"
+#include <string>
 
 namespace wcmps::kernels {
 
@@ -31,7 +33,12 @@ INSTANTIATE_TEST_SUITE_P(Method, LatticeTable,
                                            Row{true, 4.0, 4.1983, 2.7345, 0.1709},
                                            Row{false, 2.1, 6.5397, 1.3884, 0.3148},
                                            Row{false, 3.1, 18.9764, 2.4485, 0.2548},
-                                           Row{false, 4.0, 35.6092, 3.7071, 0.2317}));
+                                           Row{false, 4.0, 35.6092, 3.7071, 0.2317}),
+                         [](const ::testing::TestParamInfo<Row>& param_info) {
+                             const Row& r = param_info.param;
+                             return std::string(r.cubic ? "Cubic" : "Koshizuka") + "_re" +
+                                    std::to_string(static_cast<int>(r.re * 10)) + "tenths_l0";
+                         });
 
 TEST(Lattice, NeighbourCountsOfTheSquareLattice) {
     // Lattice points with 0 < |(a, b)| < 4: 48 in all; r = 4 exactly carries w = 0 and is not
@@ -62,11 +69,12 @@ TEST(Weight, CubicKernelShape) {
     EXPECT_DOUBLE_EQ(w.of_r(0), 1.0);
     EXPECT_DOUBLE_EQ(w.of_r(1.0), 0.125);
     EXPECT_DOUBLE_EQ(w.of_r(2.0), 0.0);
-    EXPECT_DOUBLE_EQ(w.masked(0.0), 0.0);   // self excluded
+    EXPECT_DOUBLE_EQ(w.masked(0.0), 0.0);  // self excluded
     EXPECT_DOUBLE_EQ(w.masked(1.0), 0.125);
-    EXPECT_DOUBLE_EQ(w.masked(4.0), 0.0);   // r = re
+    EXPECT_DOUBLE_EQ(w.masked(4.0), 0.0);  // r = re
     EXPECT_DOUBLE_EQ(w.masked(9.0), 0.0);
-    for (double r = 0.05; r < 2.0; r += 0.05) EXPECT_GT(w.of_r(r - 0.05), w.of_r(r));
+    for (double r = 0.05; r < 2.0; r += 0.05)
+        EXPECT_GT(w.of_r(r - 0.05), w.of_r(r));
 }
 
 TEST(Weight, KoshizukaKernelShape) {

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/number_density.hpp"
 
-#include <gtest/gtest.h>
-
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"
 #include "tests/support/lattice.hpp"
+
+#include <gtest/gtest.h>
 
 namespace wcmps::kernels {
 
@@ -18,7 +18,8 @@ TEST(NumberDensity, InteriorOfTheLatticeIsN0) {
     const Real n0 = square_lattice_constants(w, l0).n0;
     const auto in = lat.interior(4 * l0);
     ASSERT_FALSE(in.empty());
-    for (const Index i : in) EXPECT_NEAR(n[static_cast<std::size_t>(i)], n0, 1e-12);
+    for (const Index i : in)
+        EXPECT_NEAR(n[static_cast<std::size_t>(i)], n0, 1e-12);
 }
 
 TEST(NumberDensity, CornerHasAQuarterSupportAndEdgesHalf) {
@@ -29,9 +30,11 @@ TEST(NumberDensity, CornerHasAQuarterSupportAndEdgesHalf) {
     std::vector<Real> n(static_cast<std::size_t>(lat.size()));
     number_density(lat.size(), lat.x(), lat.y(), lat.cells.view(), w, n.data());
     Real quadrant = 0, axis = 0;
-    for (int a = 1; a < 4; ++a) axis += w.of_r(a);
     for (int a = 1; a < 4; ++a)
-        for (int b = 1; b < 4; ++b) quadrant += w.masked(a * a + b * b);
+        axis += w.of_r(a);
+    for (int a = 1; a < 4; ++a)
+        for (int b = 1; b < 4; ++b)
+            quadrant += w.masked(a * a + b * b);
     for (Index i = 0; i < lat.size(); ++i) {
         if (lat.x()[i] == 0 && lat.y()[i] == 0) {
             EXPECT_NEAR(n[static_cast<std::size_t>(i)], quadrant + 2 * axis, 1e-12);
@@ -44,13 +47,16 @@ TEST(NumberDensity, CornerHasAQuarterSupportAndEdgesHalf) {
 TEST(NumberDensity, OfKindSkipsOtherTargets) {
     test::Lattice lat(10, 10, 1.0, 4.2);
     std::int32_t* kind = lat.store.data(IntField::Kind);
-    for (Index i = 0; i < lat.size(); i += 2) kind[i] = kWall;
+    for (Index i = 0; i < lat.size(); i += 2)
+        kind[i] = kWall;
     std::vector<Real> a(static_cast<std::size_t>(lat.size())), b(a.size());
     const CubicWeight w(4.0);
     number_density(lat.size(), lat.x(), lat.y(), lat.cells.view(), w, a.data());
-    number_density_of_kind(lat.size(), lat.x(), lat.y(), kind, kFluid, lat.cells.view(), w, b.data());
+    number_density_of_kind(lat.size(), lat.x(), lat.y(), kind, kFluid, lat.cells.view(), w,
+                           b.data());
     for (Index i = 0; i < lat.size(); ++i)
-        EXPECT_EQ(b[static_cast<std::size_t>(i)], kind[i] == kFluid ? a[static_cast<std::size_t>(i)] : 0.0);
+        EXPECT_EQ(b[static_cast<std::size_t>(i)],
+                  kind[i] == kFluid ? a[static_cast<std::size_t>(i)] : 0.0);
 }
 
 }  // namespace wcmps::kernels

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/pressure.hpp"
 
-#include <gtest/gtest.h>
-
-#include <cmath>
-
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"
 #include "tests/support/lattice.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace wcmps::kernels {
 
@@ -43,7 +43,7 @@ TEST(Eos, FreeSurfaceClippingAndDummies) {
     EXPECT_EQ(p[2], 0.0);  // beta n0 < n* < n0: negative pressure clipped
     EXPECT_EQ(surf[2], 0);
     EXPECT_NEAR(p[3], tait_pressure(1.01, e), 1e-9);  // wall layer: EOS
-    EXPECT_EQ(p[4], 0.0);                           // dummy without pressure
+    EXPECT_EQ(p[4], 0.0);                             // dummy without pressure
     e.clip_negative = false;
     e.dummy_pressure = true;
     equation_of_state(5, nd, kind, e, p, surf);
@@ -82,8 +82,8 @@ struct GradSetup {
     }
     void run(GradientForm f) {
         pressure_gradient(f, lat.size(), lat.x(), lat.y(), p.data(), pmin.data(), nd.data(),
-                          lat.store.data(IntField::Kind), lat.cells.view(), w, kDim / n0,
-                          gx.data(), gy.data());
+                          lat.store.data(IntField::Kind), lat.cells.view(), w, kDim / n0, gx.data(),
+                          gy.data());
     }
 };
 }  // namespace
@@ -123,7 +123,8 @@ TEST(PressureGradient, NeighbourMinimum) {
         Real m = s.p[static_cast<std::size_t>(i)];
         for (Index j = 0; j < s.lat.size(); ++j) {
             const Real dx = s.lat.x()[j] - s.lat.x()[i], dy = s.lat.y()[j] - s.lat.y()[i];
-            if (dx * dx + dy * dy < s.w.re2 * (1 - 1e-9)) m = std::min(m, s.p[static_cast<std::size_t>(j)]);
+            if (dx * dx + dy * dy < s.w.re2 * (1 - 1e-9))
+                m = std::min(m, s.p[static_cast<std::size_t>(j)]);
         }
         EXPECT_DOUBLE_EQ(s.pmin[static_cast<std::size_t>(i)], m);
     }
@@ -148,7 +149,8 @@ TEST(PressureGradient, RepulsiveFormsPushApartAPairNextToTheFreeSurface) {
         p[i] = y > 0.01 ? 0.0 : 1000.0;
         if (y < 0.01) (x < 0.005 ? a : b) = i;
     }
-    for (const GradientForm f : {GradientForm::Symmetric, GradientForm::CmpsI, GradientForm::MinI}) {
+    for (const GradientForm f :
+         {GradientForm::Symmetric, GradientForm::CmpsI, GradientForm::MinI}) {
         pressure_gradient(f, 3, st.data(RealField::X), st.data(RealField::Y), p, pmin, nd,
                           st.data(IntField::Kind), cl.view(), w, 1.0, gx, gy);
         // -grad p points away from the neighbour: grad p of the left particle points right.

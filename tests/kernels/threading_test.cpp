@@ -1,17 +1,17 @@
 // SPDX-License-Identifier: MIT
 // Every kernel is in gather form: the result must be bitwise identical for 1 and 2 threads.
-#include <gtest/gtest.h>
-#include <omp.h>
-
-#include <functional>
-#include <vector>
-
 #include "kernels/collision.hpp"
 #include "kernels/number_density.hpp"
 #include "kernels/pressure.hpp"
 #include "kernels/viscous.hpp"
 #include "kernels/weight.hpp"
 #include "tests/support/lattice.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <functional>
+#include <vector>
 
 namespace wcmps::kernels {
 
@@ -51,7 +51,8 @@ struct Scene {
 
 void expect_bitwise_equal(const std::vector<Real>& a, const std::vector<Real>& b) {
     ASSERT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "index " << i;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        ASSERT_EQ(a[i], b[i]) << "index " << i;
 }
 }  // namespace
 
@@ -67,13 +68,14 @@ TEST(Threading, NumberDensity) {
 
 TEST(Threading, PressureGradientEveryForm) {
     Scene s;
-    for (const GradientForm f : {GradientForm::Plain, GradientForm::MinI, GradientForm::Symmetric,
-                                 GradientForm::Cmps, GradientForm::CmpsI, GradientForm::PndWeighted}) {
+    for (const GradientForm f :
+         {GradientForm::Plain, GradientForm::MinI, GradientForm::Symmetric, GradientForm::Cmps,
+          GradientForm::CmpsI, GradientForm::PndWeighted}) {
         auto [a, b] = both([&] {
             std::vector<Real> gx(s.n()), gy(s.n());
             pressure_gradient(f, s.lat.size(), s.lat.x(), s.lat.y(), s.p.data(), s.pmin.data(),
-                              s.nd.data(), s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w,
-                              0.5, gx.data(), gy.data());
+                              s.nd.data(), s.lat.store.data(IntField::Kind), s.lat.cells.view(),
+                              s.w, 0.5, gx.data(), gy.data());
             gx.insert(gx.end(), gy.begin(), gy.end());
             return gx;
         });

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/viscous.hpp"
 
-#include <gtest/gtest.h>
-
-#include <cmath>
-
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"
 #include "tests/support/lattice.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace wcmps::kernels {
 
@@ -29,8 +29,8 @@ TEST(ScalarGradient, LinearFieldIsExactOnLatticeInterior) {
     Field2D s;
     const auto phi = s.lat.sample([](Real x, Real y) { return 3.0 * x - 7.5 * y + 2.0; });
     std::vector<Real> gx(s.n()), gy(s.n());
-    scalar_gradient(s.lat.size(), s.lat.x(), s.lat.y(), phi.data(), nullptr, s.lat.cells.view(), s.w,
-                    s.grad_coef(), gx.data(), gy.data());
+    scalar_gradient(s.lat.size(), s.lat.x(), s.lat.y(), phi.data(), nullptr, s.lat.cells.view(),
+                    s.w, s.grad_coef(), gx.data(), gy.data());
     for (const Index i : s.lat.interior(4 * s.l0)) {
         EXPECT_NEAR(gx[static_cast<std::size_t>(i)], 3.0, 1e-10);
         EXPECT_NEAR(gy[static_cast<std::size_t>(i)], -7.5, 1e-10);
@@ -42,20 +42,22 @@ TEST(ScalarLaplacian, QuadraticFieldIsExactOnLatticeInterior) {
     Field2D s;
     const auto phi = s.lat.sample([](Real x, Real y) { return x * x + y * y + 0.3 * x; });
     std::vector<Real> lap(s.n());
-    scalar_laplacian(s.lat.size(), s.lat.x(), s.lat.y(), phi.data(), nullptr, s.lat.cells.view(), s.w,
-                     s.lap_coef(), lap.data());
-    for (const Index i : s.lat.interior(4 * s.l0)) EXPECT_NEAR(lap[static_cast<std::size_t>(i)], 4.0, 1e-8);
+    scalar_laplacian(s.lat.size(), s.lat.x(), s.lat.y(), phi.data(), nullptr, s.lat.cells.view(),
+                     s.w, s.lap_coef(), lap.data());
+    for (const Index i : s.lat.interior(4 * s.l0))
+        EXPECT_NEAR(lap[static_cast<std::size_t>(i)], 4.0, 1e-8);
 }
 
 TEST(ScalarLaplacian, AnisotropicQuadraticGivesTrace) {
     Field2D s;
     const auto phi = s.lat.sample([](Real x, Real y) { return 5 * x * x - 2 * y * y + x * y; });
     std::vector<Real> lap(s.n());
-    scalar_laplacian(s.lat.size(), s.lat.x(), s.lat.y(), phi.data(), nullptr, s.lat.cells.view(), s.w,
-                     s.lap_coef(), lap.data());
+    scalar_laplacian(s.lat.size(), s.lat.x(), s.lat.y(), phi.data(), nullptr, s.lat.cells.view(),
+                     s.w, s.lap_coef(), lap.data());
     // sum (phi_j - phi_i) w = 5 sum dx^2 w - 2 sum dy^2 w (odd and mixed terms cancel), and
     // sum dx^2 w = sum dy^2 w = lambda n0 / 2: the trace 2 (5 - 2) = 6 is exact too.
-    for (const Index i : s.lat.interior(4 * s.l0)) EXPECT_NEAR(lap[static_cast<std::size_t>(i)], 6.0, 1e-8);
+    for (const Index i : s.lat.interior(4 * s.l0))
+        EXPECT_NEAR(lap[static_cast<std::size_t>(i)], 6.0, 1e-8);
 }
 
 TEST(Divergence, LinearVelocityFieldIsExact) {
@@ -63,9 +65,10 @@ TEST(Divergence, LinearVelocityFieldIsExact) {
     const auto u = s.lat.sample([](Real x, Real y) { return 2 * x + 0.5 * y; });
     const auto v = s.lat.sample([](Real x, Real y) { return -x + 4 * y; });
     std::vector<Real> div(s.n());
-    divergence(s.lat.size(), s.lat.x(), s.lat.y(), u.data(), v.data(), nullptr, s.lat.cells.view(), s.w,
-               s.grad_coef(), div.data());
-    for (const Index i : s.lat.interior(4 * s.l0)) EXPECT_NEAR(div[static_cast<std::size_t>(i)], 6.0, 1e-10);
+    divergence(s.lat.size(), s.lat.x(), s.lat.y(), u.data(), v.data(), nullptr, s.lat.cells.view(),
+               s.w, s.grad_coef(), div.data());
+    for (const Index i : s.lat.interior(4 * s.l0))
+        EXPECT_NEAR(div[static_cast<std::size_t>(i)], 6.0, 1e-10);
 }
 
 TEST(VelocityDerivatives, GradientAndLaplacianOfAKnownField) {

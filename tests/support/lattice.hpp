@@ -4,13 +4,13 @@
 /// reference sums.
 #pragma once
 
+#include "engine/cell_list.hpp"
+#include "engine/particle_store.hpp"
+
 #include <cmath>
 #include <functional>
 #include <random>
 #include <vector>
-
-#include "engine/cell_list.hpp"
-#include "engine/particle_store.hpp"
 
 namespace wcmps::test {
 
@@ -28,14 +28,14 @@ struct Lattice {
         std::mt19937 rng(seed);
         std::uniform_real_distribution<Real> u(-jitter * l0, jitter * l0);
         for (Index j = 0; j < ny; ++j)
-            for (Index i = 0; i < nx; ++i) store.append(Kind::Fluid, i * l0 + u(rng), j * l0 + u(rng), -1);
+            for (Index i = 0; i < nx; ++i)
+                store.append(Kind::Fluid, i * l0 + u(rng), j * l0 + u(rng), -1);
         grid = CellGrid(-2 * l0 - cell, -2 * l0 - cell, nx * l0 + cell, ny * l0 + cell, cell,
                         CellOrder::Morton);
         sort();
     }
     void sort() {
-        cells.sort_and_build(grid, store, store.data(RealField::X), store.data(RealField::Y),
-                             true);
+        cells.sort_and_build(grid, store, store.data(RealField::X), store.data(RealField::Y), true);
     }
     Index size() const { return store.size(); }
     const Real* x() const { return store.data(RealField::X); }
@@ -51,7 +51,8 @@ struct Lattice {
     }
     std::vector<Real> sample(const std::function<Real(Real, Real)>& f) const {
         std::vector<Real> v(static_cast<std::size_t>(size()));
-        for (Index i = 0; i < size(); ++i) v[static_cast<std::size_t>(i)] = f(x()[i], y()[i]);
+        for (Index i = 0; i < size(); ++i)
+            v[static_cast<std::size_t>(i)] = f(x()[i], y()[i]);
         return v;
     }
 };

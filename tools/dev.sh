@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# One command does the whole set-up on a fresh Debian 12 machine: it installs the Debian
+# packages that are missing (apt-get, as root), configures and builds with CMake presets, then
+# runs what was asked.
+#
+#   tools/dev.sh run [app options]   build, then OMP_NUM_THREADS=2 apps/dambreak_dry (Zhou 1999)
+#   tools/dev.sh test                build, then the default test suite (ctest --preset release)
+#   tools/dev.sh sanitize            build with ASan + UBSan, then the unit tests under them
+#   tools/dev.sh validation          build, then the long validation runs (ctest label validation)
+#   tools/dev.sh bench [args]        build, then the Google Benchmark suite
+#   tools/dev.sh build               only install and build
+set -euo pipefail
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+what=${1:-}
+[ $# -gt 0 ] && shift
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libhdf5-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libbenchmark-dev
+  python3 python3-matplotlib python3-numpy python3-h5py
+)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "dev.sh: installing ${missing[*]}" >&2
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+build() {  # $1 = preset
+  install_missing
+  [ -f "build/$1/build.ninja" ] || cmake --preset "$1" >/dev/null
+  cmake --build --preset "$1"
+}
+
+case "$what" in
+  run)
+    build release
+    OMP_NUM_THREADS=${OMP_NUM_THREADS:-2} exec build/release/apps/dambreak_dry "$@"
+    ;;
+  test)
+    build release
+    exec ctest --preset release "$@"
+    ;;
+  sanitize)
+    build asan
+    exec ctest --preset asan "$@"
+    ;;
+  validation)
+    build release
+    exec ctest --preset validation "$@"
+    ;;
+  bench)
+    build release
+    OMP_NUM_THREADS=${OMP_NUM_THREADS:-2} exec build/release/bench/wcmps_bench "$@"
+    ;;
+  build)
+    build release
+    ;;
+  *)
+    sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
+    exit 2
+    ;;
+esac
