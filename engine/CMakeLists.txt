@@ -8,10 +8,11 @@ add_library(wcmps_engine
   simulation.cpp
   probes.cpp
   run.cpp
+  signal.cpp
   io/snapshot_writer.cpp
 )
 add_library(wcmps::engine ALIAS wcmps_engine)
 target_include_directories(wcmps_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wcmps_engine
-  PUBLIC wcmps_kernels wcmps_options tomlplusplus::tomlplusplus
+  PUBLIC wcmps_kernels wcmps_options tomlplusplus::tomlplusplus Eigen3::Eigen
   PRIVATE wcmps_warnings hdf5::hdf5 nlohmann_json::nlohmann_json)

@@ -36,15 +36,21 @@ install_missing() {
   $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
-build() {  # $1 = preset
+build() {  # $1 = preset, $2... = targets (default: all)
   install_missing
-  [ -f "build/$1/build.ninja" ] || cmake --preset "$1" >/dev/null
-  cmake --build --preset "$1"
+  local preset=$1
+  shift
+  [ -f "build/$preset/build.ninja" ] || cmake --preset "$preset" >/dev/null
+  if [ $# -gt 0 ]; then
+    cmake --build --preset "$preset" --target "$@"
+  else
+    cmake --build --preset "$preset"
+  fi
 }
 
 case "$what" in
   run)
-    build release
+    build release dambreak_dry
     OMP_NUM_THREADS=${OMP_NUM_THREADS:-2} exec build/release/apps/dambreak_dry "$@"
     ;;
   test)
@@ -60,7 +66,7 @@ case "$what" in
     exec ctest --preset validation "$@"
     ;;
   bench)
-    build release
+    build release wcmps_bench
     OMP_NUM_THREADS=${OMP_NUM_THREADS:-2} exec build/release/bench/wcmps_bench "$@"
     ;;
   build)
