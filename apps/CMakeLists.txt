@@ -21,3 +21,7 @@ target_compile_definitions(wcmps_app_common PRIVATE
 add_executable(dambreak_dry dambreak_dry.cpp)
 target_link_libraries(dambreak_dry PRIVATE wcmps_app_common wcmps_warnings)
 wcmps_embed_case(dambreak_dry zhou_1999)
+
+add_executable(dambreak_wet dambreak_wet.cpp)
+target_link_libraries(dambreak_wet PRIVATE wcmps_app_common wcmps_warnings)
+wcmps_embed_case(dambreak_wet janosi_2004)

@@ -9,6 +9,8 @@ add_library(wcmps_engine
   probes.cpp
   run.cpp
   signal.cpp
+  shallow_water.cpp
+  validation.cpp
   io/snapshot_writer.cpp
 )
 add_library(wcmps::engine ALIAS wcmps_engine)

@@ -46,7 +46,15 @@ struct GateConfig {
     bool instant = false;  ///< removed at lift_start instead of lifted
 };
 
-enum class ProbeKind { Depth, WallPressure, Front, ColumnHeight };
+enum class ProbeKind {
+    Depth,
+    WallPressure,
+    Front,
+    ColumnHeight,
+    Bore,
+    SurfaceProfile,
+    VelocityProfile,
+};
 enum class DepthMethod { Surface, Volume };
 enum class WallSide { Left, Right };
 enum class PressureSource { Wall, Fluid };
@@ -65,6 +73,13 @@ struct ProbeConfig {
     std::string peer_file;           ///< other solvers' series: <case_dir>/peers/*/<peer_file>
     Real reference_t_scale = 1;      ///< seconds per unit of the reference's time column
     Real reference_value_scale = 1;  ///< SI units per unit of the reference's value column
+    std::vector<Real> times;         ///< profiles: sampling times [s]
+    Real x_min = 0;                  ///< surface_profile: start [m]
+    Real x_max = -1;                 ///< surface_profile: end [m] (< 0: tank end)
+    Real threshold = 0;              ///< bore: depth marking the bore [m]
+    bool is_profile() const {
+        return kind == ProbeKind::SurfaceProfile || kind == ProbeKind::VelocityProfile;
+    }
 };
 
 struct CaseConfig {
@@ -113,6 +128,8 @@ struct CaseConfig {
 
     std::vector<ProbeConfig> probes;
     Real reference_time_origin = 0;  ///< time of release in the references' clock [s]
+    Real reference_lowpass_hz = 20;  ///< low-pass cut-off for the filtered errors [Hz]
+    std::optional<Real> reference_t_max;  ///< end of the error window [s]
 
     std::string toml_text;  ///< the resolved case (every key, defaults filled) as TOML
 };

@@ -98,6 +98,15 @@ void check_leaves(const toml::table& t, std::vector<std::string>& segs, std::str
                             "': names may not be empty or contain '.'");
         if (const toml::table* sub = node.as_table()) {
             check_leaves(*sub, segs, source);
+        } else if (node.is_array() && !std::any_of(case_schema().begin(), case_schema().end(),
+                                                   [&](const KeySpec& s) {
+                                                       return s.type == KeyType::NumberList &&
+                                                              matches(s.path, segs);
+                                                   })) {
+            bool known = false;
+            for (const KeySpec& s : case_schema()) known = known || matches(s.path, segs);
+            throw CaseError(where(node, source) + ": key '" + join(segs) + "': " +
+                            (known ? "must not be a list" : "unknown key"));
         } else {
             bool known = false;
             for (const KeySpec& s : case_schema())
@@ -213,6 +222,29 @@ bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& pare
         case KeyType::Boolean:
             if (!n->is_boolean()) fail(at, path, "must be true or false");
             break;
+        case KeyType::NumberList: {
+            toml::array* arr = n->as_array();
+            if (!arr) fail(at, path, "must be a list of numbers, e.g. [0.5, 1.0]");
+            if (arr->size() > 1000) fail(at, path, "has more than 1000 entries");
+            toml::array values;
+            for (const toml::node& e : *arr) {
+                double v = 0;
+                if (auto* i = e.as_integer())
+                    v = static_cast<double>(i->get());
+                else if (auto* f = e.as_floating_point())
+                    v = f->get();
+                else
+                    fail(at, path, "must be a list of numbers, e.g. [0.5, 1.0]");
+                if (!std::isfinite(v) || v < spec.min || v > spec.max) {
+                    std::ostringstream os;
+                    os << "entries must be finite and >= " << spec.min << " (got " << v << ")";
+                    fail(at, path, os.str());
+                }
+                values.push_back(v);
+            }
+            parent.insert_or_assign(leaf, std::move(values));
+            break;
+        }
         case KeyType::Text: {
             auto* s = n->as_string();
             if (!s) fail(at, path, "must be a string");
@@ -345,6 +377,8 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.max_density_error = real_at(t, "limits.max_density_error");
     c.max_lost_particles = static_cast<int>(int_at(t, "limits.max_lost_particles"));
     c.reference_time_origin = real_at(t, "reference.time_origin");
+    c.reference_lowpass_hz = real_at(t, "reference.lowpass_hz");
+    if (auto v = t.at_path("reference.t_max").value<double>()) c.reference_t_max = *v;
 
     const Real l0 = c.spacing;
     const Real L = c.tank.length, H = c.tank.height;
@@ -399,10 +433,36 @@ CaseConfig build(const toml::table& t, std::string_view source) {
             ProbeConfig pc;
             pc.name = std::string(k.str());
             const std::string kind = str_at(b, "kind");
-            pc.kind = kind == "wall_pressure"   ? ProbeKind::WallPressure
-                      : kind == "front"         ? ProbeKind::Front
-                      : kind == "column_height" ? ProbeKind::ColumnHeight
-                                                : ProbeKind::Depth;
+            pc.kind = kind == "wall_pressure"      ? ProbeKind::WallPressure
+                      : kind == "front"            ? ProbeKind::Front
+                      : kind == "column_height"    ? ProbeKind::ColumnHeight
+                      : kind == "bore"             ? ProbeKind::Bore
+                      : kind == "surface_profile"  ? ProbeKind::SurfaceProfile
+                      : kind == "velocity_profile" ? ProbeKind::VelocityProfile
+                                                   : ProbeKind::Depth;
+            if (const toml::array* ts = b["times"].as_array())
+                for (const toml::node& e : *ts) pc.times.push_back(e.value<double>().value());
+            std::sort(pc.times.begin(), pc.times.end());
+            if (auto v = b["x_min"].value<double>()) pc.x_min = *v;
+            pc.x_max = b["x_max"].value<double>().value_or(-1.0);
+            if (auto v = b["threshold"].value<double>()) pc.threshold = *v;
+            if (pc.is_profile() && pc.times.empty())
+                fail(source, key + ".times", "is required for a profile, e.g. times = [0.5, 1.0]");
+            if (!pc.is_profile() && !pc.times.empty())
+                fail(source, key + ".times", "applies to profiles only");
+            for (const double tk : pc.times)
+                if (tk > c.t_end) fail(source, key + ".times", "lies beyond time.end");
+            if (pc.kind == ProbeKind::Bore && !b.get("threshold"))
+                fail(source, key + ".threshold", "is required for a bore probe");
+            if (pc.kind == ProbeKind::VelocityProfile) {
+                if (!b.get("x")) fail(source, key + ".x", "is required for a velocity_profile");
+                pc.x = real_at(b, "x");
+                if (pc.x < 0 || pc.x > L) fail(source, key + ".x", "lies outside the tank");
+            }
+            if (str_at(b, "reference") == "shallow_water" &&
+                !(pc.kind == ProbeKind::Front || pc.kind == ProbeKind::Bore || pc.is_profile()))
+                fail(source, key + ".reference",
+                     "\"shallow_water\" applies to front, bore and profile probes");
             pc.width = real_at(b, "width");
             pc.wall = str_at(b, "wall") == "left" ? WallSide::Left : WallSide::Right;
             pc.method =

@@ -68,9 +68,15 @@ constexpr std::array kSchema{
     KeySpec{"limits.max_density_error", T::Number, "1", "0.2", 0, kInf, true, "", "blow-up bound on max |n*/n0 - 1| over interior fluid particles"},
     KeySpec{"limits.max_lost_particles", T::Integer, "1", "0", 0, kInf, false, "", "particles that may escape the tank (removed and reported) before the run stops"},
 
+    KeySpec{"reference.t_max", T::Number, "s", "-", 0, kInf, true, "", "errors against the references are computed on [0, t_max] (default: time.end)"},
+    KeySpec{"reference.lowpass_hz", T::Number, "Hz", "20.0", 0, kInf, true, "", "cut-off of the zero-phase low-pass applied to probe signals for the low-passed errors and for peaks"},
     KeySpec{"reference.time_origin", T::Number, "s", "0.0", -kInf, kInf, false, "", "release instant in the clock of the experimental series (subtracted from their time)"},
 
-    KeySpec{"probes.*.kind", T::Text, "", "", -kInf, kInf, false, "depth|wall_pressure|front|column_height", "depth: water depth at x; wall_pressure: wall pressure over a sensor; front: surge-front position; column_height: residual column height at a wall"},
+    KeySpec{"probes.*.kind", T::Text, "", "", -kInf, kInf, false, "depth|wall_pressure|front|column_height|bore|surface_profile|velocity_profile", "depth: water depth at x; wall_pressure: wall pressure over a sensor; front: surge-front position (dry bed); column_height: residual column height at a wall; bore: position of a bore on a wet bed (depth above threshold); surface_profile: water depth along x at the given times; velocity_profile: horizontal velocity along y at x at the given times"},
+    KeySpec{"probes.*.times", T::NumberList, "s", "[]", 0, kInf, false, "", "profiles: the times at which they are taken (the time step lands on them exactly)"},
+    KeySpec{"probes.*.x_min", T::Number, "m", "-", 0, kInf, false, "", "surface_profile: start of the profile (default 0)"},
+    KeySpec{"probes.*.x_max", T::Number, "m", "-", 0, kInf, false, "", "surface_profile: end of the profile (default: the modelled tank length)"},
+    KeySpec{"probes.*.threshold", T::Number, "m", "-", 0, kInf, true, "", "bore: depth that marks the bore (e.g. halfway between the downstream and the plateau depth)"},
     KeySpec{"probes.*.x", T::Number, "m", "-", -kInf, kInf, false, "", "gauge position (depth)"},
     KeySpec{"probes.*.y", T::Number, "m", "-", -kInf, kInf, false, "", "sensor centre height (wall_pressure)"},
     KeySpec{"probes.*.diameter", T::Number, "m", "-", 0, kInf, true, "", "sensor diameter (wall_pressure): the pressure is averaged over it"},
@@ -78,7 +84,7 @@ constexpr std::array kSchema{
     KeySpec{"probes.*.wall", T::Text, "", "\"right\"", -kInf, kInf, false, "left|right", "wall of a wall_pressure sensor or of a column_height gauge"},
     KeySpec{"probes.*.method", T::Text, "", "\"volume\"", -kInf, kInf, false, "surface|volume", "depth: volume = water area in the strip / width (the wetted length a wire gauge measures; counts water above air pockets); surface = top of the water column connected to the floor (stops at the first gap, e.g. the cavity under a plunging breaker)"},
     KeySpec{"probes.*.source", T::Text, "", "\"wall\"", -kInf, kInf, false, "wall|fluid", "wall_pressure: average over wall particles on the sensor, or over fluid particles within 2 l0 of it"},
-    KeySpec{"probes.*.reference", T::Text, "", "\"\"", -kInf, kInf, false, "", "CSV of the measured series (time, value), relative to the case folder"},
+    KeySpec{"probes.*.reference", T::Text, "", "\"\"", -kInf, kInf, false, "", "CSV of the measured series (time, value), relative to the case folder; or \"shallow_water\": the Ritter (dry bed) or Stoker (wet bed) solution of the scene's dam break (front, bore, surface and velocity profiles)"},
     KeySpec{"probes.*.peer_file", T::Text, "", "\"\"", -kInf, kInf, false, "", "file name of the same quantity computed by other solvers, in each folder of the case's peers/ (plotted beside ours)"},
     KeySpec{"probes.*.reference_t_scale", T::Number, "s", "1.0", 0, kInf, true, "", "seconds per unit of the reference's time column"},
     KeySpec{"probes.*.reference_value_scale", T::Number, "", "1.0", -kInf, kInf, false, "", "SI units per unit of the reference's value column"},
@@ -95,6 +101,8 @@ std::string type_name(KeyType t) {
             return "bool";
         case KeyType::Text:
             return "string";
+        case KeyType::NumberList:
+            return "numbers";
     }
     return "?";
 }
@@ -117,7 +125,8 @@ std::string schema_markdown() {
             allowed = std::string(k.choices);
             for (auto& c : allowed)
                 if (c == '|') c = ',';
-        } else if (k.type == KeyType::Number || k.type == KeyType::Integer) {
+        } else if (k.type == KeyType::Number || k.type == KeyType::Integer ||
+                   k.type == KeyType::NumberList) {
             std::ostringstream r;
             const bool lo = k.min > -kInf, hi = k.max < kInf;
             if (lo && hi)

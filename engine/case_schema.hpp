@@ -13,7 +13,7 @@
 
 namespace wcmps {
 
-enum class KeyType { Number, Integer, Boolean, Text };
+enum class KeyType { Number, Integer, Boolean, Text, NumberList };
 
 struct KeySpec {
     std::string_view path;

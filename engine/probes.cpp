@@ -80,28 +80,90 @@ Real probe_front(const ParticleStore& s, Real l0) {
     }
 }
 
+Real probe_bore(const ParticleStore& s, Real width, Real threshold, Real l0) {
+    const Real* x = s.data(RealField::X);
+    const std::int32_t* kind = s.data(IntField::Kind);
+    Real xmax = 0;
+    for (Index i = 0; i < s.size(); ++i)
+        if (kind[i] == kFluid) xmax = std::max(xmax, x[i]);
+    const auto nb = static_cast<std::size_t>(xmax / width) + 2;
+    std::vector<Real> depth(nb, 0);
+    for (Index i = 0; i < s.size(); ++i)
+        if (kind[i] == kFluid && x[i] >= 0)
+            depth[static_cast<std::size_t>(x[i] / width)] += l0 * l0 / width;
+    for (std::size_t k = nb - 1; k-- > 0;) {
+        if (depth[k] > threshold) {
+            const Real a = depth[k], b = depth[k + 1];
+            const Real f = a > b ? (a - threshold) / (a - b) : 0;
+            return (static_cast<Real>(k) + Real(0.5) + f) * width;
+        }
+    }
+    return 0;
+}
+
+Profile probe_surface_profile(const ParticleStore& s, Real x_min, Real x_max, Real width,
+                              Real l0) {
+    const Real* x = s.data(RealField::X);
+    const std::int32_t* kind = s.data(IntField::Kind);
+    const auto nb =
+        static_cast<std::size_t>(std::max<Real>(1, std::ceil((x_max - x_min) / width)));
+    Profile p;
+    p.value.assign(nb, 0);
+    for (std::size_t k = 0; k < nb; ++k)
+        p.coord.push_back(x_min + (static_cast<Real>(k) + Real(0.5)) * width);
+    const Real end = x_min + static_cast<Real>(nb) * width;
+    for (Index i = 0; i < s.size(); ++i) {
+        if (kind[i] != kFluid || x[i] < x_min || x[i] >= end) continue;
+        p.value[static_cast<std::size_t>((x[i] - x_min) / width)] += l0 * l0 / width;
+    }
+    return p;
+}
+
+Profile probe_velocity_profile(const ParticleStore& s, Real xg, Real width, Real l0) {
+    const Real* x = s.data(RealField::X);
+    const Real* y = s.data(RealField::Y);
+    const Real* u = s.data(RealField::U);
+    const std::int32_t* kind = s.data(IntField::Kind);
+    std::vector<Real> sum, count;
+    for (Index i = 0; i < s.size(); ++i) {
+        if (kind[i] != kFluid || std::abs(x[i] - xg) >= Real(0.5) * width || y[i] < 0) continue;
+        const auto k = static_cast<std::size_t>(y[i] / l0);
+        if (k >= sum.size()) {
+            sum.resize(k + 1, 0);
+            count.resize(k + 1, 0);
+        }
+        sum[k] += u[i];
+        count[k] += 1;
+    }
+    Profile p;
+    for (std::size_t k = 0; k < sum.size(); ++k)
+        if (count[k] > 0) {
+            p.coord.push_back((static_cast<Real>(k) + Real(0.5)) * l0);
+            p.value.push_back(sum[k] / count[k]);
+        }
+    return p;
+}
+
 ProbeSet::ProbeSet(const CaseConfig& c, const SceneInfo& scene)
-    : probes_(c.probes), l0_(c.spacing), length_(scene.length) {
-    for (ProbeConfig& p : probes_)
+    : l0_(c.spacing), length_(scene.length) {
+    for (ProbeConfig p : c.probes) {
         if (p.width <= 0) p.width = 4 * l0_;
+        if (p.kind == ProbeKind::SurfaceProfile && p.x_max < 0) p.x_max = length_;
+        (p.is_profile() ? profiles_ : series_).push_back(p);
+    }
 }
 
 std::vector<std::string> ProbeSet::columns() const {
     std::vector<std::string> cols{"t_s"};
-    for (const ProbeConfig& p : probes_) {
+    for (const ProbeConfig& p : series_) {
         switch (p.kind) {
-            case ProbeKind::Depth:
-                cols.push_back(p.name + "_depth_m");
-                break;
-            case ProbeKind::WallPressure:
-                cols.push_back(p.name + "_pressure_Pa");
-                break;
+            case ProbeKind::Depth: cols.push_back(p.name + "_depth_m"); break;
+            case ProbeKind::WallPressure: cols.push_back(p.name + "_pressure_Pa"); break;
             case ProbeKind::Front:
-                cols.push_back(p.name + "_x_m");
-                break;
-            case ProbeKind::ColumnHeight:
-                cols.push_back(p.name + "_height_m");
-                break;
+            case ProbeKind::Bore: cols.push_back(p.name + "_x_m"); break;
+            case ProbeKind::ColumnHeight: cols.push_back(p.name + "_height_m"); break;
+            case ProbeKind::SurfaceProfile:
+            case ProbeKind::VelocityProfile: break;  // not time series
         }
     }
     return cols;
@@ -109,8 +171,8 @@ std::vector<std::string> ProbeSet::columns() const {
 
 std::vector<Real> ProbeSet::evaluate(const ParticleStore& s) const {
     std::vector<Real> out;
-    out.reserve(probes_.size());
-    for (const ProbeConfig& p : probes_) {
+    out.reserve(series_.size());
+    for (const ProbeConfig& p : series_) {
         switch (p.kind) {
             case ProbeKind::Depth:
                 out.push_back(probe_depth(s, p.x, p.width, l0_, p.method));
@@ -119,18 +181,30 @@ std::vector<Real> ProbeSet::evaluate(const ParticleStore& s) const {
                 out.push_back(
                     probe_wall_pressure(s, p.wall, length_, p.y, p.diameter, l0_, p.source));
                 break;
-            case ProbeKind::Front:
-                out.push_back(probe_front(s, l0_));
-                break;
+            case ProbeKind::Front: out.push_back(probe_front(s, l0_)); break;
+            case ProbeKind::Bore: out.push_back(probe_bore(s, p.width, p.threshold, l0_)); break;
             case ProbeKind::ColumnHeight: {
-                const Real xg =
-                    p.wall == WallSide::Left ? Real(0.5) * p.width : length_ - Real(0.5) * p.width;
+                const Real xg = p.wall == WallSide::Left ? Real(0.5) * p.width
+                                                         : length_ - Real(0.5) * p.width;
                 out.push_back(probe_depth(s, xg, p.width, l0_, p.method));
                 break;
             }
+            case ProbeKind::SurfaceProfile:
+            case ProbeKind::VelocityProfile: break;
         }
     }
     return out;
+}
+
+Profile ProbeSet::evaluate_profile(const ProbeConfig& p, const ParticleStore& s) const {
+    if (p.kind == ProbeKind::SurfaceProfile)
+        return probe_surface_profile(s, p.x_min, p.x_max, p.width, l0_);
+    return probe_velocity_profile(s, p.x, p.width, l0_);
+}
+
+std::pair<std::string, std::string> ProbeSet::profile_columns(const ProbeConfig& p) const {
+    if (p.kind == ProbeKind::SurfaceProfile) return {"x_m", "depth_m"};
+    return {"y_m", "u_m_per_s"};
 }
 
 }  // namespace wcmps

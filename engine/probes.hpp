@@ -29,18 +29,42 @@ Real probe_wall_pressure(const ParticleStore& s, WallSide wall, Real length, Rea
 /// within 1.5 l0 (isolated drops ahead of the front do not count) [m].
 Real probe_front(const ParticleStore& s, Real l0);
 
+/// Bore position on a wet bed: the largest x where the water depth (volume method, strips of
+/// `width` along x) exceeds `threshold`, interpolated between strip centres [m].
+Real probe_bore(const ParticleStore& s, Real width, Real threshold, Real l0);
+
+/// A profile: coordinate (x or y) [m] and value (depth [m] or velocity [m/s]).
+struct Profile {
+    std::vector<Real> coord;
+    std::vector<Real> value;
+};
+
+/// Water depth (volume method) in strips of `width` between x_min and x_max.
+Profile probe_surface_profile(const ParticleStore& s, Real x_min, Real x_max, Real width,
+                              Real l0);
+
+/// Mean horizontal velocity of the fluid in |x_j - x| < width/2, in layers of height l0 from
+/// the floor up (layers without water are left out).
+Profile probe_velocity_profile(const ParticleStore& s, Real x, Real width, Real l0);
+
 class ProbeSet {
   public:
     ProbeSet(const CaseConfig& c, const SceneInfo& scene);
 
-    /// CSV header names: t_s, then <probe>_<quantity>_<unit>.
+    /// CSV header names of the time-series probes: t_s, then <probe>_<quantity>_<unit>.
     std::vector<std::string> columns() const;
-    /// Values of every probe for the current particles (SI units).
+    /// Values of every time-series probe for the current particles (SI units).
     std::vector<Real> evaluate(const ParticleStore& s) const;
-    const std::vector<ProbeConfig>& probes() const { return probes_; }
+    /// Time-series probes (columns of probes.csv) and profile probes.
+    const std::vector<ProbeConfig>& series() const { return series_; }
+    const std::vector<ProbeConfig>& profiles() const { return profiles_; }
+    /// A profile probe at the current particles.
+    Profile evaluate_profile(const ProbeConfig& p, const ParticleStore& s) const;
+    /// Coordinate and value column names of a profile probe.
+    std::pair<std::string, std::string> profile_columns(const ProbeConfig& p) const;
 
   private:
-    std::vector<ProbeConfig> probes_;
+    std::vector<ProbeConfig> series_, profiles_;
     Real l0_, length_;
 };
 

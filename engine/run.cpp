@@ -5,11 +5,13 @@
 #include "engine/io/snapshot_writer.hpp"
 #include "engine/probes.hpp"
 #include "engine/simulation.hpp"
+#include "engine/validation.hpp"
 
 #include <nlohmann/json.hpp>
 #include <omp.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -85,7 +87,7 @@ class ProbeRecorder {
         next_ = 1;
     }
     void after_step(const ParticleStore& s, Real t) {
-        if (probes_.probes().empty()) return;
+        if (probes_.series().empty()) return;
         std::vector<Real> cur = probes_.evaluate(s);
         while (static_cast<Real>(next_) * interval_ <= t * (1 + 1e-12)) {
             const Real ts = static_cast<Real>(next_) * interval_;
@@ -100,6 +102,8 @@ class ProbeRecorder {
         prev_t_ = t;
     }
     void flush() { std::fflush(file_); }
+    /// Every row written so far: t_s and one value per series probe.
+    const std::vector<std::vector<Real>>& rows() const { return rows_; }
 
   private:
     void row(Real t, const std::vector<Real>& v) {
@@ -107,6 +111,9 @@ class ProbeRecorder {
         for (const Real x : v)
             std::fprintf(file_, ",%.7g", x);
         std::fprintf(file_, "\n");
+        rows_.emplace_back();
+        rows_.back().push_back(t);
+        rows_.back().insert(rows_.back().end(), v.begin(), v.end());
     }
     const ProbeSet& probes_;
     Real interval_;
@@ -114,6 +121,7 @@ class ProbeRecorder {
     std::vector<Real> prev_;
     Real prev_t_ = 0;
     long next_ = 0;
+    std::vector<std::vector<Real>> rows_;
 };
 
 nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double wall,
@@ -197,8 +205,8 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
     json probes = json::array();
     const ProbeSet ps(cfg, d.scene);
     const auto cols = ps.columns();
-    for (std::size_t k = 0; k < ps.probes().size(); ++k) {
-        const ProbeConfig& p = ps.probes()[k];
+    for (std::size_t k = 0; k < ps.series().size(); ++k) {
+        const ProbeConfig& p = ps.series()[k];
         probes.push_back({{"name", p.name},
                           {"column", cols[k + 1]},
                           {"reference", p.reference},
@@ -221,6 +229,164 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
     }
     j["outputs"] = {{"probes", "probes.csv"}, {"xdmf", "particles.xdmf"}, {"case", "case.toml"}};
     return j;
+}
+
+using ProfileSeries = std::vector<std::vector<std::pair<Real, Profile>>>;
+
+/// profiles/<name>.csv: t_s, coordinate, value (long format: one row per bin and time).
+void write_profiles(const fs::path& dir, const ProbeSet& probes, const ProfileSeries& profiles) {
+    if (probes.profiles().empty()) return;
+    fs::create_directories(dir / "profiles");
+    for (std::size_t k = 0; k < probes.profiles().size(); ++k) {
+        const ProbeConfig& p = probes.profiles()[k];
+        const auto [cname, vname] = probes.profile_columns(p);
+        std::ostringstream os;
+        os << "t_s," << cname << "," << vname << "\n";
+        char buf[96];
+        for (const auto& [t, prof] : profiles[k])
+            for (std::size_t b = 0; b < prof.coord.size(); ++b) {
+                std::snprintf(buf, sizeof buf, "%.6f,%.7g,%.7g\n", t, prof.coord[b], prof.value[b]);
+                os << buf;
+            }
+        write_text_atomic(dir / "profiles" / (p.name + ".csv"), os.str());
+    }
+}
+
+/// The shallow-water reference of every probe that uses it, sampled where the run sampled the
+/// probe (for the plots): analytic.csv (t_s, <probe>_x_m) and profiles/<name>_analytic.csv.
+void write_analytic(const fs::path& dir, const CaseConfig& cfg, const Derived& d,
+                    const ProbeSet& probes, const std::vector<std::vector<Real>>& rows,
+                    const ProfileSeries& profiles) {
+    const Real H = d.scene.water_height;
+    const shallow_water::DamBreak dam(H, std::min(d.scene.downstream_depth, 0.999 * H),
+                                      d.scene.dam_x, cfg.g);
+    const auto cols = probes.columns();
+    std::vector<std::size_t> idx;
+    for (std::size_t k = 0; k < probes.series().size(); ++k)
+        if (probes.series()[k].reference == "shallow_water") idx.push_back(k);
+    char buf[64];
+    if (!idx.empty()) {
+        std::ostringstream os;
+        os << "t_s";
+        for (const std::size_t k : idx)
+            os << "," << cols[k + 1];
+        os << "\n";
+        for (const auto& r : rows) {
+            std::snprintf(buf, sizeof buf, "%.7f", r[0]);
+            os << buf;
+            for (std::size_t m = 0; m < idx.size(); ++m) {
+                std::snprintf(buf, sizeof buf, ",%.7g", dam.front(r[0]));
+                os << buf;
+            }
+            os << "\n";
+        }
+        write_text_atomic(dir / "analytic.csv", os.str());
+    }
+    for (std::size_t k = 0; k < probes.profiles().size(); ++k) {
+        const ProbeConfig& p = probes.profiles()[k];
+        if (p.reference != "shallow_water") continue;
+        const auto [cname, vname] = probes.profile_columns(p);
+        std::ostringstream os;
+        os << "t_s," << cname << "," << vname << "\n";
+        for (const auto& [t, prof] : profiles[k]) {
+            if (t <= 0) continue;
+            for (const Real c : prof.coord) {
+                const auto st = dam.at(p.kind == ProbeKind::SurfaceProfile ? c : p.x, t);
+                std::snprintf(buf, sizeof buf, "%.6f,%.7g,%.7g\n", t, c,
+                              p.kind == ProbeKind::SurfaceProfile ? st.h : st.u);
+                os << buf;
+            }
+        }
+        write_text_atomic(dir / "profiles" / (p.name + "_analytic.csv"), os.str());
+    }
+}
+
+/// Errors of every probe with a reference (issue 3): series against measured CSV files, fronts
+/// and profiles against the shallow-water solution of the scene. Normalised by the reservoir
+/// depth H (pressure by rho0 g H).
+nlohmann::json errors_json(const CaseConfig& cfg, const Derived& d, const ProbeSet& probes,
+                           const std::vector<std::vector<Real>>& rows,
+                           const ProfileSeries& profiles, Real t_reached) {
+    using nlohmann::json;
+    json out = json::object();
+    const Real H = d.scene.water_height;
+    const Real t_max = std::min(cfg.reference_t_max.value_or(cfg.t_end), t_reached);
+    const shallow_water::DamBreak dam(H, std::min(d.scene.downstream_depth, 0.999 * H),
+                                      d.scene.dam_x, cfg.g);
+    std::vector<Real> t;
+    for (const auto& r : rows)
+        t.push_back(r[0]);
+    for (std::size_t k = 0; k < probes.series().size(); ++k) {
+        const ProbeConfig& p = probes.series()[k];
+        if (p.reference.empty()) continue;
+        std::vector<Real> v;
+        for (const auto& r : rows)
+            v.push_back(r[k + 1]);
+        const Real norm = p.kind == ProbeKind::WallPressure ? cfg.rho0 * cfg.g * H : H;
+        json e{{"reference", p.reference},
+               {"normalised_by", p.kind == ProbeKind::WallPressure ? "rho0 g H" : "H"},
+               {"norm", norm}};
+        try {
+            validation::SeriesError s;
+            if (p.reference == "shallow_water") {
+                s = validation::compare_front(t, v, dam, t_max);
+                e["solution"] = dam.wet() ? "Stoker 1957" : "Ritter 1892";
+            } else {
+                const auto ref = validation::read_reference(
+                    (fs::path(cfg.case_dir) / p.reference).string(), p.reference_t_scale,
+                    p.reference_value_scale, cfg.reference_time_origin);
+                s = validation::compare_series(t, v, ref, t_max, cfg.reference_lowpass_hz);
+                e["lowpass_hz"] = cfg.reference_lowpass_hz;
+                e["peak_ref"] = s.peak_ref;
+                e["peak_sim"] = s.peak_sim;
+                e["peak_error_rel"] =
+                    s.peak_ref != 0 ? (s.peak_sim - s.peak_ref) / s.peak_ref : 0.0;
+                e["t_peak_ref_s"] = s.t_peak_ref;
+                e["t_peak_sim_s"] = s.t_peak_sim;
+                e["t_peak_error_s"] = s.t_peak_sim - s.t_peak_ref;
+                e["arrival_ref_s"] = s.arrival_ref;
+                e["arrival_sim_s"] = s.arrival_sim;
+                e["arrival_error_s"] = (s.arrival_ref >= 0 && s.arrival_sim >= 0)
+                                           ? json(s.arrival_sim - s.arrival_ref)
+                                           : json(nullptr);
+                e["rmse_lowpass"] = s.rmse_lowpass;
+                e["rmse_lowpass_over_norm"] = s.rmse_lowpass / norm;
+            }
+            e["points"] = s.n;
+            e["window_s"] = {s.t0, s.t1};
+            e["rmse"] = s.rmse;
+            e["rmse_over_norm"] = s.rmse / norm;
+        } catch (const std::exception& ex) {
+            e["error"] = ex.what();
+        }
+        out[p.name] = e;
+    }
+    for (std::size_t k = 0; k < probes.profiles().size(); ++k) {
+        const ProbeConfig& p = probes.profiles()[k];
+        if (p.reference != "shallow_water") continue;
+        json e{
+            {"reference", "shallow_water"},
+            {"solution", dam.wet() ? "Stoker 1957" : "Ritter 1892"},
+            {"kind", p.kind == ProbeKind::SurfaceProfile ? "surface_profile" : "velocity_profile"},
+            {"norm", H}};
+        json times = json::array();
+        for (const auto& [tk, prof] : profiles[k]) {
+            if (tk <= 0) continue;
+            const validation::ProfileError pe =
+                p.kind == ProbeKind::SurfaceProfile
+                    ? validation::compare_surface(prof, dam, H, tk)
+                    : validation::compare_velocity(prof, p.x, dam, H, tk, cfg.spacing);
+            times.push_back({{"t_s", tk},
+                             {"rmse", pe.rmse},
+                             {"rmse_over_H", pe.rmse / H},
+                             {"points", pe.n},
+                             {"valid", pe.valid},
+                             {"x_window_m", {pe.x_lo, pe.x_hi}}});
+        }
+        e["times"] = times;
+        out[p.name] = e;
+    }
+    return out;
 }
 
 void print_banner(const Simulation& sim, const CaseConfig& cfg) {
@@ -281,10 +447,10 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     Real next_snap = 0;
     auto maybe_snapshot = [&](bool force) {
         if (!cfg.snapshots) return;
-        if (sim.time() + 1e-12 >= next_snap || force) {
+        if (sim.time() >= next_snap - 1e-9 || force) {
             std::snprintf(name, sizeof name, "snap_%05d", snap_index++);
             snapshot(sim.particles(), sim.time(), sim.steps(), name);
-            while (next_snap <= sim.time() + 1e-12)
+            while (next_snap <= sim.time() + 1e-9)
                 next_snap += cfg.snapshot_interval;
         }
     };
@@ -309,14 +475,40 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
                   << (tty && !last ? "   " : "\n") << std::flush;
     };
 
+    // Output times the step lands on exactly: snapshots and profiles.
+    std::vector<Real> events;
+    if (cfg.snapshots)
+        for (long k = 1; static_cast<Real>(k) * cfg.snapshot_interval < cfg.t_end; ++k)
+            events.push_back(static_cast<Real>(k) * cfg.snapshot_interval);
+    for (const ProbeConfig& p : probes.profiles())
+        events.insert(events.end(), p.times.begin(), p.times.end());
+    std::sort(events.begin(), events.end());
+    std::size_t next_event = 0;
+    // Profiles: for each profile probe, (time, profile) pairs.
+    std::vector<std::vector<std::pair<Real, Profile>>> profiles(probes.profiles().size());
+    auto sample_profiles = [&] {
+        for (std::size_t k = 0; k < probes.profiles().size(); ++k) {
+            const ProbeConfig& p = probes.profiles()[k];
+            for (const Real tk : p.times)
+                if (std::abs(sim.time() - tk) <= 1e-9 * std::max<Real>(1, tk) &&
+                    (profiles[k].empty() || profiles[k].back().first != tk))
+                    profiles[k].emplace_back(tk, probes.evaluate_profile(p, sim.particles()));
+        }
+    };
+    sample_profiles();  // profiles at t = 0
+
     const Failure* failure = nullptr;
     Failure fail_copy;
     try {
         while (sim.time() < cfg.t_end * (1 - 1e-12)) {
             const Index n = sim.particles().size();
+            while (next_event < events.size() && events[next_event] <= sim.time() + 1e-12)
+                ++next_event;
+            sim.set_stop(next_event < events.size() ? events[next_event] : Real(-1));
             sim.step();
             particle_steps += n;
             recorder.after_step(sim.particles(), sim.time());
+            sample_profiles();
             maybe_snapshot(false);
             const double w = elapsed();
             if (!opt.quiet && w >= next_progress) {
@@ -344,9 +536,12 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     }
     recorder.flush();
     const double wall = elapsed();
-    const auto summary =
-        summary_json(sim, cfg, wall, particle_steps, failure ? "failed" : "completed", failure,
-                     static_cast<int>(snaps.size()));
+    write_profiles(staging, probes, profiles);
+    write_analytic(staging, cfg, sim.derived(), probes, recorder.rows(), profiles);
+    auto summary = summary_json(sim, cfg, wall, particle_steps, failure ? "failed" : "completed",
+                                failure, static_cast<int>(snaps.size()));
+    summary["errors"] =
+        errors_json(cfg, sim.derived(), probes, recorder.rows(), profiles, sim.time());
     write_text_atomic(staging / "summary.json", summary.dump(2) + "\n");
 
     if (failure) {

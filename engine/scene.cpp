@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/scene.hpp"
 
+#include "engine/shallow_water.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -46,28 +48,36 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
     const int layers = derived_wall_layers(re, l0, c.wall_layers);
     s.wall_layers = layers;
 
-    // Tallest water column and where its front starts (the right face of the tallest block).
+    // Tallest water column (the reservoir), the dam position x0 (its right face, or the gate)
+    // and the depth of a downstream layer (wet bed) if a block starts at or beyond x0.
     const WaterBlock* tallest = &c.water.front();
     for (const WaterBlock& b : c.water)
         if (b.y_max - b.y_min > tallest->y_max - tallest->y_min) tallest = &b;
     s.water_height = tallest->y_max - tallest->y_min;
-    const Real x_origin = c.gate.enabled ? std::max(c.gate.x, tallest->x_max) : tallest->x_max;
+    s.dam_x = c.gate.enabled ? std::max(c.gate.x, tallest->x_max) : tallest->x_max;
+    for (const WaterBlock& b : c.water)
+        if (&b != tallest && b.x_min >= s.dam_x - 1e-9 && b.y_min <= 1e-12)
+            s.downstream_depth = std::max(s.downstream_depth, b.y_max);
 
-    // Model no more than the scene needs: on a dry or wet bed no signal of the shallow-water
-    // equations outruns the Ritter (1892) dry-bed front, 2 sqrt(g H). 20 % and 2 re of margin
-    // cover the non-hydrostatic start and the kernel support.
+    // Model no more than the scene needs: no signal of the shallow-water dam break outruns its
+    // front, the Ritter (1892) dry-bed front at 2 sqrt(g H) or the Stoker (1957) bore on a wet
+    // bed. 20 % and 2 re of margin cover the non-hydrostatic start and the kernel support.
     s.length = c.tank.length;
     if (c.tank.truncate) {
-        const Real reach = x_origin + 1.2 * 2 * std::sqrt(c.g * s.water_height) * t_end + 2 * re;
+        const shallow_water::DamBreak dam(s.water_height,
+                                          std::min(s.downstream_depth, 0.999 * s.water_height),
+                                          s.dam_x, c.g);
+        const Real speed = dam.front_speed();
+        const Real reach = s.dam_x + 1.2 * speed * t_end + 2 * re;
         const Real cut = std::ceil(reach / l0) * l0;
         if (cut < c.tank.length) {
             s.length = cut;
             s.truncated = true;
             std::ostringstream os;
-            os << "channel truncated from " << c.tank.length << " m to " << cut
-               << " m: the front, at most 1.2 x 2 sqrt(g H) = "
-               << 2.4 * std::sqrt(c.g * s.water_height)
-               << " m/s (Ritter), cannot pass x = " << reach << " m before t = " << t_end << " s";
+            os << "channel truncated from " << c.tank.length << " m to " << cut << " m: the "
+               << (dam.wet() ? "bore (Stoker" : "front (Ritter") << ", " << speed
+               << " m/s, with 20 % margin) cannot pass x = " << reach << " m before t = " << t_end
+               << " s";
             s.truncation_note = os.str();
         }
     }

@@ -17,7 +17,9 @@ struct SceneInfo {
     Real length = 0;      ///< modelled inner tank length [m] (after truncation)
     bool truncated = false;
     std::string truncation_note;
-    Real water_height = 0;  ///< tallest water column H [m]
+    Real water_height = 0;      ///< tallest water column H (the reservoir depth h0) [m]
+    Real dam_x = 0;             ///< dam position x0: the reservoir's face or the gate [m]
+    Real downstream_depth = 0;  ///< depth h1 of a downstream layer (wet bed), 0 if dry [m]
     Index n_fluid = 0, n_wall = 0, n_dummy = 0, n_gate = 0;
     Real fluid_area = 0;  ///< n_fluid l0^2 [m^2]
     // Box of the background grid (open above: higher particles share its top row); a fluid

@@ -106,6 +106,8 @@ Real Simulation::next_dt() const {
     if (nu > 0) dt = std::min(dt, Real(0.125) * l0 * l0 / nu);
     const Real left = cfg_.t_end - t_;
     if (left > 0 && left < dt * (1 + 1e-9)) dt = left;  // land exactly on time.end
+    const Real to_stop = stop_ - t_;
+    if (to_stop > 1e-12 && to_stop < dt * (1 + 1e-9)) dt = to_stop;  // land on an output time
     return dt;
 }
 

@@ -112,6 +112,8 @@ class Simulation {
 
     /// The time step the next call to step() will take [s].
     Real next_dt() const;
+    /// Make the time step land exactly on `t` (a snapshot or profile time) if it would pass it.
+    void set_stop(Real t) { stop_ = t; }
 
   private:
     void derive();
@@ -142,6 +144,7 @@ class Simulation {
     long resorts_ = 0;
     long outflow_ = 0;
     bool gate_removed_ = false;
+    Real stop_ = -1;
     std::vector<LostParticle> lost_;
     std::vector<Index> index_of_id_;  ///< current index of each original id (-1: removed)
     std::vector<Index> targets_;      ///< particles visited by the collision pass

@@ -58,7 +58,14 @@ def plot_probes(out, summary, quiet):
                 ax.plot(d[:, 0], d[:, 1], lw=0.8, alpha=0.6,
                         label=os.path.basename(os.path.dirname(f)))
         ax.plot(t, data[:, col], "k-", lw=1.0, label="wcmps (this run)")
-        if p.get("reference"):
+        if p.get("reference") == "shallow_water":
+            ana = os.path.join(out, "analytic.csv")
+            if os.path.exists(ana):
+                ha, da = read_csv(ana)
+                ax.plot(da[:, 0], da[:, ha.index(p["column"])], "--", color="tab:red", lw=1.2,
+                        label=summary.get("errors", {}).get(p["name"], {}).get(
+                            "solution", "shallow water"))
+        elif p.get("reference"):
             ref = os.path.join(case_dir, p["reference"])
             if os.path.exists(ref):
                 _, d = read_csv(ref)
@@ -75,6 +82,51 @@ def plot_probes(out, summary, quiet):
                  f"c0 = {summary['derived']['c0_m_per_s']:.3g} m/s)")
     fig.tight_layout()
     path = os.path.join(out, "plots", "probes.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_profiles(out, summary):
+    """One panel per profile probe: each time as a line, the shallow-water solution dashed."""
+    files = sorted(f for f in glob.glob(os.path.join(out, "profiles", "*.csv"))
+                   if not f.endswith("_analytic.csv"))
+    if not files:
+        return None
+    fig, axes = plt.subplots(len(files), 1, figsize=(10, 3.2 * len(files)), squeeze=False)
+    for ax, f in zip(axes[:, 0], files):
+        name = os.path.basename(f)[:-4]
+        header, d = read_csv(f)
+        ana = f[:-4] + "_analytic.csv"
+        a = read_csv(ana)[1] if os.path.exists(ana) else None
+        times = sorted(set(d[:, 0]))
+        colours = plt.cm.viridis(np.linspace(0, 0.9, len(times)))
+        velocity = header[1] == "y_m"
+        for t, c in zip(times, colours):
+            m = d[:, 0] == t
+            if velocity:
+                ax.plot(d[m, 2], d[m, 1], "-", color=c, label=f"t = {t:g} s")
+            else:
+                ax.plot(d[m, 1], d[m, 2], "-", color=c, label=f"t = {t:g} s")
+            if a is not None:
+                ma = a[:, 0] == t
+                if velocity:
+                    ax.plot(a[ma, 2], a[ma, 1], "--", color=c, lw=1)
+                else:
+                    ax.plot(a[ma, 1], a[ma, 2], "--", color=c, lw=1)
+        if velocity:
+            ax.set_xlabel("u [m/s]")
+            ax.set_ylabel("y [m]")
+        else:
+            ax.set_xlabel("x [m]")
+            ax.set_ylabel("depth [m]")
+        sol = summary.get("errors", {}).get(name, {}).get("solution")
+        ax.set_title(f"{name}" + (f" (dashed: {sol})" if sol else ""), fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=4)
+    fig.suptitle(f"{summary['case']['name']}: profiles")
+    fig.tight_layout()
+    path = os.path.join(out, "plots", "profiles.png")
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -123,7 +175,8 @@ def main():
     with open(os.path.join(a.out, "summary.json")) as f:
         summary = json.load(f)
     os.makedirs(os.path.join(a.out, "plots"), exist_ok=True)
-    made = [plot_probes(a.out, summary, a.quiet), plot_snapshots(a.out, summary)]
+    made = [plot_probes(a.out, summary, a.quiet), plot_profiles(a.out, summary),
+            plot_snapshots(a.out, summary)]
     if not a.quiet:
         for m in made:
             if m:

@@ -1,0 +1,310 @@
+#!/usr/bin/python3
+"""Validation report of wcmps (issue 3): validation.md and its plots from the run folders that
+tools/run_validation.sh writes.
+
+Usage: tools/validation_report.py RUNS_DIR
+
+Every error is read from the runs' summary.json (computed by the engine, engine/validation.cpp);
+this script only tabulates, fits the observed order of convergence and plots. Units: SI.
+"""
+import argparse
+import glob
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import h5py  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+# The reference paper's WC-MPS errors against the LaRocque experiment (paper.md).
+PAPER = {("surface", 0.5): 0.0145, ("surface", 1.0): 0.0066, ("surface", 2.0): 0.0076,
+         ("velocity", 0.5): 0.010, ("velocity", 1.0): 0.034, ("velocity", 1.5): 0.042}
+
+
+def read_csv(path):
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    return header, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+
+
+def load_runs(root):
+    runs = {}
+    for s in sorted(glob.glob(os.path.join(root, "*", "summary.json"))):
+        with open(s) as f:
+            runs[os.path.basename(os.path.dirname(s))] = json.load(f)
+    return runs
+
+
+def family(name):
+    """Run name without its resolution: 'zhou_l0_0.01' -> 'zhou'."""
+    for tag in ("_l0_", "_a"):
+        if tag in name:
+            return name[: name.rindex(tag)]
+    return name
+
+
+def error_rows(runs):
+    rows = []
+    for name, s in runs.items():
+        l0 = s["derived"]["l0_m"]
+        for q, e in s.get("errors", {}).items():
+            if "times" in e:
+                for t in e["times"]:
+                    rows.append(dict(run=name, family=family(name), quantity=f"{q} t={t['t_s']:g} s",
+                                     q=q, t=t["t_s"], l0=l0, rmse=t["rmse"], norm=t["rmse_over_H"],
+                                     lp=None, peak=None, arrival=None, valid=t["valid"],
+                                     solution=e.get("solution", ""), wall=s["run"]["wall_time_s"]))
+            elif "rmse" in e:
+                rows.append(dict(run=name, family=family(name), quantity=q, q=q, t=None, l0=l0,
+                                 rmse=e["rmse"], norm=e["rmse_over_norm"],
+                                 lp=e.get("rmse_lowpass"), peak=e.get("peak_error_rel"),
+                                 arrival=e.get("arrival_error_s"), valid=True,
+                                 solution=e.get("solution", e.get("reference", "")),
+                                 wall=s["run"]["wall_time_s"]))
+    return rows
+
+
+def order(l0s, errs):
+    """Least-squares slope of log(error) against log(l0)."""
+    if len(l0s) < 2 or min(errs) <= 0:
+        return None
+    return float(np.polyfit(np.log(l0s), np.log(errs), 1)[0])
+
+
+def fmt(v, f="{:.4g}"):
+    return "" if v is None else f.format(v)
+
+
+def plot_series(runs, fam, probes, fname, title, out, t_scale=1.0, v_scale=1.0, xlabel="t [s]",
+                lowpass=False):
+    members = sorted((n for n in runs if family(n) == fam),
+                     key=lambda n: -runs[n]["derived"]["l0_m"])
+    if not members:
+        return None
+    fig, axes = plt.subplots(len(probes), 1, figsize=(9, 3 * len(probes)), squeeze=False)
+    for ax, (probe, label) in zip(axes[:, 0], probes):
+        for n in members:
+            s = runs[n]
+            h, d = read_csv(os.path.join(out, n, "probes.csv"))
+            col = [c for c in h if c.startswith(probe + "_")][0]
+            v = d[:, h.index(col)]
+            if lowpass:
+                k = max(1, int(round(0.01 / (d[1, 0] - d[0, 0]))))
+                v = np.convolve(v, np.ones(k) / k, mode="same")
+            ax.plot(d[:, 0] / t_scale, v / v_scale, lw=1,
+                    label=f"l0 = {s['derived']['l0_m']:.4g} m")
+        s = runs[members[-1]]
+        for p in s["probes"]:
+            if p["name"] == probe and p["reference"] and p["reference"] != "shallow_water":
+                _, r = read_csv(os.path.join(s["case"]["case_dir"], p["reference"]))
+                tr = r[:, 0] * p["reference_t_scale"] - s["reference_time_origin_s"]
+                keep = (tr >= 0) & (tr <= s["run"]["simulated_time_s"])
+                ax.plot(tr[keep] / t_scale, r[keep, 1] * p["reference_value_scale"] / v_scale, "o",
+                        ms=4, mfc="none", color="tab:red", label="experiment")
+            if p["name"] == probe and p["reference"] == "shallow_water":
+                ha, da = read_csv(os.path.join(out, members[-1], "analytic.csv"))
+                ax.plot(da[:, 0] / t_scale, da[:, ha.index(p["column"])] / v_scale, "k--", lw=1,
+                        label=s["errors"][probe]["solution"])
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[-1, 0].set_xlabel(xlabel)
+    fig.suptitle(title)
+    fig.tight_layout()
+    path = os.path.join(out, fname)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return fname
+
+
+def plot_profiles(runs, fam, out, fname, title):
+    members = sorted((n for n in runs if family(n) == fam),
+                     key=lambda n: -runs[n]["derived"]["l0_m"])
+    if not members:
+        return None
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.5))
+    for n, ls in zip(members, ["-", "-", "-"]):
+        l0 = runs[n]["derived"]["l0_m"]
+        for ax, prof in zip(axes, ["surface", "velocity"]):
+            f = os.path.join(out, n, "profiles", prof + ".csv")
+            if not os.path.exists(f):
+                continue
+            _, d = read_csv(f)
+            times = sorted(set(d[:, 0]) - {0.0})
+            for k, t in enumerate(times):
+                m = d[:, 0] == t
+                c = plt.cm.viridis(0.9 * k / max(1, len(times) - 1))
+                alpha = 0.35 + 0.65 * (l0 == runs[members[-1]]["derived"]["l0_m"])
+                if prof == "surface":
+                    ax.plot(d[m, 1], d[m, 2], ls, color=c, alpha=alpha, lw=1,
+                            label=f"t = {t:g} s, l0 = {l0:g}")
+                else:
+                    ax.plot(d[m, 2], d[m, 1], ls, color=c, alpha=alpha, lw=1,
+                            label=f"t = {t:g} s, l0 = {l0:g}")
+    finest = members[-1]
+    for ax, prof in zip(axes, ["surface", "velocity"]):
+        f = os.path.join(out, finest, "profiles", prof + "_analytic.csv")
+        if os.path.exists(f):
+            _, a = read_csv(f)
+            for k, t in enumerate(sorted(set(a[:, 0]))):
+                m = a[:, 0] == t
+                c = plt.cm.viridis(0.9 * k / max(1, len(set(a[:, 0])) - 1))
+                if prof == "surface":
+                    ax.plot(a[m, 1], a[m, 2], "--", color=c, lw=1.5)
+                else:
+                    ax.plot(a[m, 2], a[m, 1], "--", color=c, lw=1.5)
+    axes[0].set_xlabel("x [m]")
+    axes[0].set_ylabel("depth [m]")
+    axes[1].set_xlabel("u [m/s] (30 cm upstream of the gate)")
+    axes[1].set_ylabel("y [m]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, ncol=2)
+    fig.suptitle(title + " (dashed: Ritter 1892)")
+    fig.tight_layout()
+    path = os.path.join(out, fname)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return fname
+
+
+def bore_delay(out, gate, instant, xs=(1.0, 1.5, 2.0)):
+    """Time by which the lifting gate delays the bore at positions xs [s]."""
+    res = []
+    for x in xs:
+        ts = []
+        for n in (gate, instant):
+            h, d = read_csv(os.path.join(out, n, "probes.csv"))
+            b = d[:, h.index("bore_x_m")]
+            k = np.argmax(b >= x)
+            ts.append(d[k, 0] if b[k] >= x else math.nan)
+        res.append((x, ts[0] - ts[1]))
+    return res
+
+
+def plot_janosi(runs, out, fname):
+    pairs = sorted({n.split("_l0_")[1] for n in runs if n.startswith("janosi_gate_l0_")},
+                   key=float)
+    if not pairs:
+        return None, []
+    l0 = pairs[-1]
+    gate, inst = f"janosi_gate_l0_{l0}", f"janosi_instant_l0_{l0}"
+    if inst not in runs:
+        return None, []
+    times = [0.1, 0.3, 0.6, 1.0]
+    fig, axes = plt.subplots(len(times) + 1, 1, figsize=(11, 2.0 * len(times) + 3.5))
+    for ax, t in zip(axes[:-1], times):
+        for n, colour, lab in ((inst, "tab:orange", "gate removed at once"),
+                               (gate, "tab:blue", "gate lifted at 1.5 m/s")):
+            files = sorted(glob.glob(os.path.join(out, n, "snapshots", "snap_*.h5")))
+            best = min(files, key=lambda f: abs(h5py.File(f, "r").attrs["time_s"] - t))
+            with h5py.File(best, "r") as hf:
+                x, y, k = hf["x"][:], hf["y"][:], hf["kind"][:]
+            ax.scatter(x[k == 0], y[k == 0], s=0.2, color=colour, lw=0, label=lab)
+            ax.scatter(x[k != 0], y[k != 0], s=0.2, color="0.5", lw=0)
+        ax.set_xlim(0, 2.2)
+        ax.set_ylim(-0.01, 0.2)
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {t} s (l0 = {l0} m)", fontsize=9)
+        ax.legend(fontsize=7, markerscale=20, loc="upper right")
+    ax = axes[-1]
+    for n, colour in ((inst, "tab:orange"), (gate, "tab:blue")):
+        h, d = read_csv(os.path.join(out, n, "probes.csv"))
+        ax.plot(d[:, 0], d[:, h.index("bore_x_m")], color=colour, label=n)
+    ha, da = read_csv(os.path.join(out, gate, "analytic.csv"))
+    ax.plot(da[:, 0], da[:, ha.index("bore_x_m")], "k--", label="Stoker 1957")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("bore position [m]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, fname), dpi=110)
+    plt.close(fig)
+    return fname, bore_delay(out, gate, inst)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("runs", help="folder with one sub-folder per run")
+    a = ap.parse_args()
+    runs = load_runs(a.runs)
+    if not runs:
+        print("no runs found in " + a.runs, file=sys.stderr)
+        return 1
+    rows = error_rows(runs)
+    lines = ["# wcmps validation report", "",
+             "Generated by `tools/validation_report.py` from the runs of `tools/run_validation.sh`. "
+             "Errors are computed by the engine (`summary.json`, `engine/validation.cpp`). Units SI; "
+             "normalised errors divide by the reservoir depth H (pressure by rho0 g H). "
+             "Zhou 1999 and Martin & Moyce 1952 are compared with the experiments; LaRocque 2013 and "
+             "Janosi 2004 with the shallow-water solutions (Ritter, Stoker) where they hold "
+             "(the case READMEs). Low-passed: zero-phase 4th-order Butterworth at 20 Hz.", ""]
+    failed = [n for n, s in runs.items() if s["status"] != "completed"]
+    if failed:
+        lines += ["**Runs that did not complete:** " + ", ".join(failed), ""]
+    lines += ["## Errors", "",
+              "| case | quantity | l0 [m] | RMSE | RMSE/H | low-passed RMSE | peak error | arrival error [s] | paper | reference | wall time [s] |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(rows, key=lambda r: (r["family"], r["quantity"], -r["l0"])):
+        paper = ""
+        if r["family"] == "larocque_h0.25" and r["t"] is not None:
+            paper = fmt(PAPER.get((r["q"], r["t"])))
+        flag = "" if r["valid"] else " (outside the validity window)"
+        lines.append(f"| {r['family']} | {r['quantity']}{flag} | {r['l0']:.4g} | {fmt(r['rmse'])} | "
+                     f"{fmt(r['norm'], '{:.3g}')} | {fmt(r['lp'])} | "
+                     f"{fmt(r['peak'], '{:+.1%}')} | {fmt(r['arrival'], '{:+.3f}')} | {paper} | "
+                     f"{r['solution']} | {r['wall']:.0f} |")
+    lines += ["", "## Observed order of convergence", "",
+              "Least-squares slope of log(RMSE) against log(l0) over the resolutions run "
+              "(positive: the error falls as l0 falls).", "",
+              "| case | quantity | l0 [m] | RMSE | order |", "|---|---|---|---|---|"]
+    groups = {}
+    for r in rows:
+        groups.setdefault((r["family"], r["quantity"]), []).append(r)
+    for (fam, q), rs in sorted(groups.items()):
+        rs = sorted(rs, key=lambda r: -r["l0"])
+        if len(rs) < 2:
+            continue
+        p = order([r["l0"] for r in rs], [r["rmse"] for r in rs])
+        l0s = ", ".join("{:.4g}".format(r["l0"]) for r in rs)
+        errs = ", ".join(fmt(r["rmse"]) for r in rs)
+        lines.append(f"| {fam} | {q} | {l0s} | {errs} | {fmt(p, '{:.2f}')} |")
+    lines += ["", "## Figures", ""]
+    out = a.runs
+    mm_ts = 0.0763262
+    figs = [
+        plot_series(runs, "martin_moyce", [("front", "Z = x / a"), ("height", "H = h / a")],
+                    "martin_moyce.png", "Martin & Moyce 1952: front and residual column", out,
+                    t_scale=mm_ts, v_scale=0.05715, xlabel="T = t sqrt(g/a)"),
+        plot_series(runs, "zhou", [("H1", "H1 depth [m]"), ("H2", "H2 depth [m]"),
+                                   ("P", "wall pressure [Pa] (10 ms mean)")],
+                    "zhou.png", "Zhou et al. 1999", out, lowpass=True),
+        plot_profiles(runs, "larocque_h0.25", out, "larocque_h0.25.png",
+                      "LaRocque et al. 2013, H = 0.25 m"),
+        plot_profiles(runs, "larocque_h0.35", out, "larocque_h0.35.png",
+                      "LaRocque et al. 2013, H = 0.35 m"),
+    ]
+    jan, delay = plot_janosi(runs, out, "janosi.png")
+    figs.append(jan)
+    for f in figs:
+        if f:
+            lines += [f"![{f}]({f})", ""]
+    if delay:
+        lines += ["## Janosi 2004: the delay the lifting gate causes", "",
+                  "Time by which the bore of the run with the gate lifted at 1.5 m/s reaches x later "
+                  "than with the gate removed at once (finest resolution):", "",
+                  "| x [m] | delay [s] |", "|---|---|"]
+        lines += [f"| {x:g} | {d:.3f} |" for x, d in delay]
+        lines.append("")
+    with open(os.path.join(out, "validation.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
