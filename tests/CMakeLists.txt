@@ -37,6 +37,15 @@ wcmps_add_test(engine/simulation physics)
 
 # The apps, run as a user runs them (exit status, messages, outputs).
 wcmps_add_test(apps/dambreak_dry app)
-add_dependencies(test_apps_dambreak_dry dambreak_dry)
+add_dependencies(test_apps_dambreak_dry dambreak_dry dambreak_wet)
 target_compile_definitions(test_apps_dambreak_dry PRIVATE
-  WCMPS_DAMBREAK_DRY="$<TARGET_FILE:dambreak_dry>")
+  WCMPS_DAMBREAK_DRY="$<TARGET_FILE:dambreak_dry>" WCMPS_DAMBREAK_WET="$<TARGET_FILE:dambreak_wet>")
+
+# The validation cases at coarse resolution (seconds each) with error bounds.
+wcmps_add_test(cases/cases physics)
+
+# The full validation (all resolutions, the report and its plots): about 35 minutes.
+add_test(NAME validation.full_suite
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/run_validation.sh ${PROJECT_BINARY_DIR}/validation)
+set_tests_properties(validation.full_suite PROPERTIES LABELS validation TIMEOUT 5400
+                     ENVIRONMENT "WCMPS_BIN=${PROJECT_BINARY_DIR}/apps;OMP_NUM_THREADS=2")

@@ -124,3 +124,19 @@ TEST(DambreakDry, ListKeysDocumentsEveryKey) {
     EXPECT_NE(r.output.find("`eos.sound_speed`"), std::string::npos);
     EXPECT_NE(r.output.find("`time.end`"), std::string::npos);
 }
+
+TEST(DambreakWet, RunsTheJanosiCaseByDefaultAndRejectsBadInput) {
+    const std::string wet = std::string(WCMPS_DAMBREAK_WET);
+    FILE* p = popen((wet + " --print-case 2>&1").c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+    EXPECT_EQ(WEXITSTATUS(pclose(p)), 0);
+    EXPECT_NE(out.find("janosi_2004"), std::string::npos);
+    EXPECT_NE(out.find("lift_speed = 1.5"), std::string::npos);
+    p = popen((wet + " --set gate.lift_speed=-1 2>&1").c_str(), "r");
+    out.clear();
+    while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+    EXPECT_EQ(WEXITSTATUS(pclose(p)), 2);
+    EXPECT_NE(out.find("key 'gate.lift_speed': must be >= 0"), std::string::npos) << out;
+}

@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: MIT
+// The four validation cases at coarse resolution, each in a few seconds (issue 3). Each bound is
+// 1.5 x the error measured when the bound was set (so that a change that doubles an error
+// fails), below a ceiling from the physics, stated with it. The full resolutions and the report:
+// tools/run_validation.sh (ctest label `validation`).
+#include "engine/case_loader.hpp"
+#include "engine/run.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace wcmps {
+
+namespace {
+std::string case_file(const std::string& rel) {
+    return std::string(WCMPS_SOURCE_DIR) + "/cases/" + rel;
+}
+
+/// Run a case into a scratch folder and return its summary.json.
+nlohmann::json run(const std::string& file, const std::vector<std::string>& sets,
+                   const std::string& tag) {
+    const CaseConfig c = load_case_file(file, sets);
+    const fs::path out =
+        fs::temp_directory_path() / ("wcmps_cases_" + std::to_string(getpid())) / tag;
+    RunOptions o;
+    o.out_dir = out.string();
+    o.quiet = true;
+    const RunResult r = run_case(c, o);
+    EXPECT_EQ(r.exit_code, kExitOk) << r.message;
+    std::ifstream in(out / "summary.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return nlohmann::json::parse(ss.str());
+}
+
+double last_value(const std::string& dir, const std::string& column) {
+    std::ifstream in(fs::path(dir) / "probes.csv");
+    std::string header, line, last;
+    std::getline(in, header);
+    while (std::getline(in, line))
+        last = line;
+    std::vector<std::string> h, v;
+    for (std::stringstream a(header); std::getline(a, line, ',');)
+        h.push_back(line);
+    for (std::stringstream b(last); std::getline(b, line, ',');)
+        v.push_back(line);
+    for (std::size_t k = 0; k < h.size(); ++k)
+        if (h[k] == column) return std::stod(v[k]);
+    ADD_FAILURE() << "no column " << column;
+    return 0;
+}
+}  // namespace
+
+// a/l0 = 20 (400 particles in the column). Measured: front RMSE 0.0169 m (0.30 a: the
+// simulated front runs ahead of the experiment's, as every model without the gate opening
+// does), residual height 0.00106 m (0.019 a).
+TEST(MartinMoyce1952, CoarseFrontAndResidualHeight) {
+    const auto s =
+        run(case_file("martin_moyce_1952/case.toml"), {"particles.spacing=0.0028575"}, "mm");
+    const auto& e = s["errors"];
+    EXPECT_EQ(e["front"]["points"], 20);
+    EXPECT_LT(e["front"]["rmse"].get<double>(), 0.025);    // ceiling: 0.5 a
+    EXPECT_LT(e["height"]["rmse"].get<double>(), 0.0016);  // ceiling: 0.05 a
+    EXPECT_LT(std::abs(e["front"]["arrival_error_s"].get<double>()), 0.02);
+}
+
+// l0 = 0.02 m to t = 1 s (the first impact). Measured: H1 0.0159 m, H2 0.0205 m, wall
+// pressure 1532 Pa low-passed (26 % of rho0 g H: the WC-MPS noise and a coarse l0 against a
+// 90 mm sensor), first impact within 0.10 s. Ceilings: a tenth of H for the depths.
+TEST(Zhou1999, CoarseGaugesAndWallPressure) {
+    const auto s =
+        run(case_file("zhou_1999/case.toml"), {"particles.spacing=0.02", "time.end=1.0"}, "zhou");
+    const auto& e = s["errors"];
+    EXPECT_LT(e["H1"]["rmse"].get<double>(), 0.024);
+    EXPECT_LT(e["H2"]["rmse"].get<double>(), 0.031);
+    EXPECT_LT(e["P"]["rmse_lowpass"].get<double>(), 2300.0);
+    EXPECT_LT(std::abs(e["H2"]["arrival_error_s"].get<double>()), 0.03);
+    EXPECT_LT(std::abs(e["P"]["arrival_error_s"].get<double>()), 0.16);
+    EXPECT_EQ(s["run"]["particles_lost"], 0);
+}
+
+// l0 = 0.02 m to t = 1 s, against Ritter where it holds. Measured: surface 0.0165 m and
+// 0.0123 m at 0.5 and 1 s; velocity 0.122 and 0.057 m/s (a 0.25 m column of 13 layers: the
+// first 0.5 s are far from shallow-water, the profile has 3-5 layers). Ceiling for the surface:
+// 0.1 H.
+TEST(LaRocque2013, CoarseSurfaceAndVelocityAgainstRitter) {
+    const auto s = run(case_file("larocque_2013/case.toml"),
+                       {"particles.spacing=0.02", "time.end=1.0", "probes.surface.times=[0.5, 1.0]",
+                        "probes.velocity.times=[0.5, 1.0]"},
+                       "larocque");
+    const auto& sf = s["errors"]["surface"]["times"];
+    const auto& vl = s["errors"]["velocity"]["times"];
+    ASSERT_EQ(sf.size(), 2u);
+    EXPECT_EQ(s["errors"]["surface"]["solution"], "Ritter 1892");
+    EXPECT_LT(sf[0]["rmse"].get<double>(), 0.025);
+    EXPECT_LT(sf[1]["rmse"].get<double>(), 0.019);
+    EXPECT_LT(vl[0]["rmse"].get<double>(), 0.18);
+    EXPECT_LT(vl[1]["rmse"].get<double>(), 0.085);
+    EXPECT_TRUE(s["derived"]["tank_truncated"].get<bool>());
+}
+
+// l0 = 0.01 m (a 4-layer downstream film) to t = 0.8 s, with the lifting gate and with the gate
+// removed at once. Measured bore RMSE against Stoker: 0.0427 m (gate), 0.0307 m (instant);
+// surface 0.0089 / 0.0057 m (gate). The gate must delay the bore: it ends behind the instant one.
+TEST(Janosi2004, CoarseBoreAgainstStokerAndTheGateDelay) {
+    const std::vector<std::string> base{"particles.spacing=0.01", "time.end=0.8",
+                                        "probes.surface.times=[0.4, 0.8]"};
+    auto with = base;
+    with.push_back("gate.instant=true");
+    const auto g = run(case_file("janosi_2004/case.toml"), base, "janosi_gate");
+    const auto i = run(case_file("janosi_2004/case.toml"), with, "janosi_instant");
+    EXPECT_EQ(g["errors"]["bore"]["solution"], "Stoker 1957");
+    EXPECT_LT(g["errors"]["bore"]["rmse"].get<double>(), 0.064);  // ceiling: 0.5 h0
+    EXPECT_LT(i["errors"]["bore"]["rmse"].get<double>(), 0.046);
+    EXPECT_LT(g["errors"]["surface"]["times"][0]["rmse"].get<double>(), 0.0134);
+    EXPECT_LT(g["errors"]["surface"]["times"][1]["rmse"].get<double>(), 0.0086);
+    const std::string root =
+        (fs::temp_directory_path() / ("wcmps_cases_" + std::to_string(getpid()))).string();
+    EXPECT_LT(last_value(root + "/janosi_gate", "bore_x_m"),
+              last_value(root + "/janosi_instant", "bore_x_m") + 1e-9);
+    EXPECT_GT(g["particles"]["gate"].get<int>(), 0);
+    EXPECT_EQ(i["particles"]["gate"].get<int>(), g["particles"]["gate"].get<int>());
+}
+
+}  // namespace wcmps
