@@ -11,6 +11,7 @@ add_library(wcmps_engine
   signal.cpp
   shallow_water.cpp
   validation.cpp
+  oscillation.cpp
   io/snapshot_writer.cpp
 )
 add_library(wcmps::engine ALIAS wcmps_engine)

@@ -129,6 +129,10 @@ struct CaseConfig {
     std::vector<ProbeConfig> probes;
     Real reference_time_origin = 0;  ///< time of release in the references' clock [s]
     Real reference_lowpass_hz = 20;  ///< low-pass cut-off for the filtered errors [Hz]
+    std::vector<Real> osc_cutoffs_hz;          ///< oscillation statistics cut-offs [Hz]
+    std::vector<Real> osc_window;              ///< [t0, t1] or empty (from the first rise) [s]
+    bool osc_spatial = true;                   ///< spatial noise at snapshot times
+    bool osc_hydrostatic = false;              ///< hydrostatic departure at snapshot times
     std::optional<Real> reference_t_max;  ///< end of the error window [s]
 
     std::string toml_text;  ///< the resolved case (every key, defaults filled) as TOML

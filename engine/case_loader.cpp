@@ -378,6 +378,18 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.max_lost_particles = static_cast<int>(int_at(t, "limits.max_lost_particles"));
     c.reference_time_origin = real_at(t, "reference.time_origin");
     c.reference_lowpass_hz = real_at(t, "reference.lowpass_hz");
+    for (const toml::node& e : *t.at_path("oscillation.cutoffs_hz").as_array())
+        c.osc_cutoffs_hz.push_back(e.value<double>().value());
+    for (const toml::node& e : *t.at_path("oscillation.window").as_array())
+        c.osc_window.push_back(e.value<double>().value());
+    if (!c.osc_window.empty() && (c.osc_window.size() != 2 || !(c.osc_window[1] > c.osc_window[0])))
+        fail(source, "oscillation.window", "must be empty or [t0, t1] with t1 > t0");
+    for (const double fc : c.osc_cutoffs_hz)
+        if (!(fc > 0) || !(fc < 0.45 / c.probe_interval))
+            fail(source, "oscillation.cutoffs_hz",
+                 "entries must lie in (0, 0.45 / output.probe_interval) Hz (sampling of the probes)");
+    c.osc_spatial = bool_at(t, "oscillation.spatial");
+    c.osc_hydrostatic = bool_at(t, "oscillation.hydrostatic");
     if (auto v = t.at_path("reference.t_max").value<double>()) c.reference_t_max = *v;
 
     const Real l0 = c.spacing;

@@ -70,6 +70,10 @@ constexpr std::array kSchema{
 
     KeySpec{"reference.t_max", T::Number, "s", "-", 0, kInf, true, "", "errors against the references are computed on [0, t_max] (default: time.end)"},
     KeySpec{"reference.lowpass_hz", T::Number, "Hz", "20.0", 0, kInf, true, "", "cut-off of the zero-phase low-pass applied to probe signals for the low-passed errors and for peaks"},
+    KeySpec{"oscillation.cutoffs_hz", T::NumberList, "Hz", "[10.0, 50.0]", 0, kInf, false, "", "cut-offs of the oscillation statistics of every wall_pressure probe (method.md §6: 10 Hz, and 50 Hz as a sensitivity check)"},
+    KeySpec{"oscillation.window", T::NumberList, "s", "[]", 0, kInf, false, "", "[t0, t1] of the oscillation statistics; empty: from the first rise of the low-passed signal above 0.1 rho0 g H to the end"},
+    KeySpec{"oscillation.spatial", T::Boolean, "", "true", -kInf, kInf, false, "", "spatial pressure noise against the Shepard average at every snapshot time"},
+    KeySpec{"oscillation.hydrostatic", T::Boolean, "", "false", -kInf, kInf, false, "", "RMS departure from rho0 g (H - y) at every snapshot time (still-tank cases; H = the water height)"},
     KeySpec{"reference.time_origin", T::Number, "s", "0.0", -kInf, kInf, false, "", "release instant in the clock of the experimental series (subtracted from their time)"},
 
     KeySpec{"probes.*.kind", T::Text, "", "", -kInf, kInf, false, "depth|wall_pressure|front|column_height|bore|surface_profile|velocity_profile", "depth: water depth at x; wall_pressure: wall pressure over a sensor; front: surge-front position (dry bed); column_height: residual column height at a wall; bore: position of a bore on a wet bed (depth above threshold); surface_profile: water depth along x at the given times; velocity_profile: horizontal velocity along y at x at the given times"},

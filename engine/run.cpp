@@ -3,6 +3,7 @@
 
 #include "engine/case_loader.hpp"
 #include "engine/io/snapshot_writer.hpp"
+#include "engine/oscillation.hpp"
 #include "engine/probes.hpp"
 #include "engine/simulation.hpp"
 #include "engine/validation.hpp"
@@ -301,6 +302,60 @@ void write_analytic(const fs::path& dir, const CaseConfig& cfg, const Derived& d
     }
 }
 
+/// Oscillation statistics (issue 4): every wall_pressure probe at every cut-off, and the field
+/// statistics at the snapshot times.
+nlohmann::json oscillation_json(const CaseConfig& cfg, const Derived& d, const ProbeSet& probes,
+                                const std::vector<std::vector<Real>>& rows, Real t_reached,
+                                const std::vector<Real>& field_t, const std::vector<Real>& spatial,
+                                const std::vector<Real>& hydro) {
+    using nlohmann::json;
+    const Real scale = cfg.rho0 * cfg.g * d.scene.water_height;
+    json out{{"normalised_by", "rho0 g H"}, {"scale_Pa", scale}};
+    json sig = json::object();
+    const Real fs = 1 / cfg.probe_interval;
+    for (std::size_t k = 0; k < probes.series().size(); ++k) {
+        const ProbeConfig& p = probes.series()[k];
+        if (p.kind != ProbeKind::WallPressure || rows.size() < 32) continue;
+        std::vector<double> v;
+        for (const auto& r : rows)
+            v.push_back(r[k + 1]);
+        Real t0 = 0, t1 = t_reached;
+        std::string how = "oscillation.window";
+        if (cfg.osc_window.size() == 2) {
+            t0 = cfg.osc_window[0];
+            t1 = std::min(cfg.osc_window[1], t_reached);
+        } else {
+            t0 = oscillation::first_rise(v, fs, 20.0, scale);
+            how = "from the first rise of the 20 Hz low-passed signal above 0.1 rho0 g H";
+        }
+        json list = json::array();
+        if (t0 >= 0)
+            for (const Real fc : cfg.osc_cutoffs_hz) {
+                const auto st = oscillation::signal_stats(v, fs, fc, t0, t1, scale);
+                list.push_back({{"fc_hz", fc},
+                                {"window_s", {st.t0, st.t1}},
+                                {"samples", st.samples},
+                                {"noise_rms", st.noise_rms},
+                                {"hf_fraction", st.hf_fraction},
+                                {"tv_ratio", st.tv_ratio},
+                                {"welch_segment_s", st.segment_s}});
+            }
+        sig[p.name] = {{"window", how}, {"stats", list}};
+    }
+    out["signals"] = sig;
+    auto series = [](const std::vector<Real>& t, const std::vector<Real>& v) {
+        double m = 0;
+        for (const Real x : v)
+            m += x;
+        return json{{"t_s", t},
+                    {"values", v},
+                    {"mean", v.empty() ? 0.0 : m / static_cast<double>(v.size())}};
+    };
+    if (!spatial.empty()) out["spatial_noise"] = series(field_t, spatial);
+    if (!hydro.empty()) out["hydrostatic_departure"] = series(field_t, hydro);
+    return out;
+}
+
 /// Errors of every probe with a reference (issue 3): series against measured CSV files, fronts
 /// and profiles against the shallow-water solution of the scene. Normalised by the reservoir
 /// depth H (pressure by rho0 g H).
@@ -445,9 +500,20 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     char name[32];
     int snap_index = 0;
     Real next_snap = 0;
+    // Field statistics of the pressure at every snapshot time (method.md §6, items 4 and 5).
+    const Real rho_g = cfg.rho0 * cfg.g, scale = rho_g * sim.derived().scene.water_height;
+    std::vector<Real> field_t, spatial, hydro;
     auto maybe_snapshot = [&](bool force) {
         if (!cfg.snapshots) return;
         if (sim.time() >= next_snap - 1e-9 || force) {
+            field_t.push_back(sim.time());
+            if (cfg.osc_spatial)
+                spatial.push_back(oscillation::spatial_noise(sim.particles(), sim.cells().view(),
+                                                             sim.derived().re, scale));
+            if (cfg.osc_hydrostatic)
+                hydro.push_back(oscillation::hydrostatic_departure(sim.particles(), rho_g,
+                                                                   sim.derived().scene.water_height,
+                                                                   sim.derived().re, scale));
             std::snprintf(name, sizeof name, "snap_%05d", snap_index++);
             snapshot(sim.particles(), sim.time(), sim.steps(), name);
             while (next_snap <= sim.time() + 1e-9)
@@ -542,6 +608,8 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
                                 failure, static_cast<int>(snaps.size()));
     summary["errors"] =
         errors_json(cfg, sim.derived(), probes, recorder.rows(), profiles, sim.time());
+    summary["oscillation"] = oscillation_json(cfg, sim.derived(), probes, recorder.rows(),
+                                              sim.time(), field_t, spatial, hydro);
     write_text_atomic(staging / "summary.json", summary.dump(2) + "\n");
 
     if (failure) {
