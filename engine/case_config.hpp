@@ -112,6 +112,14 @@ struct CaseConfig {
     Real collision_restitution = 0.2;
     int wall_layers = 0;  ///< 0: derived from re
 
+    // Pressure-oscillation remedies (method.md §4), independent switches.
+    bool pnd_continuity = false;      ///< evolve the fluid PND by the continuity equation
+    Real pnd_diffusion = 0.1;         ///< delta of the PND diffusion (continuity mode) [1]
+    Real shifting = 0;                ///< Fickian shifting coefficient A (0: off) [1]
+    bool corrected_gradient = false;  ///< corrective-matrix pressure gradient
+    Real pressure_smoothing = 0;      ///< kappa of the hydrostatic-corrected Shepard smoothing
+    Real artificial_viscosity = 0;    ///< alpha of the acoustic viscosity alpha l0 c0 [1]
+
     bool sps = true;
     Real cs = 0.15;
 
@@ -127,12 +135,12 @@ struct CaseConfig {
     int max_lost_particles = 0;
 
     std::vector<ProbeConfig> probes;
-    Real reference_time_origin = 0;  ///< time of release in the references' clock [s]
-    Real reference_lowpass_hz = 20;  ///< low-pass cut-off for the filtered errors [Hz]
-    std::vector<Real> osc_cutoffs_hz;          ///< oscillation statistics cut-offs [Hz]
-    std::vector<Real> osc_window;              ///< [t0, t1] or empty (from the first rise) [s]
-    bool osc_spatial = true;                   ///< spatial noise at snapshot times
-    bool osc_hydrostatic = false;              ///< hydrostatic departure at snapshot times
+    Real reference_time_origin = 0;       ///< time of release in the references' clock [s]
+    Real reference_lowpass_hz = 20;       ///< low-pass cut-off for the filtered errors [Hz]
+    std::vector<Real> osc_cutoffs_hz;     ///< oscillation statistics cut-offs [Hz]
+    std::vector<Real> osc_window;         ///< [t0, t1] or empty (from the first rise) [s]
+    bool osc_spatial = true;              ///< spatial noise at snapshot times
+    bool osc_hydrostatic = false;         ///< hydrostatic departure at snapshot times
     std::optional<Real> reference_t_max;  ///< end of the error window [s]
 
     std::string toml_text;  ///< the resolved case (every key, defaults filled) as TOML

@@ -98,15 +98,15 @@ void check_leaves(const toml::table& t, std::vector<std::string>& segs, std::str
                             "': names may not be empty or contain '.'");
         if (const toml::table* sub = node.as_table()) {
             check_leaves(*sub, segs, source);
-        } else if (node.is_array() && !std::any_of(case_schema().begin(), case_schema().end(),
-                                                   [&](const KeySpec& s) {
-                                                       return s.type == KeyType::NumberList &&
-                                                              matches(s.path, segs);
-                                                   })) {
+        } else if (node.is_array() &&
+                   !std::any_of(case_schema().begin(), case_schema().end(), [&](const KeySpec& s) {
+                       return s.type == KeyType::NumberList && matches(s.path, segs);
+                   })) {
             bool known = false;
-            for (const KeySpec& s : case_schema()) known = known || matches(s.path, segs);
-            throw CaseError(where(node, source) + ": key '" + join(segs) + "': " +
-                            (known ? "must not be a list" : "unknown key"));
+            for (const KeySpec& s : case_schema())
+                known = known || matches(s.path, segs);
+            throw CaseError(where(node, source) + ": key '" + join(segs) +
+                            "': " + (known ? "must not be a list" : "unknown key"));
         } else {
             bool known = false;
             for (const KeySpec& s : case_schema())
@@ -366,6 +366,12 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.dummy_pressure = dp == "eos"    ? DummyPressure::Eos
                        : dp == "none" ? DummyPressure::None
                                       : DummyPressure::Wall;
+    c.pnd_continuity = str_at(t, "remedies.pnd") == "continuity";
+    c.pnd_diffusion = real_at(t, "remedies.pnd_diffusion");
+    c.shifting = real_at(t, "remedies.shifting");
+    c.corrected_gradient = bool_at(t, "remedies.corrected_gradient");
+    c.pressure_smoothing = real_at(t, "remedies.pressure_smoothing");
+    c.artificial_viscosity = real_at(t, "remedies.artificial_viscosity");
     c.sps = bool_at(t, "sps.enabled");
     c.cs = real_at(t, "sps.cs");
     c.t_end = real_at(t, "time.end");
@@ -387,7 +393,8 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     for (const double fc : c.osc_cutoffs_hz)
         if (!(fc > 0) || !(fc < 0.45 / c.probe_interval))
             fail(source, "oscillation.cutoffs_hz",
-                 "entries must lie in (0, 0.45 / output.probe_interval) Hz (sampling of the probes)");
+                 "entries must lie in (0, 0.45 / output.probe_interval) Hz (sampling of the "
+                 "probes)");
     c.osc_spatial = bool_at(t, "oscillation.spatial");
     c.osc_hydrostatic = bool_at(t, "oscillation.hydrostatic");
     if (auto v = t.at_path("reference.t_max").value<double>()) c.reference_t_max = *v;
@@ -453,7 +460,8 @@ CaseConfig build(const toml::table& t, std::string_view source) {
                       : kind == "velocity_profile" ? ProbeKind::VelocityProfile
                                                    : ProbeKind::Depth;
             if (const toml::array* ts = b["times"].as_array())
-                for (const toml::node& e : *ts) pc.times.push_back(e.value<double>().value());
+                for (const toml::node& e : *ts)
+                    pc.times.push_back(e.value<double>().value());
             std::sort(pc.times.begin(), pc.times.end());
             if (auto v = b["x_min"].value<double>()) pc.x_min = *v;
             pc.x_max = b["x_max"].value<double>().value_or(-1.0);

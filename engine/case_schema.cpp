@@ -54,6 +54,12 @@ constexpr std::array kSchema{
     KeySpec{"walls.layers", T::Integer, "1", "0", 0, 12, false, "", "wall layer + dummy layers; 0 derives the smallest count that covers re (at least 4: one wall and three dummy layers)"},
     KeySpec{"walls.dummy_pressure", T::Text, "", "\"wall\"", -kInf, kInf, false, "wall|eos|none", "pressure of dummy particles: wall = that of the nearest wall-layer particle plus rho0 g (y_wall - y); eos = from their own number density (incomplete support gives p = 0 in the outer layers); none = 0"},
 
+    KeySpec{"remedies.pnd", T::Text, "", "\"summation\"", -kInf, kInf, false, "summation|continuity", "fluid number density for the equation of state: summation over neighbours at r* (WC-MPS), or evolved by the continuity equation with diffusion (delta-MPS, method.md §4.2; the free-surface rule keeps the summation)"},
+    KeySpec{"remedies.pnd_diffusion", T::Number, "1", "0.1", 0, 1, false, "", "delta of the hydrostatic-corrected PND diffusion delta l0 c0 (2d/(lambda n0)) sum (n_j - n_i - n^H_ji) w_ij (continuity mode)"},
+    KeySpec{"remedies.pressure_smoothing", T::Number, "1", "0.0", 0, 1, false, "", "pressure diffusion: p_i += kappa sum w (p_j - p_i + rho0 g (y_j - y_i)) / sum w over fluid and wall neighbours, for interior fluid and wall particles, every step (0 off, 1 the full Shepard mean; hydrostatic pressure is kept exactly)"},
+    KeySpec{"remedies.artificial_viscosity", T::Number, "1", "0.0", 0, 1, false, "", "alpha of an acoustic (Monaghan-type) viscosity alpha l0 c0 (2d/(lambda n0)) sum ((u_j - u_i).r_ij / r^2) r_ij w_ij in the predictor: damps the compression waves that ring after an impact (0 off)"},
+    KeySpec{"remedies.shifting", T::Number, "1", "0.0", 0, 20, false, "", "Fickian particle shifting dr = -A l0 |u| dt grad(n)/n0 (Skillen et al. 2013; A = 2 is usual; 0 off); normal component removed near the free surface"},
+    KeySpec{"remedies.corrected_gradient", T::Boolean, "", "false", -kInf, kInf, false, "", "pressure gradient times the corrective matrix [(1/n0) sum w r r^T / r^2]^-1 / d (first-order consistent; method.md §3.3), away from the free surface"},
     KeySpec{"sps.enabled", T::Boolean, "", "true", -kInf, kInf, false, "", "sub-particle-scale (Smagorinsky) turbulence, method.md §2"},
     KeySpec{"sps.cs", T::Number, "1", "0.15", 0, 0.5, false, "", "Smagorinsky constant Cs (nu_t = (Cs l0)^2 |S|)"},
 

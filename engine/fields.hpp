@@ -26,6 +26,7 @@ enum class RealField : int {
     WallNx,  ///< wall-layer particles: outward unit normal of the wall (into the wall), x [1]
     WallNy,  ///< y component; 0 for fluid and dummies
     NuT,     ///< SPS eddy viscosity nu_t of the last step [m^2/s] (its gradient enters the next)
+    NC,      ///< number density evolved by the continuity equation (remedies.pnd) [1]
     DivU,    ///< velocity divergence at t^n (diagnostic) [1/s]
     // ---- scratch: valid only inside one step, never permuted, never checkpointed ----
     Xs,     ///< predicted position x* [m]
@@ -42,6 +43,16 @@ enum class RealField : int {
     AyS,    ///< SPS acceleration, y [m/s^2]
     DU,     ///< collision velocity change x [m/s]
     DV,     ///< collision velocity change y [m/s]
+    GnX,    ///< number-density gradient x at r* [1/m]
+    GnY,    ///< number-density gradient y at r* [1/m]
+    Mxx,    ///< moment matrix of the corrected gradient [1]
+    Mxy,    ///< (off-diagonal)
+    Myy,    ///< (yy)
+    DivS,   ///< divergence of u* at r* [1/s]
+    Dsum,   ///< PND diffusion sum [1]
+    NCs,    ///< continuity number density at the end of the step [1]
+    AvX,    ///< acoustic viscosity sum x [m/s]
+    AvY,    ///< acoustic viscosity sum y [m/s]
     Count
 };
 
@@ -71,21 +82,47 @@ struct FieldInfo {
 inline constexpr int kNumRealFields = static_cast<int>(RealField::Count);
 inline constexpr int kNumIntFields = static_cast<int>(IntField::Count);
 
+// clang-format off
 inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
-    {"x", "m", FieldRole::Persistent},         {"y", "m", FieldRole::Persistent},
-    {"u", "m/s", FieldRole::Persistent},       {"v", "m/s", FieldRole::Persistent},
-    {"p", "Pa", FieldRole::Derived},           {"n", "1", FieldRole::Derived},
-    {"ax_p", "m/s^2", FieldRole::Persistent},  {"ay_p", "m/s^2", FieldRole::Persistent},
-    {"wall_nx", "1", FieldRole::Persistent},   {"wall_ny", "1", FieldRole::Persistent},
-    {"nu_t", "m^2/s", FieldRole::Persistent},  {"div_u", "1/s", FieldRole::Derived},
-    {"x_star", "m", FieldRole::Scratch},       {"y_star", "m", FieldRole::Scratch},
-    {"u_star", "m/s", FieldRole::Scratch},     {"v_star", "m/s", FieldRole::Scratch},
-    {"p_min", "Pa", FieldRole::Scratch},       {"lap_u", "1/(m s)", FieldRole::Scratch},
-    {"lap_v", "1/(m s)", FieldRole::Scratch},  {"du_dx", "1/s", FieldRole::Scratch},
-    {"shear_rate", "1/s", FieldRole::Scratch}, {"dv_dy", "1/s", FieldRole::Scratch},
-    {"ax_sps", "m/s^2", FieldRole::Scratch},   {"ay_sps", "m/s^2", FieldRole::Scratch},
-    {"du_coll", "m/s", FieldRole::Scratch},    {"dv_coll", "m/s", FieldRole::Scratch},
+    {"x", "m", FieldRole::Persistent},
+    {"y", "m", FieldRole::Persistent},
+    {"u", "m/s", FieldRole::Persistent},
+    {"v", "m/s", FieldRole::Persistent},
+    {"p", "Pa", FieldRole::Derived},
+    {"n", "1", FieldRole::Derived},
+    {"ax_p", "m/s^2", FieldRole::Persistent},
+    {"ay_p", "m/s^2", FieldRole::Persistent},
+    {"wall_nx", "1", FieldRole::Persistent},
+    {"wall_ny", "1", FieldRole::Persistent},
+    {"nu_t", "m^2/s", FieldRole::Persistent},
+    {"n_continuity", "1", FieldRole::Persistent},
+    {"div_u", "1/s", FieldRole::Derived},
+    {"x_star", "m", FieldRole::Scratch},
+    {"y_star", "m", FieldRole::Scratch},
+    {"u_star", "m/s", FieldRole::Scratch},
+    {"v_star", "m/s", FieldRole::Scratch},
+    {"p_min", "Pa", FieldRole::Scratch},
+    {"lap_u", "1/(m s)", FieldRole::Scratch},
+    {"lap_v", "1/(m s)", FieldRole::Scratch},
+    {"du_dx", "1/s", FieldRole::Scratch},
+    {"shear_rate", "1/s", FieldRole::Scratch},
+    {"dv_dy", "1/s", FieldRole::Scratch},
+    {"ax_sps", "m/s^2", FieldRole::Scratch},
+    {"ay_sps", "m/s^2", FieldRole::Scratch},
+    {"du_coll", "m/s", FieldRole::Scratch},
+    {"dv_coll", "m/s", FieldRole::Scratch},
+    {"grad_n_x", "1/m", FieldRole::Scratch},
+    {"grad_n_y", "1/m", FieldRole::Scratch},
+    {"m_xx", "1", FieldRole::Scratch},
+    {"m_xy", "1", FieldRole::Scratch},
+    {"m_yy", "1", FieldRole::Scratch},
+    {"div_u_star", "1/s", FieldRole::Scratch},
+    {"pnd_diffusion", "1", FieldRole::Scratch},
+    {"n_continuity_star", "1", FieldRole::Scratch},
+    {"av_x", "m/s", FieldRole::Scratch},
+    {"av_y", "m/s", FieldRole::Scratch},
 }};
+// clang-format on
 
 inline constexpr std::array<FieldInfo, kNumIntFields> kIntFieldInfo{{
     {"kind", "1", FieldRole::Persistent},

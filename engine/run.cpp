@@ -404,6 +404,11 @@ nlohmann::json errors_json(const CaseConfig& cfg, const Derived& d, const ProbeS
                 e["arrival_error_s"] = (s.arrival_ref >= 0 && s.arrival_sim >= 0)
                                            ? json(s.arrival_sim - s.arrival_ref)
                                            : json(nullptr);
+                e["first_peak_ref"] = s.first_peak_ref;
+                e["first_peak_sim"] = s.first_peak_sim;
+                e["first_peak_error_rel"] =
+                    s.first_peak_ref > 0 ? (s.first_peak_sim - s.first_peak_ref) / s.first_peak_ref
+                                         : 0.0;
                 e["rmse_lowpass"] = s.rmse_lowpass;
                 e["rmse_lowpass_over_norm"] = s.rmse_lowpass / norm;
             }

@@ -47,6 +47,7 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
     const Index n = store_.size();
     kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y), cells_.view(),
                             w_, store_.data(RealField::N));
+    if (cfg_.pnd_continuity) init_continuity_pnd();
     compute_pressure(store_.data(RealField::Y));
     backup_.copy_state_from(store_);
 }
@@ -195,6 +196,16 @@ void Simulation::step() {
             out.gx_nut = gxn;
             out.gy_nut = gyn;
         }
+        if (cfg_.pnd_continuity && cfg_.pnd_diffusion > 0) {
+            // delta-MPS diffusion of the continuity PND, in the same pass (method.md §4.2 (a)).
+            out.nc = store_.data(RealField::NC);
+            out.diffusion = store_.data(RealField::Dsum);
+            out.hydro_coef = d_.n0 * cfg_.g / (d_.c0 * d_.c0);
+        }
+        if (cfg_.artificial_viscosity > 0) {
+            out.av_x = store_.data(RealField::AvX);
+            out.av_y = store_.data(RealField::AvY);
+        }
         kernels::velocity_derivatives(n, x, y, u, v, kind, cl, w_, d_.lap_coef, d_.grad_coef, out);
     }
     {
@@ -218,17 +229,24 @@ void Simulation::step() {
         ScopedTimer tm(times_.predictor);
         const Real nu = cfg_.nu, g = cfg_.g, om = 1 - cfg_.theta;
         const Real vg = gate_velocity(t_);
+        // Acoustic viscosity alpha l0 c0 (2d/(lambda n0)) sum (u_ij . r_ij / r^2) r_ij w_ij.
+        const bool av = cfg_.artificial_viscosity > 0;
+        const Real av_coef = cfg_.artificial_viscosity * d_.l0 * d_.c0 * d_.lap_coef;
+        const Real* avx = store_.data(RealField::AvX);
+        const Real* avy = store_.data(RealField::AvY);
 #pragma omp parallel for default(none)                                                             \
     shared(n, x, y, u, v, kind, body, nut, lapu, lapv, dudx, dvdy, axs, ays, axp, ayp, xs, ys, us, \
-           vs, div, nu, g, om, dt, vg) reduction(max                                               \
-                                                 : disp2) schedule(static)
+           vs, div, nu, g, om, dt, vg, av, av_coef, avx, avy) reduction(max                        \
+                                                                        : disp2) schedule(static)
         for (Index i = 0; i < n; ++i) {
             div[i] = dudx[i] + dvdy[i];
             if (kind[i] == kFluid) {
                 const Real nue = nu + nut[i];
                 // u* = u^n + dt [ g + (nu + nu_t) lap u + 2 S.grad nu_t + (1 - theta) a_p^n ]
-                us[i] = u[i] + dt * (nue * lapu[i] + axs[i] + om * axp[i]);
-                vs[i] = v[i] + dt * (-g + nue * lapv[i] + ays[i] + om * ayp[i]);
+                us[i] = u[i] + dt * (nue * lapu[i] + axs[i] + om * axp[i] +
+                                     (av ? av_coef * avx[i] : Real(0)));
+                vs[i] = v[i] + dt * (-g + nue * lapv[i] + ays[i] + om * ayp[i] +
+                                     (av ? av_coef * avy[i] : Real(0)));
                 xs[i] = x[i] + dt * us[i];
                 ys[i] = y[i] + dt * vs[i];
                 const Real ddx = xs[i] - x[i], ddy = ys[i] - y[i];
@@ -272,7 +290,39 @@ void Simulation::step() {
     // ---- Number density at r* and pressure (steps 3-4) ----
     {
         ScopedTimer tm(times_.density);
-        kernels::number_density(n, xs, ys, cl2, w_, nd);
+        if (cfg_.pnd_continuity || cfg_.shifting > 0 || cfg_.corrected_gradient) {
+            kernels::DensityMoments mo{store_.data(RealField::GnX), store_.data(RealField::GnY),
+                                       store_.data(RealField::Mxx), store_.data(RealField::Mxy),
+                                       store_.data(RealField::Myy), 1 / d_.n0};
+            if (cfg_.pnd_continuity) {
+                mo.u = us;
+                mo.v = vs;
+                mo.div = store_.data(RealField::DivS);
+                mo.grad_coef = d_.grad_coef;
+            }
+            kernels::number_density_moments(n, xs, ys, kind, cl2, w_, nd, mo);
+        } else {
+            kernels::number_density(n, xs, ys, cl2, w_, nd);
+        }
+    }
+    if (cfg_.pnd_continuity) {
+        // n^{n+1} = n^n + dt [ -n^n div u* + delta l0 c0 (2d/(lambda n0)) sum (n_j - n_i - n^H) w ]
+        const Real* nc = store_.data(RealField::NC);
+        Real* ncs = store_.data(RealField::NCs);
+        const Real* dv = store_.data(RealField::DivS);
+        const Real* ds = store_.data(RealField::Dsum);
+        const Real coef =
+            cfg_.pnd_diffusion > 0 ? cfg_.pnd_diffusion * d_.l0 * d_.c0 * d_.lap_coef : 0;
+        // A free-surface particle (summation n* < beta n0) is at the reference density: its
+        // continuity PND is reset to n0, which keeps the cut support from accumulating error.
+        const Real* nsum = store_.data(RealField::N);
+        const Real n_surf = cfg_.beta * d_.n0, n0 = d_.n0;
+#pragma omp parallel for default(none) \
+    firstprivate(n, kind, nc, ncs, dv, ds, coef, dt, nsum, n_surf, n0) schedule(static)
+        for (Index i = 0; i < n; ++i)
+            ncs[i] = kind[i] != kFluid  ? Real(0)
+                     : nsum[i] < n_surf ? n0
+                                        : nc[i] + dt * (-nc[i] * dv[i] + coef * ds[i]);
     }
     {
         ScopedTimer tm(times_.eos);
@@ -301,6 +351,27 @@ void Simulation::step() {
         }
         kernels::pressure_gradient(cfg_.gradient, n, xs, ys, p, pmin, nd, kind, cl2, w_,
                                    d_.grad_coef, axp, ayp, ex);
+        if (cfg_.corrected_gradient) {
+            // First-order consistent gradient (method.md §3.3): the MPS sum times
+            // C = [(1/n0) sum w r r^T / r^2]^-1, i.e. grad = (1/d) M^-1 (d/n0) sum. On a full
+            // lattice M = I/d and nothing changes; at the free surface M is singular, so only
+            // particles whose M is well conditioned (det M > 1/(2 d^2)) are corrected.
+            const Real* mxx = store_.data(RealField::Mxx);
+            const Real* mxy = store_.data(RealField::Mxy);
+            const Real* myy = store_.data(RealField::Myy);
+            const std::int32_t* surf = store_.data(IntField::Surface);
+            const Real det_min = Real(0.5) / (kDim * kDim);
+#pragma omp parallel for default(none) \
+    firstprivate(n, kind, surf, mxx, mxy, myy, axp, ayp, det_min) schedule(static)
+            for (Index i = 0; i < n; ++i) {
+                if (kind[i] != kFluid || surf[i]) continue;
+                const Real det = mxx[i] * myy[i] - mxy[i] * mxy[i];
+                if (!(det > det_min)) continue;
+                const Real gx = axp[i], gy = ayp[i];
+                axp[i] = (myy[i] * gx - mxy[i] * gy) / (det * kDim);
+                ayp[i] = (mxx[i] * gy - mxy[i] * gx) / (det * kDim);
+            }
+        }
     }
     Real disp2b = 0, shift2 = 0;
     {
@@ -367,6 +438,12 @@ void Simulation::step() {
         }
     }
 
+    if (cfg_.pnd_continuity) {
+        std::copy(store_.data(RealField::NCs), store_.data(RealField::NCs) + n,
+                  store_.data(RealField::NC));
+    }
+    if (cfg_.shifting > 0) shift_particles(dt);
+
     t_ += dt;
     ++steps_;
     dt_ = dt;
@@ -378,10 +455,94 @@ void Simulation::step() {
     }
 }
 
+void Simulation::shift_particles(Real dt) {
+    // Fickian shifting (Lind et al. 2012, Skillen et al. 2013; method.md §4.3):
+    //   dr_i = -A l0 |u_i| dt grad(n)_i / n0, grad n from the density pass at r*.
+    // Near the free surface (n* < 0.98 n0) only the component along the surface is kept,
+    // dr <- (I - s s^T) dr with s = grad n / |grad n| (Lind 2012), so that particles are not
+    // pushed out of the water. The shift is capped at 0.05 l0 per step, and the velocity and
+    // the continuity PND are carried to the new position by their gradients (Xu et al. 2009).
+    const Index n = store_.size();
+    Real* x = store_.data(RealField::X);
+    Real* y = store_.data(RealField::Y);
+    Real* u = store_.data(RealField::U);
+    Real* v = store_.data(RealField::V);
+    Real* nc = store_.data(RealField::NC);
+    const Real* gnx = store_.data(RealField::GnX);
+    const Real* gny = store_.data(RealField::GnY);
+    const Real* nd = store_.data(RealField::N);
+    const Real* dudx = store_.data(RealField::Dudx);
+    const Real* shear = store_.data(RealField::Shear);
+    const Real* dvdy = store_.data(RealField::Dvdy);
+    const std::int32_t* kind = store_.data(IntField::Kind);
+    const Real a = cfg_.shifting * d_.l0 * dt / d_.n0, cap = Real(0.05) * d_.l0;
+    const Real near = Real(0.98) * d_.n0;
+    const bool cont = cfg_.pnd_continuity;
+#pragma omp parallel for default(none) firstprivate( \
+    n, x, y, u, v, nc, gnx, gny, nd, dudx, shear, dvdy, kind, a, cap, near, cont) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kFluid) continue;
+        const Real speed = std::sqrt(u[i] * u[i] + v[i] * v[i]);
+        Real sx = -a * speed * gnx[i], sy = -a * speed * gny[i];
+        if (nd[i] < near) {
+            const Real g = std::sqrt(gnx[i] * gnx[i] + gny[i] * gny[i]);
+            if (g > 0) {
+                const Real ex = gnx[i] / g, ey = gny[i] / g, dot = sx * ex + sy * ey;
+                sx -= dot * ex;
+                sy -= dot * ey;
+            }
+        }
+        const Real len = std::sqrt(sx * sx + sy * sy);
+        if (len > cap) {
+            sx *= cap / len;
+            sy *= cap / len;
+        }
+        // Taylor correction with grad u of the predictor (dv/dx ~ du/dy is not kept: the shear
+        // rate is split evenly).
+        u[i] += dudx[i] * sx + Real(0.5) * shear[i] * sy;
+        v[i] += Real(0.5) * shear[i] * sx + dvdy[i] * sy;
+        if (cont) nc[i] += gnx[i] * sx + gny[i] * sy;
+        x[i] += sx;
+        y[i] += sy;
+    }
+}
+
+void Simulation::init_continuity_pnd() {
+    // The continuity PND starts at the hydrostatic density of each water block,
+    // n0 (1 + rho0 g (y_top - y) / B)^(1/gamma), also for the surface layer whose summation
+    // density is short of n0 only because its kernel support is cut.
+    Real* nc = store_.data(RealField::NC);
+    Real* ncs = store_.data(RealField::NCs);
+    const Real* x = store_.data(RealField::X);
+    const Real* y = store_.data(RealField::Y);
+    const std::int32_t* kind = store_.data(IntField::Kind);
+    for (Index i = 0; i < store_.size(); ++i) {
+        nc[i] = ncs[i] = 0;
+        if (kind[i] != kFluid) continue;
+        Real top = y[i];
+        for (const WaterBlock& b : cfg_.water)
+            if (x[i] >= b.x_min && x[i] <= b.x_max && y[i] >= b.y_min && y[i] <= b.y_max + d_.l0)
+                top = std::max(top, b.y_max);
+        nc[i] = ncs[i] =
+            d_.n0 * std::pow(1 + cfg_.rho0 * cfg_.g * (top - y[i]) / d_.stiffness, 1 / cfg_.gamma);
+    }
+}
+
 void Simulation::compute_pressure(const Real* ys) {
     const Index n = store_.size();
     kernels::equation_of_state(n, store_.data(RealField::N), store_.data(IntField::Kind), eos_,
-                               store_.data(RealField::P), store_.data(IntField::Surface));
+                               store_.data(RealField::P), store_.data(IntField::Surface),
+                               cfg_.pnd_continuity ? store_.data(RealField::NCs) : nullptr);
+    if (cfg_.pressure_smoothing > 0 && steps_ > 0) {
+        // At r* (xs, ys), with the cell list of the step; the result replaces p.
+        Real* p = store_.data(RealField::P);
+        Real* tmp = store_.data(RealField::PMin);  // scratch until the gradient pass
+        kernels::pressure_smoothing(n, store_.data(RealField::Xs), ys, p,
+                                    store_.data(IntField::Kind), store_.data(IntField::Surface),
+                                    cells_.view(), w_, cfg_.pressure_smoothing, cfg_.rho0 * cfg_.g,
+                                    tmp);
+        std::copy(tmp, tmp + n, p);
+    }
     if (cfg_.dummy_pressure != DummyPressure::Wall) return;
     const std::int32_t* id = store_.data(IntField::Id);
     Index max_id = 0;
@@ -410,11 +571,13 @@ void Simulation::check_state() {
     const std::int32_t* id = store_.data(IntField::Id);
     const SceneInfo& s = d_.scene;
     const Real inv_n0 = 1 / d_.n0;
+    const bool cont = cfg_.pnd_continuity;
+    const Real* nc = store_.data(RealField::NC);
 
     Real umax2 = 0, derr = 0;
     Index bad = -1, escaped = 0, worst = -1;
 #pragma omp parallel for default(none)                                                   \
-    shared(n, x, y, u, v, p, nd, kind, surf, s, inv_n0) reduction(max : umax2, derr, bad) \
+    shared(n, x, y, u, v, p, nd, nc, cont, kind, surf, s, inv_n0) reduction(max : umax2, derr, bad) \
     reduction(+ : escaped) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) continue;
@@ -425,7 +588,7 @@ void Simulation::check_state() {
             continue;
         }
         umax2 = std::max(umax2, u[i] * u[i] + v[i] * v[i]);
-        if (!surf[i]) derr = std::max(derr, std::abs(nd[i] * inv_n0 - 1));
+        if (!surf[i]) derr = std::max(derr, std::abs((cont ? nc[i] : nd[i]) * inv_n0 - 1));
         escaped += (x[i] < s.x_lo || x[i] > s.x_hi || y[i] < s.y_lo) ? 1 : 0;
     }
     auto fail = [&](const std::string& kind_name, Index i, const std::string& what) {
@@ -451,7 +614,9 @@ void Simulation::check_state() {
     u_max_ = std::sqrt(umax2);
     if (derr > cfg_.max_density_error) {
         for (Index i = 0; i < n; ++i)
-            if (kind[i] == kFluid && !surf[i] && std::abs(nd[i] * inv_n0 - 1) == derr) worst = i;
+            if (kind[i] == kFluid && !surf[i] &&
+                std::abs((cont ? nc[i] : nd[i]) * inv_n0 - 1) == derr)
+                worst = i;
         std::ostringstream os;
         os << "density error |n*/n0 - 1| = " << derr
            << " exceeds limits.max_density_error = " << cfg_.max_density_error

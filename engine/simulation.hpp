@@ -123,6 +123,8 @@ class Simulation {
                           bool outflow);
     Real gate_velocity(Real t) const;
     void compute_pressure(const Real* ys);
+    void init_continuity_pnd();
+    void shift_particles(Real dt);
 
     CaseConfig cfg_;
     Derived d_;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/validation.hpp"
 
+#include "engine/signal.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -8,8 +10,6 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
-
-#include "engine/signal.hpp"
 
 namespace wcmps::validation {
 
@@ -108,6 +108,15 @@ SeriesError compare_series(const std::vector<double>& t_sim, const std::vector<d
     const double level = 0.3 * e.peak_ref;
     e.arrival_ref = first_crossing(ref.t, ref.v, level, t_span);
     e.arrival_sim = first_crossing(t_sim, lp, level, t_span);
+    if (e.arrival_ref >= 0) {
+        const double a = e.arrival_ref - 0.05, b = e.arrival_ref + 0.15;
+        for (std::size_t k = 0; k < ref.t.size(); ++k)
+            if (ref.t[k] >= a && ref.t[k] <= b)
+                e.first_peak_ref = std::max(e.first_peak_ref, ref.v[k]);
+        for (std::size_t k = 0; k < t_sim.size(); ++k)
+            if (t_sim[k] >= a && t_sim[k] <= b)
+                e.first_peak_sim = std::max(e.first_peak_sim, lp[k]);
+    }
     return e;
 }
 

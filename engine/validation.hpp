@@ -4,11 +4,11 @@
 /// analytic shallow-water solutions (engine/shallow_water.hpp), in SI units.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include "engine/probes.hpp"
 #include "engine/shallow_water.hpp"
+
+#include <string>
+#include <vector>
 
 namespace wcmps::validation {
 
@@ -24,13 +24,16 @@ Series read_reference(const std::string& path, double t_scale, double value_scal
 /// reference points with 0 <= t <= t_max. The low-passed signal is the zero-phase 4th-order
 /// Butterworth of the simulated series at `lowpass_hz`; peaks and arrivals use it.
 struct SeriesError {
-    int n = 0;                ///< reference points compared
-    double t0 = 0, t1 = 0;    ///< window actually covered [s]
-    double rmse = 0;          ///< raw signal [SI]
-    double rmse_lowpass = 0;  ///< low-passed signal [SI]
-    double peak_ref = 0, t_peak_ref = 0;  ///< largest reference value in the window, its time
-    double peak_sim = 0, t_peak_sim = 0;  ///< largest low-passed simulated value, its time
+    int n = 0;                                  ///< reference points compared
+    double t0 = 0, t1 = 0;                      ///< window actually covered [s]
+    double rmse = 0;                            ///< raw signal [SI]
+    double rmse_lowpass = 0;                    ///< low-passed signal [SI]
+    double peak_ref = 0, t_peak_ref = 0;        ///< largest reference value in the window, its time
+    double peak_sim = 0, t_peak_sim = 0;        ///< largest low-passed simulated value, its time
     double arrival_ref = -1, arrival_sim = -1;  ///< first crossing of 30 % of peak_ref [s]
+    /// First peak: the largest value within [arrival_ref - 0.05 s, arrival_ref + 0.15 s] of the
+    /// reference and of the low-passed simulation (the first impact on a pressure sensor).
+    double first_peak_ref = 0, first_peak_sim = 0;
 };
 SeriesError compare_series(const std::vector<double>& t_sim, const std::vector<double>& v_sim,
                            const Series& ref, double t_max, double lowpass_hz);
@@ -48,9 +51,7 @@ SeriesError compare_front(const std::vector<double>& t_sim, const std::vector<do
 struct Window {
     double x_lo, x_hi;  ///< [m]
     double gate_half;   ///< excluded half-width around x0 [m]
-    bool contains(double x) const {
-        return x >= x_lo && x <= x_hi && (x < gate_lo || x > gate_hi);
-    }
+    bool contains(double x) const { return x >= x_lo && x <= x_hi && (x < gate_lo || x > gate_hi); }
     double gate_lo, gate_hi;
 };
 Window shallow_water_window(const shallow_water::DamBreak& d, double h0, double t);
@@ -59,9 +60,9 @@ Window shallow_water_window(const shallow_water::DamBreak& d, double h0, double 
 struct ProfileError {
     double t = 0;
     int n = 0;
-    double rmse = 0;        ///< [m] or [m/s]
+    double rmse = 0;  ///< [m] or [m/s]
     double x_lo = 0, x_hi = 0;
-    bool valid = true;      ///< false if the window is empty (or the velocity gauge outside it)
+    bool valid = true;  ///< false if the window is empty (or the velocity gauge outside it)
 };
 ProfileError compare_surface(const Profile& p, const shallow_water::DamBreak& d, double h0,
                              double t);

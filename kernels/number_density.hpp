@@ -24,4 +24,30 @@ void number_density_of_kind(Index n, const Real* x, const Real* y, const std::in
                             std::int32_t target_kind, const CellListView& cells, const Weight& w,
                             Real* n_out);
 
+/// Outputs of number_density_moments for fluid targets (0 for the others).
+struct DensityMoments {
+    Real* gnx;  ///< grad n_i = sum_j w'(r_ij) (r_i - r_j) / r_ij: points up the density  [1/m]
+    Real* gny;
+    Real* mxx;  ///< M_i = (1/n0) sum_j w_ij (r_j - r_i)(r_j - r_i)^T / r_ij^2: I/d on a lattice
+    Real* mxy;
+    Real* myy;
+    Real inv_n0;  ///< 1 / n0
+    /// Optional: the divergence of a velocity field [1/s] for the continuity equation of the
+    /// PND, corrected by the moment matrix, tr(G M^-1) with G = (1/n0) sum (u_j - u_i)
+    /// (r_j - r_i)^T w_ij / r_ij^2, so that a cut support near the free surface and walls stays
+    /// exact for linear fields; where det M < 0.02 the plain MPS divergence (grad_coef = d/n0).
+    const Real* u = nullptr;
+    const Real* v = nullptr;
+    Real* div = nullptr;
+    Real grad_coef = 0;
+};
+
+/// Number density of every particle and, for fluid targets, the density gradient (particle
+/// shifting, method.md §4.3) and the moment matrix whose inverse is the corrective matrix of the
+/// first-order consistent gradient (method.md §3.3), in one pass.
+template <class Weight>
+void number_density_moments(Index n, const Real* x, const Real* y, const std::int32_t* kind,
+                            const CellListView& cells, const Weight& w, Real* n_out,
+                            const DensityMoments& out);
+
 }  // namespace wcmps::kernels

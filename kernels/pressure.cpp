@@ -24,19 +24,20 @@ Real tait_pressure(Real n_over_n0, const EosParams& eos) {
 }
 
 void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const EosParams& eos,
-                       Real* p, std::int32_t* surface) {
+                       Real* p, std::int32_t* surface, const Real* n_fluid) {
     const Real b = eos.stiffness();
     const Real inv_n0 = 1 / eos.n0;
     const Real beta = eos.beta;
     const Real pmin = eos.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity();
     const bool dummy_p = eos.dummy_pressure;
     const Real gamma = eos.gamma;
-#pragma omp parallel for default(none) \
-    firstprivate(n, nd, kind, p, surface, b, inv_n0, beta, pmin, dummy_p, gamma) schedule(static)
+#pragma omp parallel for default(none) firstprivate( \
+    n, nd, kind, p, surface, b, inv_n0, beta, pmin, dummy_p, gamma, n_fluid) schedule(static)
     for (Index i = 0; i < n; ++i) {
-        const Real r = nd[i] * inv_n0;
+        const Real rs = nd[i] * inv_n0;
+        const Real r = (n_fluid && kind[i] == kFluid) ? n_fluid[i] * inv_n0 : rs;
         const bool carries = kind[i] != kDummy || dummy_p;
-        const bool free_surface = r < beta;
+        const bool free_surface = rs < beta;
         Real pi = b * (pow_gamma(r, gamma) - Real(1));
         pi = pi > pmin ? pi : pmin;
         p[i] = (carries && !free_surface) ? pi : Real(0);
@@ -56,6 +57,39 @@ void dummy_pressure_from_parent(Index n, const std::int32_t* kind, const std::in
         p[i] = pw > 0 ? pw + rho0_g * (y[j] - y[i]) : Real(0);
     }
 }
+
+template <class Weight>
+void pressure_smoothing(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
+                        const Real* WCMPS_RESTRICT p, const std::int32_t* WCMPS_RESTRICT kind,
+                        const std::int32_t* WCMPS_RESTRICT surface, const CellListView& cells,
+                        const Weight& w, Real kappa, Real rho0_g, Real* WCMPS_RESTRICT p_out) {
+#pragma omp parallel for default(none) \
+    firstprivate(n, x, y, p, kind, surface, cells, w, kappa, rho0_g, p_out) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const bool target = (kind[i] == kFluid && !surface[i]) || kind[i] == kWall;
+        if (!target) {
+            p_out[i] = p[i];
+            continue;
+        }
+        const Real xi = x[i], yi = y[i], pi = p[i];
+        detail::Acc num, den;
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+                const Real dx = x[j] - xi, dy = y[j] - yi;
+                const Real kj = static_cast<Real>(kind[j]);  // a double mask: see collision.cpp
+                const Real wij = kj != Real(kDummy) ? w.masked(dx * dx + dy * dy) : Real(0);
+                num.v[l] += wij * (p[j] - pi + rho0_g * dy);
+                den.v[l] += wij;
+            });
+        const Real d = den.sum();
+        p_out[i] = d > 0 ? pi + kappa * num.sum() / d : pi;
+    }
+}
+
+template void pressure_smoothing<CubicWeight>(Index, const Real*, const Real*, const Real*,
+                                              const std::int32_t*, const std::int32_t*,
+                                              const CellListView&, const CubicWeight&, Real, Real,
+                                              Real*);
 
 void neighbour_min(Index n, const Real* x, const Real* y, const Real* p, const CellListView& cells,
                    Real re, Real* p_min) {

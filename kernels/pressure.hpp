@@ -31,9 +31,11 @@ struct EosParams {
 Real tait_pressure(Real n_over_n0, const EosParams& eos);
 
 /// Pressure and free-surface flag of every particle from its number density.
-/// Fluid and wall particles (and dummies if eos.dummy_pressure) get EOS pressure.
+/// Fluid and wall particles (and dummies if eos.dummy_pressure) get EOS pressure. If `n_fluid`
+/// is given, fluid particles take their EOS density from it (the continuity PND), while the
+/// free-surface rule still reads the summation `nd`.
 void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const EosParams& eos,
-                       Real* p, std::int32_t* surface);
+                       Real* p, std::int32_t* surface, const Real* n_fluid = nullptr);
 
 /// Dummy particles take the pressure of their parent wall-layer particle j, plus the
 /// hydrostatic increment below it where the wall is wetted (method.md §1.7):
@@ -41,6 +43,18 @@ void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const 
 /// `parent` holds original ids, `index_of_id` maps them to current indices.
 void dummy_pressure_from_parent(Index n, const std::int32_t* kind, const std::int32_t* parent,
                                 const Index* index_of_id, const Real* y, Real rho0_g, Real* p);
+
+/// Hydrostatic-corrected Shepard smoothing of the pressure (method.md §4.2 (b), §4.5: pressure
+/// diffusion), for fluid particles that are not free-surface particles and for wall-layer
+/// particles, over their fluid and wall-layer neighbours (dummies excluded: they copy walls):
+///   p_i <- p_i + kappa sum_j w_ij (p_j - p_i + rho0 g (y_j - y_i)) / sum_j w_ij
+/// The hydrostatic term leaves p = rho0 g (H - y) unchanged; kappa = 1 replaces p by the
+/// Shepard mean of the hydrostatically corrected neighbour pressures. Other particles keep p.
+template <class Weight>
+void pressure_smoothing(Index n, const Real* x, const Real* y, const Real* p,
+                        const std::int32_t* kind, const std::int32_t* surface,
+                        const CellListView& cells, const Weight& w, Real kappa, Real rho0_g,
+                        Real* p_out);
 
 /// p-hat_i = min(p_i, min_{j: r_ij < re} p_j)  [Pa] (Koshizuka et al. 1998).
 void neighbour_min(Index n, const Real* x, const Real* y, const Real* p, const CellListView& cells,

@@ -9,7 +9,7 @@
 namespace wcmps::kernels {
 
 namespace {
-template <bool kWithNut, class Weight>
+template <bool kWithNut, bool kWithDiff, bool kWithAv, class Weight>
 void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                                const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
                                const std::int32_t* WCMPS_RESTRICT kind, const CellListView& cells,
@@ -17,18 +17,23 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                                const VelocityDerivatives& out) {
     const Real re2 = w.re2;
     const Real* WCMPS_RESTRICT nut = out.nut;
-#pragma omp parallel for default(none) firstprivate(n, x, y, u, v, kind, cells, w, lap_coef, \
-                                                    grad_coef, out, re2, nut) schedule(static)
+    const Real* WCMPS_RESTRICT nc = out.nc;
+    const Real hc = out.hydro_coef;
+#pragma omp parallel for default(none) firstprivate( \
+    n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, re2, nut, nc, hc) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             out.lap_u[i] = out.lap_v[i] = 0;
             out.dudx[i] = out.shear[i] = out.dvdy[i] = 0;
             if constexpr (kWithNut) out.gx_nut[i] = out.gy_nut[i] = 0;
+            if constexpr (kWithDiff) out.diffusion[i] = 0;
+            if constexpr (kWithAv) out.av_x[i] = out.av_y[i] = 0;
             continue;
         }
         const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
         const Real nui = kWithNut ? nut[i] : Real(0);
-        detail::Acc lu, lv, gxx, gsh, gyy, nx, ny;
+        const Real nci = kWithDiff ? nc[i] : Real(0);
+        detail::Acc lu, lv, gxx, gsh, gyy, nx, ny, df, ax, ay;
         // loads: 4-5 Real per candidate, 6-8 accumulators.
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
@@ -48,6 +53,19 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                     nx.v[l] += dn * dx;
                     ny.v[l] += dn * dy;
                 }
+                if constexpr (kWithAv) {
+                    // Fluid pairs only: against a wall the pressure must stop the water, not a
+                    // viscosity that would keep the wall pressure from building up.
+                    const Real fa = static_cast<Real>(kind[j]) == Real(kFluid) ? Real(1) : Real(0);
+                    const Real q = fa * (du * dx + dv * dy) * s;  // (u_ij . r_ij) w / r^2
+                    ax.v[l] += q * dx;
+                    ay.v[l] += q * dy;
+                }
+                if constexpr (kWithDiff) {
+                    // Fluid neighbours only (the kind as a double: see collision.cpp).
+                    const Real fm = static_cast<Real>(kind[j]) == Real(kFluid) ? Real(1) : Real(0);
+                    df.v[l] += fm * (nc[j] - nci + hc * dy) * wij;
+                }
             });
         out.lap_u[i] = lap_coef * lu.sum();
         out.lap_v[i] = lap_coef * lv.sum();
@@ -58,6 +76,11 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
             out.gx_nut[i] = grad_coef * nx.sum();
             out.gy_nut[i] = grad_coef * ny.sum();
         }
+        if constexpr (kWithDiff) out.diffusion[i] = df.sum();
+        if constexpr (kWithAv) {
+            out.av_x[i] = ax.sum();
+            out.av_y[i] = ay.sum();
+        }
     }
 }
 }  // namespace
@@ -66,10 +89,25 @@ template <class Weight>
 void velocity_derivatives(Index n, const Real* x, const Real* y, const Real* u, const Real* v,
                           const std::int32_t* kind, const CellListView& cells, const Weight& w,
                           Real lap_coef, Real grad_coef, const VelocityDerivatives& out) {
-    if (out.nut)
-        velocity_derivatives_impl<true>(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out);
-    else
-        velocity_derivatives_impl<false>(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out);
+    const bool t = out.nut != nullptr, d = out.diffusion != nullptr, v2 = out.av_x != nullptr;
+    // Compile-time flags: no conditional loads in the block loop.
+    const int key = (t ? 4 : 0) | (d ? 2 : 0) | (v2 ? 1 : 0);
+    switch (key) {
+#define WCMPS_CASE(K, T, D, A)                                                                 \
+    case K:                                                                                    \
+        velocity_derivatives_impl<T, D, A>(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, \
+                                           out);                                               \
+        break;
+        WCMPS_CASE(0, false, false, false)
+        WCMPS_CASE(1, false, false, true)
+        WCMPS_CASE(2, false, true, false)
+        WCMPS_CASE(3, false, true, true)
+        WCMPS_CASE(4, true, false, false)
+        WCMPS_CASE(5, true, false, true)
+        WCMPS_CASE(6, true, true, false)
+        WCMPS_CASE(7, true, true, true)
+#undef WCMPS_CASE
+    }
 }
 
 void sps_eddy_viscosity(Index n, const std::int32_t* kind, const Real* dudx, const Real* shear,

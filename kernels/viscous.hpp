@@ -24,6 +24,19 @@ struct VelocityDerivatives {
     const Real* nut = nullptr;
     Real* gx_nut = nullptr;
     Real* gy_nut = nullptr;
+    /// Optional: the hydrostatic-corrected Laplacian sum of the continuity number density over
+    /// fluid neighbours (the delta-MPS diffusion, method.md §4.1-4.2), without its coefficient:
+    ///   sum_{j fluid} (n_j - n_i - hydro_coef (y_i - y_j)) w_ij
+    /// hydro_coef = n0 g / c0^2 [1/m] is the hydrostatic PND gradient of the linearised EOS.
+    const Real* nc = nullptr;
+    Real* diffusion = nullptr;
+    Real hydro_coef = 0;
+    /// Optional: the pair-normal velocity Laplacian of an artificial (acoustic) viscosity,
+    ///   sum_j ((u_j - u_i).(r_j - r_i) / r_ij^2) (r_j - r_i) w_ij        [m/s]
+    /// over fluid neighbours (Monaghan-type, for approaching and separating pairs: damps
+    /// compression, not rotation; walls excluded so that the wall pressure still stops water).
+    Real* av_x = nullptr;
+    Real* av_y = nullptr;
 };
 
 /// One neighbour pass computing the Laplacian and the gradient of velocity for fluid targets

@@ -32,6 +32,13 @@ struct CubicWeight {
         const Real t = Real(1) - std::sqrt(in ? r2 : re2) * inv_re;
         return in ? t * t * t : Real(0);
     }
+    /// w'(r) / r = -3 (1 - r/re)^2 / (re r), 0 outside (0, re)   [1/m^2]
+    Real masked_dw_over_r(Real r2) const {
+        const bool in = (r2 > Real(0)) & (r2 < re2);
+        const Real r = std::sqrt(in ? r2 : re2);
+        const Real t = Real(1) - r * inv_re;
+        return in ? Real(-3) * t * t * inv_re / r : Real(0);
+    }
 };
 
 /// Koshizuka & Oka (1996) kernel of standard MPS, method.md §3.1:
@@ -48,6 +55,12 @@ struct KoshizukaWeight {
         const bool in = (r2 > Real(0)) & (r2 < re2);
         const Real w = re / std::sqrt(in ? r2 : re2) - Real(1);
         return in ? w : Real(0);
+    }
+    /// w'(r) / r = -re / r^3, 0 outside (0, re)   [1/m^2]
+    Real masked_dw_over_r(Real r2) const {
+        const bool in = (r2 > Real(0)) & (r2 < re2);
+        const Real r = std::sqrt(in ? r2 : re2);
+        return in ? -re / (r * r * r) : Real(0);
     }
 };
 

@@ -35,6 +35,7 @@ wcmps_add_test(kernels/pressure unit)
 wcmps_add_test(kernels/collision unit)
 wcmps_add_test(kernels/threading unit)
 wcmps_add_test(engine/simulation physics)
+wcmps_add_test(engine/oscillation_regression physics)
 
 # The apps, run as a user runs them (exit status, messages, outputs).
 wcmps_add_test(apps/dambreak_dry app)

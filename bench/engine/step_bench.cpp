@@ -27,7 +27,7 @@ static void BM_WholeStep(benchmark::State& state) {
     set_rates(state, sim.particles().size(), 0);
 }
 BENCHMARK(BM_WholeStep)
-    ->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Neighbour kernels at 1e4, 1e5, 1e6 particles, 1 and 2 threads.
+// Every neighbour kernel and pointwise operator of the step, at 1e3 to 1e6 particles, 1 and 2
+// threads (issue 5). The number-density pass is the reference: the simplest neighbour pass.
 #include "bench/support/fixtures.hpp"
 #include "kernels/collision.hpp"
 #include "kernels/number_density.hpp"
@@ -34,20 +35,44 @@ static void BM_NumberDensity(benchmark::State& state) {
     set_rates(state, b.size(), b.pairs());
 }
 
-static void BM_PressureGradientCmpsI(benchmark::State& state) {
+static void BM_NumberDensityMoments(benchmark::State& state) {
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
+    kernels::DensityMoments mo{b.out_b.data(), b.out_c.data(), b.out_d.data(),
+                               b.out_e.data(), b.out_f.data(), 1 / b.n0};
+    mo.u = b.store.data(RealField::U);
+    mo.v = b.store.data(RealField::V);
+    mo.div = b.out_g.data();
+    mo.grad_coef = b.grad_coef();
     for (auto _ : state) {
-        kernels::pressure_gradient(kernels::GradientForm::CmpsI, b.size(), b.x(), b.y(),
-                                   b.store.data(RealField::P), b.out_c.data(), b.out_d.data(),
-                                   b.kind(), b.cells.view(), b.w, b.grad_coef(), b.out_a.data(),
-                                   b.out_b.data(), {b.out_c.data()});
+        kernels::number_density_moments(b.size(), b.x(), b.y(), b.kind(), b.cells.view(), b.w,
+                                        b.out_a.data(), mo);
         benchmark::ClobberMemory();
     }
     set_rates(state, b.size(), b.pairs());
 }
 
-static void BM_PressureGradientCmpsIWithCollisionFlags(benchmark::State& state) {
+static void BM_PressureGradient(benchmark::State& state) {
+    Block& b = block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    const auto form = static_cast<kernels::GradientForm>(state.range(2));
+    kernels::neighbour_min(b.size(), b.x(), b.y(), b.store.data(RealField::P), b.cells.view(),
+                           b.w.re, b.out_c.data());
+    std::fill(b.out_d.begin(), b.out_d.end(), b.n0);
+    kernels::GradientExtras ex;
+    if (!kernels::needs_separate_pmin(form)) ex.p_min_out = b.out_e.data();
+    for (auto _ : state) {
+        kernels::pressure_gradient(form, b.size(), b.x(), b.y(), b.store.data(RealField::P),
+                                   b.out_c.data(), b.out_d.data(), b.kind(), b.cells.view(), b.w,
+                                   b.grad_coef(), b.out_a.data(), b.out_b.data(), ex);
+        benchmark::ClobberMemory();
+    }
+    static const char* names[] = {"plain", "min", "symmetric", "cmps", "cmps_i", "pnd"};
+    state.SetLabel(names[state.range(2)]);
+    set_rates(state, b.size(), b.pairs());
+}
+
+static void BM_PressureGradientWithCollisionFlags(benchmark::State& state) {
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
     std::vector<std::int32_t> flags(static_cast<std::size_t>(b.size()));
@@ -65,7 +90,34 @@ static void BM_PressureGradientCmpsIWithCollisionFlags(benchmark::State& state) 
     set_rates(state, b.size(), b.pairs());
 }
 
+static void BM_NeighbourMin(benchmark::State& state) {
+    Block& b = block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    for (auto _ : state) {
+        kernels::neighbour_min(b.size(), b.x(), b.y(), b.store.data(RealField::P), b.cells.view(),
+                               b.w.re, b.out_a.data());
+        benchmark::ClobberMemory();
+    }
+    set_rates(state, b.size(), b.pairs());
+}
+
 static void BM_ViscousLaplacian(benchmark::State& state) {
+    // lap u and grad u (the pass of every step without SPS)
+    Block& b = block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    for (auto _ : state) {
+        kernels::VelocityDerivatives out{b.out_a.data(), b.out_b.data(), b.out_c.data(),
+                                         b.out_d.data(), b.out_e.data()};
+        kernels::velocity_derivatives(b.size(), b.x(), b.y(), b.store.data(RealField::U),
+                                      b.store.data(RealField::V), b.kind(), b.cells.view(), b.w,
+                                      b.lap_coef(), b.grad_coef(), out);
+        benchmark::ClobberMemory();
+    }
+    set_rates(state, b.size(), b.pairs());
+}
+
+static void BM_ViscousLaplacianWithSpsGradient(benchmark::State& state) {
+    // the same pass with grad nu_t (SPS on, the default)
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
     for (auto _ : state) {
@@ -82,7 +134,63 @@ static void BM_ViscousLaplacian(benchmark::State& state) {
     set_rates(state, b.size(), b.pairs());
 }
 
+static void BM_Divergence(benchmark::State& state) {
+    Block& b = block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    for (auto _ : state) {
+        kernels::divergence(b.size(), b.x(), b.y(), b.store.data(RealField::U),
+                            b.store.data(RealField::V), b.kind(), b.cells.view(), b.w,
+                            b.grad_coef(), b.out_a.data());
+        benchmark::ClobberMemory();
+    }
+    set_rates(state, b.size(), b.pairs());
+}
+
+static void BM_SpsEddyViscosityAndAcceleration(benchmark::State& state) {
+    // pointwise: nu_t from the strain rate, then 2 S.grad nu_t
+    Block& b = block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    for (auto _ : state) {
+        kernels::sps_eddy_viscosity(b.size(), b.kind(), b.out_c.data(), b.out_d.data(),
+                                    b.out_e.data(), 0.15, b.l0, b.out_f.data());
+        kernels::sps_acceleration(b.size(), b.kind(), b.out_c.data(), b.out_d.data(),
+                                  b.out_e.data(), b.out_g.data(), b.out_h.data(), b.out_a.data(),
+                                  b.out_b.data());
+        benchmark::ClobberMemory();
+    }
+    set_rates(state, b.size(), 0);
+}
+
+static void BM_EquationOfState(benchmark::State& state) {
+    Block& b = block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    kernels::number_density(b.size(), b.x(), b.y(), b.cells.view(), b.w, b.out_a.data());
+    kernels::EosParams e;
+    e.c0 = 35;
+    e.n0 = b.n0;
+    std::vector<std::int32_t> surf(static_cast<std::size_t>(b.size()));
+    for (auto _ : state) {
+        kernels::equation_of_state(b.size(), b.out_a.data(), b.kind(), e, b.out_b.data(),
+                                   surf.data());
+        benchmark::ClobberMemory();
+    }
+    set_rates(state, b.size(), 0);
+}
+
+static void BM_PressureSmoothing(benchmark::State& state) {
+    Block& b = block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    std::vector<std::int32_t> surf(static_cast<std::size_t>(b.size()), 0);
+    for (auto _ : state) {
+        kernels::pressure_smoothing(b.size(), b.x(), b.y(), b.store.data(RealField::P), b.kind(),
+                                    surf.data(), b.cells.view(), b.w, 0.5, 9810, b.out_a.data());
+        benchmark::ClobberMemory();
+    }
+    set_rates(state, b.size(), b.pairs());
+}
+
 static void BM_Collision(benchmark::State& state) {
+    // all particles (a step visits only the few flagged by the gradient pass)
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
     for (auto _ : state) {
@@ -95,15 +203,25 @@ static void BM_Collision(benchmark::State& state) {
     set_rates(state, b.size(), b.pairs());
 }
 
-#define WCMPS_KERNEL_BENCH(fn)                            \
-    BENCHMARK(fn)                                         \
-        ->ArgsProduct({{10000, 100000, 1000000}, {1, 2}}) \
-        ->UseRealTime()                                   \
+#define WCMPS_KERNEL_BENCH(fn)                                  \
+    BENCHMARK(fn)                                               \
+        ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}}) \
+        ->UseRealTime()                                         \
         ->Unit(benchmark::kMicrosecond)
 WCMPS_KERNEL_BENCH(BM_NumberDensity);
-WCMPS_KERNEL_BENCH(BM_PressureGradientCmpsI);
-WCMPS_KERNEL_BENCH(BM_PressureGradientCmpsIWithCollisionFlags);
+WCMPS_KERNEL_BENCH(BM_NumberDensityMoments);
+BENCHMARK(BM_PressureGradient)
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1, 2, 3, 4, 5}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+WCMPS_KERNEL_BENCH(BM_PressureGradientWithCollisionFlags);
+WCMPS_KERNEL_BENCH(BM_NeighbourMin);
 WCMPS_KERNEL_BENCH(BM_ViscousLaplacian);
+WCMPS_KERNEL_BENCH(BM_ViscousLaplacianWithSpsGradient);
+WCMPS_KERNEL_BENCH(BM_Divergence);
+WCMPS_KERNEL_BENCH(BM_SpsEddyViscosityAndAcceleration);
+WCMPS_KERNEL_BENCH(BM_EquationOfState);
+WCMPS_KERNEL_BENCH(BM_PressureSmoothing);
 WCMPS_KERNEL_BENCH(BM_Collision);
 
 }  // namespace wcmps::bench

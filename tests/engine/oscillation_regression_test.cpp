@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: MIT
+// Regression tests on the pressure-oscillation statistics (issue 4): a still tank and a coarse
+// Zhou dam break at two sound speeds. They assert (a) the ordering the physics implies, (b) each
+// statistic within a band around the baseline recorded in tests/baselines/oscillation.json, and
+// (c) that the low-passed wall pressure still meets the experiment's first impact peak.
+//
+// Record the baselines (after a deliberate change of the scheme, stating why in the commit):
+//   WCMPS_RECORD=1 build/release/tests/test_engine_oscillation_regression
+#include "engine/case_loader.hpp"
+#include "engine/run.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace wcmps {
+
+namespace {
+const std::string kBaselines = std::string(WCMPS_SOURCE_DIR) + "/tests/baselines/oscillation.json";
+
+const std::string kStill = R"(
+[case]
+name = "still_tank"
+[tank]
+length = 0.4
+height = 0.4
+[water.w]
+x_min = 0.0
+x_max = 0.4
+y_max = 0.3
+[particles]
+spacing = 0.01
+[eos]
+sound_speed = 20.0
+[time]
+end = 1.5
+[output]
+snapshot_interval = 0.1
+[oscillation]
+hydrostatic = true
+window = [0.5, 1.5]
+[probes.bottom]
+kind = "wall_pressure"
+wall = "left"
+y = 0.03
+diameter = 0.04
+)";
+
+nlohmann::json run(const CaseConfig& c, const std::string& tag) {
+    const fs::path out =
+        fs::temp_directory_path() / ("wcmps_osc_" + std::to_string(getpid())) / tag;
+    RunOptions o;
+    o.out_dir = out.string();
+    o.quiet = true;
+    EXPECT_EQ(run_case(c, o).exit_code, kExitOk);
+    std::ifstream in(out / "summary.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return nlohmann::json::parse(ss.str());
+}
+
+double stat(const nlohmann::json& s, const std::string& probe, double fc, const std::string& key) {
+    for (const auto& e : s["oscillation"]["signals"][probe]["stats"])
+        if (e["fc_hz"].get<double>() == fc) return e[key].get<double>();
+    ADD_FAILURE() << "no statistic " << key << " at " << fc << " Hz";
+    return 0;
+}
+
+/// The statistics of one run, by name.
+std::map<std::string, double> stats(const nlohmann::json& s, const std::string& probe) {
+    std::map<std::string, double> m;
+    for (const double fc : {10.0, 50.0}) {
+        const std::string f = fc == 10.0 ? "10" : "50";
+        m["noise_rms_" + f] = stat(s, probe, fc, "noise_rms");
+        m["hf_fraction_" + f] = stat(s, probe, fc, "hf_fraction");
+        m["tv_ratio_" + f] = stat(s, probe, fc, "tv_ratio");
+    }
+    m["spatial_noise"] = s["oscillation"]["spatial_noise"]["mean"].get<double>();
+    if (s["oscillation"].contains("hydrostatic_departure"))
+        m["hydrostatic_departure"] =
+            s["oscillation"]["hydrostatic_departure"]["mean"].get<double>();
+    return m;
+}
+
+struct Runs {
+    std::map<std::string, std::map<std::string, double>> values;
+    nlohmann::json zhou35;
+    Runs() {
+        const std::string zhou = std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
+        for (const std::string c0 : {"20", "35"}) {
+            const auto s = run(load_case_file(zhou, {"particles.spacing=0.02", "time.end=1.2",
+                                                     "eos.sound_speed=" + c0}),
+                               "zhou_c0_" + c0);
+            values["zhou_c0_" + c0] = stats(s, "P");
+            if (c0 == "35") zhou35 = s;
+        }
+        values["still_tank"] = stats(run(load_case_text(kStill, "still", "."), "still"), "bottom");
+    }
+};
+const Runs& runs() {
+    static const Runs r;
+    return r;
+}
+}  // namespace
+
+// One test (one process) for the three checks: the three runs are shared.
+TEST(OscillationRegression, OrderingBaselinesAndFirstPeak) {
+    const auto& v = runs().values;
+    // (a) Ordering. Noise falls with the sound speed (the reference paper's finding, measured
+    // in the sound-speed study): the acoustic rings of an impact carry pressure ~ rho0 c0 u. A
+    // still tank without impact is far quieter than a dam break at the same resolution.
+    EXPECT_GT(v.at("zhou_c0_35").at("noise_rms_10"), v.at("zhou_c0_20").at("noise_rms_10"));
+    EXPECT_GT(v.at("zhou_c0_35").at("spatial_noise"), v.at("zhou_c0_20").at("spatial_noise"));
+    EXPECT_LT(v.at("still_tank").at("noise_rms_10"), v.at("zhou_c0_20").at("noise_rms_10"));
+    // Filtering less (50 Hz) leaves less above the cut-off.
+    for (const auto& [name, m] : v)
+        EXPECT_LE(m.at("noise_rms_50"), m.at("noise_rms_10")) << name;
+
+    // (b) Each statistic in [0.6, 1.5] x its recorded baseline: a change of the scheme that
+    // doubles (or halves) the noise fails. The runs are deterministic (thread-count
+    // independent), so the band only has to absorb compiler differences.
+    if (std::getenv("WCMPS_RECORD")) {
+        nlohmann::json j;
+        j["command"] = "WCMPS_RECORD=1 build/release/tests/test_engine_oscillation_regression";
+        j["runs"] = v;
+        std::ofstream(kBaselines) << j.dump(2) << "\n";
+        std::cout << "baselines recorded in " << kBaselines << "\n";
+    }
+    std::ifstream in(kBaselines);
+    ASSERT_TRUE(in) << "missing " << kBaselines;
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const auto base = nlohmann::json::parse(ss.str())["runs"];
+    for (const auto& [run, m] : v)
+        for (const auto& [key, value] : m) {
+            const double b = base.at(run).at(key).get<double>();
+            EXPECT_GT(value, 0.6 * b) << run << " " << key << " fell from " << b << " to " << value;
+            EXPECT_LT(value, 1.5 * b) << run << " " << key << " rose from " << b << " to " << value;
+        }
+
+    // (c) Noise is not cured by killing the signal: the 20 Hz low-passed wall pressure meets
+    // the experiment's first impact peak (4.0 kPa) within 50 % at this coarse l0 = 0.02 m (the
+    // 90 mm sensor spans 4.5 spacings; measured -41 %), and its rise to 30 % of the peak comes
+    // within 0.15 s of the experiment's (measured +0.10 s: the coarse front is slower).
+    const auto& e = runs().zhou35["errors"]["P"];
+    EXPECT_LT(std::abs(e["first_peak_error_rel"].get<double>()), 0.5);
+    EXPECT_LT(std::abs(e["arrival_error_s"].get<double>()), 0.15);
+}
+
+}  // namespace wcmps
