@@ -12,6 +12,9 @@ add_library(wcmps_engine
   shallow_water.cpp
   validation.cpp
   oscillation.cpp
+  ppe_solver.cpp
+  step_mps.cpp
+  step_iisph.cpp
   io/snapshot_writer.cpp
 )
 add_library(wcmps::engine ALIAS wcmps_engine)

@@ -82,6 +82,12 @@ struct ProbeConfig {
     }
 };
 
+/// Pressure solver (key solver.method).
+enum class Method { Wcmps, Mps, Iisph };
+/// Poisson-equation source and Laplacian of implicit MPS (method.md §3.1, §3.3).
+enum class PpeSource { Pnd, Mixed, Hs, HsEcs };
+enum class PpeLaplacian { Standard, Hl };
+
 struct CaseConfig {
     std::string name;
     std::string description;
@@ -119,7 +125,27 @@ struct CaseConfig {
     bool corrected_gradient = false;  ///< corrective-matrix pressure gradient
     Real pressure_smoothing = 0;      ///< kappa of the hydrostatic-corrected Shepard smoothing
     Real artificial_viscosity = 0;    ///< alpha of the acoustic viscosity alpha l0 c0 [1]
+    bool av_compressive_only = true;  ///< acoustic viscosity on approaching pairs only
+    Real dpc = 0;                     ///< lambda_c of the dynamic pair-wise collision (0: off) [1]
+    Real dpc_distance = 0.85;         ///< reach of the DPC, in l0
 
+    Method method = Method::Wcmps;
+    // Implicit MPS (method.md §3).
+    PpeSource ppe_source = PpeSource::Pnd;
+    PpeLaplacian ppe_laplacian = PpeLaplacian::Standard;
+    Real mps_re_density = 2.1;    ///< in l0
+    Real mps_re_laplacian = 2.1;  ///< in l0
+    Real ppe_tolerance = 1e-9;    ///< relative residual [1]
+    int ppe_max_iterations = 1000;
+    Real ppe_compressibility = 1e-7;  ///< alpha [1/Pa]
+    Real ppe_gamma_r = 0.01;
+    bool ppe_incomplete_cholesky = true;
+    // IISPH (method.md §5).
+    Real iisph_eta = 1e-3;  ///< average density error tolerated [1]
+    Real iisph_omega = 0.5;
+    int iisph_min_iterations = 2;
+    int iisph_max_iterations = 100;
+    Real iisph_h = 1.0;  ///< smoothing length, in l0
     bool sps = true;
     Real cs = 0.15;
 

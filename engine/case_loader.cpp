@@ -372,6 +372,48 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.corrected_gradient = bool_at(t, "remedies.corrected_gradient");
     c.pressure_smoothing = real_at(t, "remedies.pressure_smoothing");
     c.artificial_viscosity = real_at(t, "remedies.artificial_viscosity");
+    c.av_compressive_only = str_at(t, "remedies.artificial_viscosity_pairs") == "approaching";
+    c.dpc = real_at(t, "remedies.dpc");
+    c.dpc_distance = real_at(t, "remedies.dpc_distance");
+    const std::string method = str_at(t, "solver.method");
+    c.method = method == "mps" ? Method::Mps : method == "iisph" ? Method::Iisph : Method::Wcmps;
+    const std::string src = str_at(t, "implicit_mps.source");
+    c.ppe_source = src == "mixed"    ? PpeSource::Mixed
+                   : src == "hs"     ? PpeSource::Hs
+                   : src == "hs_ecs" ? PpeSource::HsEcs
+                                     : PpeSource::Pnd;
+    c.ppe_laplacian =
+        str_at(t, "implicit_mps.laplacian") == "hl" ? PpeLaplacian::Hl : PpeLaplacian::Standard;
+    c.mps_re_density = real_at(t, "implicit_mps.re_density");
+    c.mps_re_laplacian = real_at(t, "implicit_mps.re_laplacian");
+    if (c.mps_re_laplacian < c.mps_re_density)
+        fail(source, "implicit_mps.re_laplacian",
+             "must be at least implicit_mps.re_density (the cell list is sized for the larger)");
+    c.ppe_tolerance = real_at(t, "implicit_mps.tolerance");
+    c.ppe_max_iterations = static_cast<int>(int_at(t, "implicit_mps.max_iterations"));
+    c.ppe_compressibility = real_at(t, "implicit_mps.compressibility");
+    c.ppe_gamma_r = real_at(t, "implicit_mps.gamma_r");
+    c.ppe_incomplete_cholesky = str_at(t, "implicit_mps.preconditioner") == "ic";
+    c.iisph_eta = real_at(t, "iisph.eta");
+    c.iisph_omega = real_at(t, "iisph.omega");
+    c.iisph_min_iterations = static_cast<int>(int_at(t, "iisph.min_iterations"));
+    c.iisph_max_iterations = static_cast<int>(int_at(t, "iisph.max_iterations"));
+    if (c.iisph_min_iterations > c.iisph_max_iterations)
+        fail(source, "iisph.min_iterations", "must not exceed iisph.max_iterations");
+    c.iisph_h = real_at(t, "iisph.smoothing_length");
+    if (c.method != Method::Wcmps) {
+        // The remedies of method.md §4 are cures of the weakly compressible scheme; the implicit
+        // methods have no equation of state for them to act on.
+        const char* on = c.pnd_continuity             ? "remedies.pnd"
+                         : c.shifting > 0             ? "remedies.shifting"
+                         : c.corrected_gradient       ? "remedies.corrected_gradient"
+                         : c.pressure_smoothing > 0   ? "remedies.pressure_smoothing"
+                         : c.artificial_viscosity > 0 ? "remedies.artificial_viscosity"
+                         : c.dpc > 0                  ? "remedies.dpc"
+                                                      : nullptr;
+        if (on)
+            fail(source, on, "applies to solver.method = \"wcmps\" only (set it to its default)");
+    }
     c.sps = bool_at(t, "sps.enabled");
     c.cs = real_at(t, "sps.cs");
     c.t_end = real_at(t, "time.end");

@@ -51,6 +51,22 @@ constexpr std::array kSchema{
     KeySpec{"mps.collision_distance", T::Number, "l0", "0.5", 0, 1, true, "", "collision distance, in units of l0"},
     KeySpec{"mps.collision_restitution", T::Number, "1", "0.2", 0, 1, false, "", "restitution coefficient of the collision step"},
 
+    KeySpec{"solver.method", T::Text, "", "\"wcmps\"", -kInf, kInf, false, "wcmps|mps|iisph", "pressure solver on the same particles, walls, neighbour search and probes: wcmps (weakly compressible MPS, Tait equation of state, method.md §1), mps (implicit MPS, a pressure Poisson equation, method.md §3) or iisph (implicit incompressible SPH, method.md §5)"},
+    KeySpec{"implicit_mps.source", T::Text, "", "\"pnd\"", -kInf, kInf, false, "pnd|mixed|hs|hs_ecs", "source of the pressure Poisson equation (method.md §3.1, §3.3): pnd (Koshizuka-Oka), mixed (divergence plus gamma_r PND, Tanaka-Masunaga / Kondo-Koshizuka), hs (Khayyer-Gotoh 2009) or hs_ecs (hs plus the error-compensating source, Khayyer-Gotoh 2011)"},
+    KeySpec{"implicit_mps.laplacian", T::Text, "", "\"standard\"", -kInf, kInf, false, "standard|hl", "Laplacian of the Poisson equation: standard (2d/(lambda n0) sum w) or hl (Khayyer-Gotoh 2010, 3 re / r^3)"},
+    KeySpec{"implicit_mps.re_density", T::Number, "l0", "2.1", 1, 4, true, "", "effective radius of the re/r - 1 weight for the number density, the gradient and the sources (method.md §3.1)"},
+    KeySpec{"implicit_mps.re_laplacian", T::Number, "l0", "2.1", 1, 6, true, "", "effective radius of the weight of the Laplacian (Poisson equation and viscosity), at least implicit_mps.re_density; Koshizuka-Oka use 4.0, which here makes a still tank unstable within 0.2 s (see README, comparator methods)"},
+    KeySpec{"implicit_mps.tolerance", T::Number, "1", "1.0e-9", 0, 0.01, true, "", "relative residual ||b - A p|| / ||b|| at which the conjugate-gradient solve stops (method.md §3.2: 1e-8 to 1e-10)"},
+    KeySpec{"implicit_mps.max_iterations", T::Integer, "1", "1000", 1, 1000000, false, "", "iteration cap of each solver attempt; a solve that does not reach the tolerance stops the run (kind solver)"},
+    KeySpec{"implicit_mps.compressibility", T::Number, "1/Pa", "1.0e-7", 0, 1.0e-4, false, "", "artificial compressibility alpha: alpha rho0/dt^2 is subtracted from the diagonal (Ikeda et al. 2001; 0 off)"},
+    KeySpec{"implicit_mps.gamma_r", T::Number, "1", "0.01", 0, 1, false, "", "relaxation of the PND part of the mixed source"},
+    KeySpec{"implicit_mps.preconditioner", T::Text, "", "\"ic\"", -kInf, kInf, false, "ic|jacobi", "preconditioner of the conjugate gradient: ic (incomplete Cholesky, ICCG) or jacobi (diagonal)"},
+    KeySpec{"iisph.eta", T::Number, "1", "0.001", 0, 0.1, true, "", "tolerated average density error of the relaxed Jacobi iteration, as a fraction of rho0 (Ihmsen et al. 2014: 0.1 %)"},
+    KeySpec{"iisph.omega", T::Number, "1", "0.5", 0, 1, true, "", "relaxation factor of the Jacobi iteration"},
+    KeySpec{"iisph.min_iterations", T::Integer, "1", "2", 1, 100000, false, "", "iterations done at least"},
+    KeySpec{"iisph.max_iterations", T::Integer, "1", "100", 1, 100000, false, "", "iteration cap per step; a step that ends there with an average density error above 10 eta stops the run (kind solver)"},
+    KeySpec{"iisph.smoothing_length", T::Number, "l0", "1.0", 0.5, 2, false, "", "smoothing length h of the cubic spline (support 2h), in units of l0"},
+
     KeySpec{"walls.layers", T::Integer, "1", "0", 0, 12, false, "", "wall layer + dummy layers; 0 derives the smallest count that covers re (at least 4: one wall and three dummy layers)"},
     KeySpec{"walls.dummy_pressure", T::Text, "", "\"wall\"", -kInf, kInf, false, "wall|eos|none", "pressure of dummy particles: wall = that of the nearest wall-layer particle plus rho0 g (y_wall - y); eos = from their own number density (incomplete support gives p = 0 in the outer layers); none = 0"},
 
@@ -60,6 +76,9 @@ constexpr std::array kSchema{
     KeySpec{"remedies.artificial_viscosity", T::Number, "1", "0.0", 0, 1, false, "", "alpha of an acoustic (Monaghan-type) viscosity alpha l0 c0 (2d/(lambda n0)) sum ((u_j - u_i).r_ij / r^2) r_ij w_ij in the predictor: damps the compression waves that ring after an impact (0 off)"},
     KeySpec{"remedies.shifting", T::Number, "1", "0.0", 0, 20, false, "", "Fickian particle shifting dr = -A l0 |u| dt grad(n)/n0 (Skillen et al. 2013; A = 2 is usual; 0 off); normal component removed near the free surface"},
     KeySpec{"remedies.corrected_gradient", T::Boolean, "", "false", -kInf, kInf, false, "", "pressure gradient times the corrective matrix [(1/n0) sum w r r^T / r^2]^-1 / d (first-order consistent; method.md §3.3), away from the free surface"},
+    KeySpec{"remedies.artificial_viscosity_pairs", T::Text, "", "\"approaching\"", -kInf, kInf, false, "approaching|all", "pairs the acoustic viscosity acts on: approaching (Monaghan's switch: compression only, a spreading surge is not slowed) or all (also separating pairs)"},
+    KeySpec{"remedies.dpc", T::Number, "1", "0.0", 0, 1, false, "", "lambda_c of the dynamic pair-wise collision (Jandaghian et al. 2021, method.md §4.4; 0.1-0.2 usual; 0 off): pairs closer than remedies.dpc_distance get a collision velocity when approaching and a background-pressure repulsion otherwise; replaces mps.collision"},
+    KeySpec{"remedies.dpc_distance", T::Number, "l0", "0.85", 0, 1, true, "", "reach of the dynamic pair-wise collision, in units of l0 (PolyMPS: 0.85; below the compressed lattice spacing, so that the repulsion does not carry the hydrostatic load)"},
     KeySpec{"sps.enabled", T::Boolean, "", "true", -kInf, kInf, false, "", "sub-particle-scale (Smagorinsky) turbulence, method.md §2"},
     KeySpec{"sps.cs", T::Number, "1", "0.15", 0, 0.5, false, "", "Smagorinsky constant Cs (nu_t = (Cs l0)^2 |S|)"},
 

@@ -19,7 +19,7 @@ enum class RealField : int {
     Y,       ///< position y [m]
     U,       ///< velocity x [m/s]
     V,       ///< velocity y [m/s]
-    P,       ///< pressure [Pa] (recomputed from n* every step)
+    P,       ///< pressure [Pa] (persistent: the implicit solvers start from the last step's)
     N,       ///< particle number density at the predicted positions n* [1] (every step)
     AxP,     ///< pressure acceleration x of the last corrector, -grad(p)_x / rho0 [m/s^2]
     AyP,     ///< pressure acceleration y of the last corrector [m/s^2]
@@ -28,6 +28,7 @@ enum class RealField : int {
     NuT,     ///< SPS eddy viscosity nu_t of the last step [m^2/s] (its gradient enters the next)
     NC,      ///< number density evolved by the continuity equation (remedies.pnd) [1]
     DivU,    ///< velocity divergence at t^n (diagnostic) [1/s]
+    Rho,     ///< SPH density of IISPH (method.md §5 step 1) [kg/m^3]; 0 for the MPS methods
     // ---- scratch: valid only inside one step, never permuted, never checkpointed ----
     Xs,     ///< predicted position x* [m]
     Ys,     ///< predicted position y* [m]
@@ -53,6 +54,16 @@ enum class RealField : int {
     NCs,    ///< continuity number density at the end of the step [1]
     AvX,    ///< acoustic viscosity sum x [m/s]
     AvY,    ///< acoustic viscosity sum y [m/s]
+    // IISPH (kernels/iisph.hpp, method.md §5)
+    Vb,      ///< Akinci boundary volume [m^2]
+    DiiX,    ///< d_ii x (d_ii p is a displacement) [m/Pa]
+    DiiY,    ///< d_ii y [m/Pa]
+    RhoAdv,  ///< density predicted from the advection velocity [kg/m^3]
+    Aii,     ///< diagonal of the IISPH system [s^2/m^2]
+    JSx,     ///< Jacobi sum S_i = sum_j d_ij p_j, x [m]
+    JSy,     ///< y [m]
+    JErr,    ///< predicted density error of the iterate [kg/m^3]
+    PTmp,    ///< second pressure buffer of the Jacobi iteration [Pa]
     Count
 };
 
@@ -88,7 +99,7 @@ inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
     {"y", "m", FieldRole::Persistent},
     {"u", "m/s", FieldRole::Persistent},
     {"v", "m/s", FieldRole::Persistent},
-    {"p", "Pa", FieldRole::Derived},
+    {"p", "Pa", FieldRole::Persistent},
     {"n", "1", FieldRole::Derived},
     {"ax_p", "m/s^2", FieldRole::Persistent},
     {"ay_p", "m/s^2", FieldRole::Persistent},
@@ -97,6 +108,7 @@ inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
     {"nu_t", "m^2/s", FieldRole::Persistent},
     {"n_continuity", "1", FieldRole::Persistent},
     {"div_u", "1/s", FieldRole::Derived},
+    {"rho", "kg/m^3", FieldRole::Derived},
     {"x_star", "m", FieldRole::Scratch},
     {"y_star", "m", FieldRole::Scratch},
     {"u_star", "m/s", FieldRole::Scratch},
@@ -121,6 +133,15 @@ inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
     {"n_continuity_star", "1", FieldRole::Scratch},
     {"av_x", "m/s", FieldRole::Scratch},
     {"av_y", "m/s", FieldRole::Scratch},
+    {"boundary_volume", "m^2", FieldRole::Scratch},
+    {"d_ii_x", "m/Pa", FieldRole::Scratch},
+    {"d_ii_y", "m/Pa", FieldRole::Scratch},
+    {"rho_adv", "kg/m^3", FieldRole::Scratch},
+    {"a_ii", "s^2/m^2", FieldRole::Scratch},
+    {"jacobi_sx", "m", FieldRole::Scratch},
+    {"jacobi_sy", "m", FieldRole::Scratch},
+    {"jacobi_err", "kg/m^3", FieldRole::Scratch},
+    {"p_tmp", "Pa", FieldRole::Scratch},
 }};
 // clang-format on
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/simulation.hpp"
 
+#include "engine/step_internal.hpp"
 #include "kernels/collision.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/number_density.hpp"
@@ -15,23 +16,39 @@
 
 namespace wcmps {
 
-namespace {
-class ScopedTimer {
-  public:
-    explicit ScopedTimer(double& acc) : acc_(acc), t0_(omp_get_wtime()) {}
-    ~ScopedTimer() { acc_ += omp_get_wtime() - t0_; }
-    ScopedTimer(const ScopedTimer&) = delete;
-    ScopedTimer& operator=(const ScopedTimer&) = delete;
-
-  private:
-    double& acc_;
-    double t0_;
-};
-
-}  // namespace
-
 Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
     derive();
+    if (cfg_.method == Method::Mps) {
+        implicit_ = std::make_unique<Implicit>();
+        kernels::ppe::Params& q = implicit_->ppe;
+        namespace ppe = kernels::ppe;
+        q.laplacian =
+            cfg_.ppe_laplacian == PpeLaplacian::Hl ? ppe::Laplacian::HL : ppe::Laplacian::Standard;
+        q.source = cfg_.ppe_source == PpeSource::Mixed   ? ppe::Source::Mixed
+                   : cfg_.ppe_source == PpeSource::Hs    ? ppe::Source::HS
+                   : cfg_.ppe_source == PpeSource::HsEcs ? ppe::Source::HS_ECS
+                                                         : ppe::Source::Pnd;
+        q.rho0 = cfg_.rho0;
+        q.n0 = d_.n0;
+        const auto ll = kernels::square_lattice_constants(wl_, d_.l0);
+        q.n0_lap = ll.n0;
+        q.lambda_lap = ll.lambda;
+        q.gamma_r = cfg_.ppe_gamma_r;
+        q.alpha = cfg_.ppe_compressibility;
+        q.dummy_gravity = cfg_.g;
+    } else if (cfg_.method == Method::Iisph) {
+        implicit_ = std::make_unique<Implicit>();
+        const Real h = cfg_.iisph_h * d_.l0;
+        implicit_->spline = kernels::iisph::CubicSpline2D(h);
+        kernels::iisph::Params& q = implicit_->iisph;
+        q.rho0 = cfg_.rho0;
+        q.mass = kernels::iisph::calibrated_mass(h, d_.l0, cfg_.rho0);  // method.md §5
+        q.omega = cfg_.iisph_omega;
+        q.cell_size = d_.cell_size;
+        implicit_->control.eta = cfg_.iisph_eta;
+        implicit_->control.min_iter = cfg_.iisph_min_iterations;
+        implicit_->control.max_iter = cfg_.iisph_max_iterations;
+    }
     eos_.rho0 = cfg_.rho0;
     eos_.c0 = d_.c0;
     eos_.gamma = cfg_.gamma;
@@ -45,23 +62,55 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
     // Initial pressure: from the lattice number density (zero inside, as the lattice is n0).
     sort_cells(store_.data(RealField::X), store_.data(RealField::Y), false);
     const Index n = store_.size();
-    kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y), cells_.view(),
-                            w_, store_.data(RealField::N));
-    if (cfg_.pnd_continuity) init_continuity_pnd();
-    compute_pressure(store_.data(RealField::Y));
+    if (cfg_.method == Method::Wcmps) {
+        kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
+                                cells_.view(), w_, store_.data(RealField::N));
+        if (cfg_.pnd_continuity) init_continuity_pnd();
+        compute_pressure(store_.data(RealField::Y));
+    } else if (cfg_.method == Method::Mps) {
+        // p = 0 at rest on the uncompressed lattice: the first solve builds the pressure.
+        kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
+                                cells_.view(), wd_, store_.data(RealField::N));
+        hydrostatic_guess();
+    } else {
+        init_iisph();
+    }
     backup_.copy_state_from(store_);
 }
 
 void Simulation::derive() {
     d_.l0 = cfg_.spacing;
-    d_.re = cfg_.re_over_l0 * cfg_.spacing;
-    w_ = kernels::CubicWeight(d_.re);
-    const auto lat = kernels::square_lattice_constants(w_, d_.l0);
-    d_.n0 = lat.n0;
-    d_.lambda = lat.lambda;
-    d_.lattice_neighbours = lat.neighbours;
-    d_.grad_coef = kDim / d_.n0;
-    d_.lap_coef = 2 * kDim / (d_.lambda * d_.n0);
+    Real reach = 0;  // largest interaction radius of the method [m]
+    if (cfg_.method == Method::Mps) {
+        // method.md §3.1: w = re/r - 1 with re = 2.1 l0 for n, grad and the sources, 4.0 l0 for
+        // the Laplacian (Poisson equation and viscosity).
+        d_.re = cfg_.mps_re_density * d_.l0;
+        wd_ = kernels::KoshizukaWeight(d_.re);
+        wl_ = kernels::KoshizukaWeight(cfg_.mps_re_laplacian * d_.l0);
+        const auto ld = kernels::square_lattice_constants(wd_, d_.l0);
+        const auto ll = kernels::square_lattice_constants(wl_, d_.l0);
+        d_.n0 = ld.n0;
+        d_.lambda = ll.lambda;
+        d_.lattice_neighbours = ld.neighbours;
+        d_.grad_coef = kDim / d_.n0;
+        d_.lap_coef = 2 * kDim / (ll.lambda * ll.n0);
+        w_ = kernels::CubicWeight(d_.re);  // not used by the step; keeps kappa defined
+        reach = wl_.re;
+    } else {
+        // WC-MPS: the (1 - r/re)^3 weight (method.md §1.1). IISPH: its cubic spline has support
+        // 2h; the viscous Laplacian (the MPS one, shared by the methods) uses re = 2h so that
+        // the one cell list serves both.
+        d_.re = cfg_.method == Method::Iisph ? 2 * cfg_.iisph_h * d_.l0
+                                             : cfg_.re_over_l0 * cfg_.spacing;
+        w_ = kernels::CubicWeight(d_.re);
+        const auto lat = kernels::square_lattice_constants(w_, d_.l0);
+        d_.n0 = lat.n0;
+        d_.lambda = lat.lambda;
+        d_.lattice_neighbours = lat.neighbours;
+        d_.grad_coef = kDim / d_.n0;
+        d_.lap_coef = 2 * kDim / (d_.lambda * d_.n0);
+        reach = d_.re;
+    }
 
     const Real H = water_height(cfg_);
     if (cfg_.sound_speed) {
@@ -73,13 +122,18 @@ void Simulation::derive() {
     }
     d_.stiffness = cfg_.rho0 * d_.c0 * d_.c0 / cfg_.gamma;
     d_.kappa = kernels::lattice_compression_exponent(w_, d_.l0);
-    d_.scene = build_scene(cfg_, d_.re, d_.stiffness, d_.kappa, store_);
+    // The implicit methods are incompressible: their lattice starts uncompressed.
+    CaseConfig scene_cfg = cfg_;
+    if (cfg_.method != Method::Wcmps) scene_cfg.hydrostatic_init = false;
+    d_.scene = build_scene(scene_cfg, d_.re, d_.stiffness, d_.kappa, store_);
     // The cell list is built at r^n and reused at r* and r^{n+1}: a skin of 0.1 l0 allows
     // each particle to move 0.05 l0 per step (typically 0.02 l0 at C = 0.2); more triggers a
     // re-sort.
     d_.skin = Real(0.1) * d_.l0;
-    d_.cell_size = d_.re + d_.skin;
-    d_.dt_acoustic = cfg_.courant * d_.l0 / d_.c0;
+    d_.cell_size = reach + d_.skin;
+    // The implicit methods have no acoustic limit (method.md §3.1, §5: CFL on u_max only).
+    d_.dt_acoustic = cfg_.method == Method::Wcmps ? cfg_.courant * d_.l0 / d_.c0
+                                                  : std::numeric_limits<Real>::infinity();
     d_.dt_body =
         cfg_.g > 0 ? Real(0.25) * std::sqrt(d_.l0 / cfg_.g) : std::numeric_limits<Real>::infinity();
 }
@@ -91,6 +145,8 @@ Index Simulation::count(Kind k) const {
         c += kind[i] == static_cast<std::int32_t>(k);
     return c;
 }
+
+Simulation::~Simulation() = default;
 
 Real Simulation::gate_velocity(Real t) const {
     if (!cfg_.gate.enabled || cfg_.gate.instant) return 0;
@@ -151,6 +207,43 @@ void Simulation::step() {
         gate_removed_ = true;
     }
 
+    switch (cfg_.method) {
+        case Method::Wcmps:
+            step_wcmps(dt);
+            break;
+        case Method::Mps:
+            step_mps(dt);
+            break;
+        case Method::Iisph:
+            step_iisph(dt);
+            break;
+    }
+
+    t_ += dt;
+    ++steps_;
+    dt_ = dt;
+    dt_min_ = steps_ == 1 ? dt : std::min(dt_min_, dt);
+    dt_max_seen_ = std::max(dt_max_seen_, dt);
+    {
+        ScopedTimer tm(times_.checks);
+        check_state();
+    }
+}
+
+void Simulation::resort_predicted(Real disp2) {
+    if (4 * disp2 > d_.skin * d_.skin) {
+        // Particles moved more than skin/2: the cell list at r^n no longer covers re at r*.
+        ScopedTimer tm(times_.sort);
+        sort_cells(store_.data(RealField::Xs), store_.data(RealField::Ys), true);
+        ++resorts_;
+    }
+}
+
+template <class Weight>
+Real Simulation::predict(Real dt, const Weight& w, Real theta) {
+    // Sort and cell list at r^n, then the predictor (method.md §1.6 step 2, §3.1 step 1, §5
+    // steps 2-3): u* = u^n + dt [g + (nu + nu_t) lap u + 2 S.grad nu_t + (1 - theta) a_p^n],
+    // r* = r^n + dt u*. Returns the largest squared displacement of a fluid particle [m^2].
     Real* x = store_.data(RealField::X);
     Real* y = store_.data(RealField::Y);
     {
@@ -205,8 +298,9 @@ void Simulation::step() {
         if (cfg_.artificial_viscosity > 0) {
             out.av_x = store_.data(RealField::AvX);
             out.av_y = store_.data(RealField::AvY);
+            out.av_compressive_only = cfg_.av_compressive_only;
         }
-        kernels::velocity_derivatives(n, x, y, u, v, kind, cl, w_, d_.lap_coef, d_.grad_coef, out);
+        kernels::velocity_derivatives(n, x, y, u, v, kind, cl, w, d_.lap_coef, d_.grad_coef, out);
     }
     {
         ScopedTimer tm(times_.sps);
@@ -227,7 +321,7 @@ void Simulation::step() {
     Real disp2 = 0;
     {
         ScopedTimer tm(times_.predictor);
-        const Real nu = cfg_.nu, g = cfg_.g, om = 1 - cfg_.theta;
+        const Real nu = cfg_.nu, g = cfg_.g, om = 1 - theta;
         const Real vg = gate_velocity(t_);
         // Acoustic viscosity alpha l0 c0 (2d/(lambda n0)) sum (u_ij . r_ij / r^2) r_ij w_ij.
         const bool av = cfg_.artificial_viscosity > 0;
@@ -263,28 +357,23 @@ void Simulation::step() {
             }
         }
     }
-    if (4 * disp2 > d_.skin * d_.skin) {
-        // Particles moved more than skin/2: the cell list at r^n no longer covers re at r*.
-        ScopedTimer tm(times_.sort);
-        sort_cells(xs, ys, true);
-        ++resorts_;
-    }
-    // Pointers may have changed if a re-sort happened.
-    x = store_.data(RealField::X);
-    y = store_.data(RealField::Y);
-    u = store_.data(RealField::U);
-    v = store_.data(RealField::V);
-    kind = store_.data(IntField::Kind);
-    body = store_.data(IntField::Body);
-    xs = store_.data(RealField::Xs);
-    ys = store_.data(RealField::Ys);
-    us = store_.data(RealField::Us);
-    vs = store_.data(RealField::Vs);
-    axp = store_.data(RealField::AxP);
-    ayp = store_.data(RealField::AyP);
+    return disp2;
+}
+
+template Real Simulation::predict<kernels::CubicWeight>(Real, const kernels::CubicWeight&, Real);
+template Real Simulation::predict<kernels::KoshizukaWeight>(Real, const kernels::KoshizukaWeight&,
+                                                            Real);
+
+void Simulation::step_wcmps(Real dt) {
+    const Real disp2 = predict(dt, w_, cfg_.theta);
+    resort_predicted(disp2);
+    const Index n = store_.size();
+    const std::int32_t* kind = store_.data(IntField::Kind);
+    Real* xs = store_.data(RealField::Xs);
+    Real* ys = store_.data(RealField::Ys);
+    Real* us = store_.data(RealField::Us);
+    Real* vs = store_.data(RealField::Vs);
     Real* nd = store_.data(RealField::N);
-    Real* p = store_.data(RealField::P);
-    Real* pmin = store_.data(RealField::PMin);
     const CellListView cl2 = cells_.view();
 
     // ---- Number density at r* and pressure (steps 3-4) ----
@@ -328,6 +417,71 @@ void Simulation::step() {
         ScopedTimer tm(times_.eos);
         compute_pressure(ys);
     }
+    Real disp2b = 0, shift2 = 0;
+    gradient_and_corrector(dt, w_, cfg_.theta, disp2b, shift2);
+    // ---- Collision (step 6) at r^{n+1} ----
+    if (cfg_.dpc > 0) {
+        // Dynamic pair-wise collision (Jandaghian et al. 2021, method.md §4.4) in place of the
+        // fixed-restitution collision: every fluid particle, pairs closer than dpc_distance.
+        ScopedTimer tm(times_.collision);
+        if (4 * disp2b > d_.skin * d_.skin) {
+            sort_cells(store_.data(RealField::X), store_.data(RealField::Y), true);
+            ++resorts_;
+        }
+        Real* x = store_.data(RealField::X);
+        Real* y = store_.data(RealField::Y);
+        Real* u = store_.data(RealField::U);
+        Real* v = store_.data(RealField::V);
+        kind = store_.data(IntField::Kind);
+        const Real* pp = store_.data(RealField::P);
+        Real p_max = 0;
+#pragma omp parallel for default(none) shared(n, kind, pp) reduction(max : p_max) schedule(static)
+        for (Index i = 0; i < n; ++i)
+            if (kind[i] == kFluid) p_max = std::max(p_max, pp[i]);
+        kernels::DpcParams prm{d_.l0,    cfg_.dpc_distance * d_.l0, d_.re, cfg_.dpc, 0, p_max, dt,
+                               cfg_.rho0};
+        Real* du = store_.data(RealField::DU);
+        Real* dv = store_.data(RealField::DV);
+        collisions_ += kernels::dpc(n, x, y, u, v, pp, kind, cells_.view(), prm, du, dv);
+#pragma omp parallel for default(none) shared(n, kind, x, y, u, v, du, dv, dt) schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            if (kind[i] != kFluid) continue;
+            u[i] += du[i];
+            v[i] += dv[i];
+            x[i] += dt * du[i];
+            y[i] += dt * dv[i];
+        }
+    } else if (cfg_.collision) {
+        collide(dt, disp2b, shift2);
+    }
+
+    if (cfg_.pnd_continuity) {
+        std::copy(store_.data(RealField::NCs), store_.data(RealField::NCs) + n,
+                  store_.data(RealField::NC));
+    }
+    if (cfg_.shifting > 0) shift_particles(dt);
+}
+
+template <class Weight>
+void Simulation::gradient_and_corrector(Real dt, const Weight& w, Real theta, Real& disp2b,
+                                        Real& shift2) {
+    const Index n = store_.size();
+    Real* x = store_.data(RealField::X);
+    Real* y = store_.data(RealField::Y);
+    Real* u = store_.data(RealField::U);
+    Real* v = store_.data(RealField::V);
+    const std::int32_t* kind = store_.data(IntField::Kind);
+    const Real* xs = store_.data(RealField::Xs);
+    const Real* ys = store_.data(RealField::Ys);
+    const Real* us = store_.data(RealField::Us);
+    const Real* vs = store_.data(RealField::Vs);
+    Real* axp = store_.data(RealField::AxP);
+    Real* ayp = store_.data(RealField::AyP);
+    const Real* nd = store_.data(RealField::N);
+    const Real* p = store_.data(RealField::P);
+    Real* pmin = store_.data(RealField::PMin);
+    const CellListView cl2 = cells_.view();
+    Real d2b = 0, s2 = 0;
     if (kernels::needs_separate_pmin(cfg_.gradient)) {
         ScopedTimer tm(times_.pmin);
         kernels::neighbour_min(n, xs, ys, p, cl2, d_.re, pmin);
@@ -349,7 +503,7 @@ void Simulation::step() {
             ex.near =
                 std::max(dc, std::sqrt(dc * dc + Real(0.25) * d_.l0 * d_.l0)) + Real(0.2) * dc;
         }
-        kernels::pressure_gradient(cfg_.gradient, n, xs, ys, p, pmin, nd, kind, cl2, w_,
+        kernels::pressure_gradient(cfg_.gradient, n, xs, ys, p, pmin, nd, kind, cl2, w,
                                    d_.grad_coef, axp, ayp, ex);
         if (cfg_.corrected_gradient) {
             // First-order consistent gradient (method.md §3.3): the MPS sum times
@@ -373,14 +527,13 @@ void Simulation::step() {
             }
         }
     }
-    Real disp2b = 0, shift2 = 0;
     {
         ScopedTimer tm(times_.corrector);
-        const Real inv_rho = -1 / cfg_.rho0, th = cfg_.theta;
-#pragma omp parallel for default(none)                                     \
-    shared(n, x, y, u, v, kind, xs, ys, us, vs, axp, ayp, inv_rho, th, dt) \
-        reduction(max                                                      \
-                  : disp2b, shift2) schedule(static)
+        const Real inv_rho = -1 / cfg_.rho0, th = theta;
+#pragma omp parallel for default(none)                                                          \
+    shared(n, x, y, u, v, kind, xs, ys, us, vs, axp, ayp, inv_rho, th, dt) reduction(max        \
+                                                                                     : d2b, s2) \
+        schedule(static)
         for (Index i = 0; i < n; ++i) {
             if (kind[i] == kFluid) {
                 axp[i] *= inv_rho;  // store the pressure acceleration -grad p / rho0
@@ -389,9 +542,9 @@ void Simulation::step() {
                 v[i] = vs[i] + th * dt * ayp[i];
                 const Real nx = x[i] + dt * u[i], ny = y[i] + dt * v[i];
                 const Real ddx = nx - x[i], ddy = ny - y[i];
-                disp2b = std::max(disp2b, ddx * ddx + ddy * ddy);
+                d2b = std::max(d2b, ddx * ddx + ddy * ddy);
                 const Real sx = nx - xs[i], sy = ny - ys[i];  // r^{n+1} - r*
-                shift2 = std::max(shift2, sx * sx + sy * sy);
+                s2 = std::max(s2, sx * sx + sy * sy);
                 x[i] = nx;
                 y[i] = ny;
             } else {
@@ -401,57 +554,52 @@ void Simulation::step() {
             }
         }
     }
-    // ---- Collision (step 6) at r^{n+1} ----
-    if (cfg_.collision) {
-        ScopedTimer tm(times_.collision);
-        // The flags were set at r*; pairs may have closed by at most 2 |r^{n+1} - r*| since,
-        // which must stay below the 0.2 d_c margin, else every particle is visited.
-        const bool flags_valid = 4 * shift2 < (Real(0.2) * dc) * (Real(0.2) * dc);
-        if (4 * disp2b > d_.skin * d_.skin) {
-            sort_cells(x, y, true);
-            ++resorts_;
-        }
-        x = store_.data(RealField::X);
-        y = store_.data(RealField::Y);
-        u = store_.data(RealField::U);
-        v = store_.data(RealField::V);
-        kind = store_.data(IntField::Kind);
-        near = store_.data(IntField::Near);
-        targets_.clear();
-        for (Index i = 0; i < n; ++i)
-            if (kind[i] == kFluid && (!flags_valid || near[i])) targets_.push_back(i);
-        Real* du = store_.data(RealField::DU);
-        Real* dv = store_.data(RealField::DV);
-        collisions_ += kernels::collision(n, x, y, u, v, kind, store_.data(RealField::WallNx),
-                                          store_.data(RealField::WallNy), cells_.view(), dc,
-                                          cfg_.collision_restitution, du, dv, targets_.data(),
-                                          static_cast<Index>(targets_.size()));
-        const Index nt = static_cast<Index>(targets_.size());
-        const Index* tg = targets_.data();
+    disp2b = d2b;
+    shift2 = s2;
+}
+
+template void Simulation::gradient_and_corrector<kernels::CubicWeight>(Real,
+                                                                       const kernels::CubicWeight&,
+                                                                       Real, Real&, Real&);
+template void Simulation::gradient_and_corrector<kernels::KoshizukaWeight>(
+    Real, const kernels::KoshizukaWeight&, Real, Real&, Real&);
+
+void Simulation::collide(Real dt, Real disp2b, Real shift2) {
+    // Collision (method.md §1.6 step 6) at r^{n+1}, on the particles flagged by the gradient pass.
+    ScopedTimer tm(times_.collision);
+    const Index n = store_.size();
+    const Real dc = cfg_.collision_distance * d_.l0;
+    // The flags were set at r*; pairs may have closed by at most 2 |r^{n+1} - r*| since,
+    // which must stay below the 0.2 d_c margin, else every particle is visited.
+    const bool flags_valid = 4 * shift2 < (Real(0.2) * dc) * (Real(0.2) * dc);
+    if (4 * disp2b > d_.skin * d_.skin) {
+        sort_cells(store_.data(RealField::X), store_.data(RealField::Y), true);
+        ++resorts_;
+    }
+    Real* x = store_.data(RealField::X);
+    Real* y = store_.data(RealField::Y);
+    Real* u = store_.data(RealField::U);
+    Real* v = store_.data(RealField::V);
+    const std::int32_t* kind = store_.data(IntField::Kind);
+    const std::int32_t* near = store_.data(IntField::Near);
+    targets_.clear();
+    for (Index i = 0; i < n; ++i)
+        if (kind[i] == kFluid && (!flags_valid || near[i])) targets_.push_back(i);
+    Real* du = store_.data(RealField::DU);
+    Real* dv = store_.data(RealField::DV);
+    collisions_ += kernels::collision(n, x, y, u, v, kind, store_.data(RealField::WallNx),
+                                      store_.data(RealField::WallNy), cells_.view(), dc,
+                                      cfg_.collision_restitution, du, dv, targets_.data(),
+                                      static_cast<Index>(targets_.size()));
+    const Index nt = static_cast<Index>(targets_.size());
+    const Index* tg = targets_.data();
 #pragma omp parallel for default(none) shared(nt, tg, x, y, u, v, du, dv, dt) schedule(static)
-        for (Index k = 0; k < nt; ++k) {
-            const Index i = tg[k];
-            u[i] += du[i];
-            v[i] += dv[i];
-            x[i] += dt * du[i];
-            y[i] += dt * dv[i];
-        }
-    }
-
-    if (cfg_.pnd_continuity) {
-        std::copy(store_.data(RealField::NCs), store_.data(RealField::NCs) + n,
-                  store_.data(RealField::NC));
-    }
-    if (cfg_.shifting > 0) shift_particles(dt);
-
-    t_ += dt;
-    ++steps_;
-    dt_ = dt;
-    dt_min_ = steps_ == 1 ? dt : std::min(dt_min_, dt);
-    dt_max_seen_ = std::max(dt_max_seen_, dt);
-    {
-        ScopedTimer tm(times_.checks);
-        check_state();
+    for (Index k = 0; k < nt; ++k) {
+        const Index i = tg[k];
+        u[i] += du[i];
+        v[i] += dv[i];
+        x[i] += dt * du[i];
+        y[i] += dt * dv[i];
     }
 }
 
@@ -507,6 +655,25 @@ void Simulation::shift_particles(Real dt) {
     }
 }
 
+void Simulation::hydrostatic_guess() {
+    // The implicit solvers start from the last step's pressure; at t = 0 that is the
+    // hydrostatic pressure rho0 g (y_top - y) of each water block (0 elsewhere). From p = 0 the
+    // relaxed Jacobi iteration of IISPH, which carries information one neighbour per sweep,
+    // does not build the pressure of a 30-particle column within its 100 iterations, and the
+    // first step compresses the column (4.5 % density error, 0.8 m/s in a still tank).
+    Real* p = store_.data(RealField::P);
+    const Real* x = store_.data(RealField::X);
+    const Real* y = store_.data(RealField::Y);
+    const std::int32_t* kind = store_.data(IntField::Kind);
+    for (Index i = 0; i < store_.size(); ++i) {
+        p[i] = 0;
+        if (kind[i] != kFluid) continue;
+        for (const WaterBlock& b : cfg_.water)
+            if (x[i] >= b.x_min && x[i] <= b.x_max && y[i] >= b.y_min && y[i] <= b.y_max + d_.l0)
+                p[i] = std::max(p[i], cfg_.rho0 * cfg_.g * std::max(Real(0), b.y_max - y[i]));
+    }
+}
+
 void Simulation::init_continuity_pnd() {
     // The continuity PND starts at the hydrostatic density of each water block,
     // n0 (1 + rho0 g (y_top - y) / B)^(1/gamma), also for the surface layer whose summation
@@ -543,7 +710,11 @@ void Simulation::compute_pressure(const Real* ys) {
                                     tmp);
         std::copy(tmp, tmp + n, p);
     }
-    if (cfg_.dummy_pressure != DummyPressure::Wall) return;
+    if (cfg_.dummy_pressure == DummyPressure::Wall) dummy_pressure_from_walls(ys);
+}
+
+void Simulation::dummy_pressure_from_walls(const Real* ys) {
+    const Index n = store_.size();
     const std::int32_t* id = store_.data(IntField::Id);
     Index max_id = 0;
     for (Index i = 0; i < n; ++i)

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
 /// \file
-/// \brief The WC-MPS time step (method.md §1.6): Morton sort and cell list at r^n; predictor with
-/// gravity, viscosity and SPS; number density at the predicted positions; equation of state;
-/// pressure-gradient corrector; optional collision; checks for blow-up and escaping particles.
+/// \brief The time step of the three pressure solvers on the same particles, walls, cell list and
+/// probes (key solver.method): WC-MPS (method.md §1.6: Morton sort and cell list at r^n;
+/// predictor with gravity, viscosity and SPS; number density at the predicted positions;
+/// equation of state; pressure-gradient corrector; optional collision), implicit MPS (§3.1:
+/// the equation of state replaced by a pressure Poisson equation, step_mps.cpp) and IISPH (§5,
+/// step_iisph.cpp); then the checks for blow-up, solver failure and escaping particles.
 #pragma once
 
 #include "engine/case_config.hpp"
@@ -12,6 +15,7 @@
 #include "kernels/pressure.hpp"
 #include "kernels/weight.hpp"
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -46,7 +50,7 @@ struct LostParticle {
 
 /// Why a run stopped early: what, when and where.
 struct Failure {
-    std::string kind;  ///< "nan", "escape", "density", "velocity"
+    std::string kind;  ///< "nan", "escape", "density", "velocity", "solver"
     std::string message;
     Real t = 0;
     long step = 0;
@@ -67,10 +71,27 @@ class SimulationFailure : public std::runtime_error {
 struct PhaseTimes {
     double sort = 0, viscous = 0, sps = 0, predictor = 0, density = 0, eos = 0, pmin = 0,
            gradient = 0, corrector = 0, collision = 0, checks = 0;
+    // Implicit MPS: Poisson-equation assembly, preconditioner set-up, iterations.
+    double ppe_assembly = 0, ppe_setup = 0, ppe_solve = 0;
+    // IISPH: boundary volume, density, d_ii, rho_adv and a_ii; Jacobi iterations.
+    double iisph_setup = 0, iisph_solve = 0;
     double total() const {
         return sort + viscous + sps + predictor + density + eos + pmin + gradient + corrector +
-               collision + checks;
+               collision + checks + ppe_assembly + ppe_setup + ppe_solve + iisph_setup +
+               iisph_solve;
     }
+};
+
+/// Iteration statistics of the implicit solvers over the run (zero for WC-MPS).
+struct SolverStats {
+    long solves = 0;           ///< pressure solves (one per step)
+    long long iterations = 0;  ///< iterations over all solves
+    int max_iterations = 0;    ///< of the worst solve
+    double last_residual = 0;  ///< mps: relative residual; iisph: average density error [1]
+    double max_residual = 0;   ///< the largest over the run [1]
+    long not_converged = 0;    ///< iisph: steps that stopped at the iteration cap
+    long fallbacks = 0;        ///< mps: solves that needed another solver than the first
+    long rows = 0;             ///< mps: unknowns of the last system
 };
 
 class Simulation {
@@ -78,6 +99,9 @@ class Simulation {
     static constexpr long kBackupInterval = 20;  ///< steps between copies of the last good state
 
     explicit Simulation(const CaseConfig& cfg);
+    ~Simulation();
+    Simulation(const Simulation&) = delete;
+    Simulation& operator=(const Simulation&) = delete;
 
     /// Advance one time step. Throws SimulationFailure on a blow-up or too many lost particles
     /// (the particles are then in the failed state; `last_good()` holds the state before it).
@@ -107,6 +131,7 @@ class Simulation {
     const std::vector<LostParticle>& lost() const { return lost_; }
     long outflow_count() const { return outflow_; }
     const PhaseTimes& phase_times() const { return times_; }
+    const SolverStats& solver_stats() const { return solver_; }
     /// Keep a copy of the state before each step (for the last good snapshot). Default on.
     void keep_last_good(bool on) { keep_backup_ = on; }
 
@@ -116,7 +141,24 @@ class Simulation {
     void set_stop(Real t) { stop_ = t; }
 
   private:
+    struct Implicit;  // state of the implicit solvers (Eigen system, SPH kernel), see .cpp
+
     void derive();
+    void step_wcmps(Real dt);
+    void step_mps(Real dt);    // step_mps.cpp
+    void step_iisph(Real dt);  // step_iisph.cpp
+    void init_iisph();         // step_iisph.cpp
+    void collide(Real dt, Real disp2b, Real shift2);
+    void dummy_pressure_from_walls(const Real* ys);
+    /// Pressure-gradient corrector shared by WC-MPS and implicit MPS: a_p = -grad p / rho0 at
+    /// r*, u^{n+1} = u* + theta dt a_p, r^{n+1} = r^n + dt u^{n+1}. Returns the largest squared
+    /// displacement from r^n and from r*.
+    template <class Weight>
+    Real predict(Real dt, const Weight& w, Real theta);
+    /// Re-sort at r* if a particle moved more than half the skin (disp2 from predict) [m^2].
+    void resort_predicted(Real disp2);
+    template <class Weight>
+    void gradient_and_corrector(Real dt, const Weight& w, Real theta, Real& disp2b, Real& shift2);
     void sort_cells(const Real* x, const Real* y, bool all_fields);
     void check_state();
     void remove_particles(const std::vector<Index>& idx, const std::vector<std::string>& why,
@@ -124,11 +166,15 @@ class Simulation {
     Real gate_velocity(Real t) const;
     void compute_pressure(const Real* ys);
     void init_continuity_pnd();
+    void hydrostatic_guess();
     void shift_particles(Real dt);
 
     CaseConfig cfg_;
     Derived d_;
     kernels::CubicWeight w_{1.0};
+    kernels::KoshizukaWeight wd_{1.0};  ///< implicit MPS: number density, gradient, sources
+    kernels::KoshizukaWeight wl_{1.0};  ///< implicit MPS: Laplacian
+    std::unique_ptr<Implicit> implicit_;
     kernels::EosParams eos_;
     ParticleStore store_;
     ParticleStore backup_;
@@ -151,6 +197,7 @@ class Simulation {
     std::vector<Index> index_of_id_;  ///< current index of each original id (-1: removed)
     std::vector<Index> targets_;      ///< particles visited by the collision pass
     PhaseTimes times_;
+    SolverStats solver_;
 };
 
 }  // namespace wcmps

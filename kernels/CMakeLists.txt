@@ -5,9 +5,12 @@ add_library(wcmps_kernels
   pressure.cpp
   viscous.cpp
   collision.cpp
+  ppe.cpp
+  iisph.cpp
 )
 target_include_directories(wcmps_kernels PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(wcmps_kernels PUBLIC wcmps_options PRIVATE wcmps_warnings)
+# Eigen: the sparse matrix of the pressure Poisson equation (ppe.hpp exposes it: PUBLIC).
+target_link_libraries(wcmps_kernels PUBLIC wcmps_options Eigen3::Eigen PRIVATE wcmps_warnings)
 # The neighbour loops select instead of branching; without FP-trap semantics the vectoriser
 # may evaluate both sides (results are unchanged: no code here relies on FP exceptions).
 target_compile_options(wcmps_kernels PRIVATE -fno-trapping-math)

@@ -3,6 +3,7 @@
 
 #include "kernels/detail/neighbor_blocks.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace wcmps::kernels {
@@ -88,6 +89,64 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
             du[i] = ax;
             dv[i] = ay;
             mine += static_cast<long long>(count);
+        }
+#pragma omp atomic
+        pairs += mine;
+    }
+    return pairs;
+}
+
+long long dpc(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
+              const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
+              const Real* WCMPS_RESTRICT p, const std::int32_t* WCMPS_RESTRICT kind,
+              const CellListView& cells, const DpcParams& prm, Real* WCMPS_RESTRICT du,
+              Real* WCMPS_RESTRICT dv) {
+    const Real l02 = prm.l0 * prm.l0, half2 = Real(0.25) * l02;
+    const Real eta2 = Real(0.01) * l02;
+    const Real reach2 = prm.reach * prm.reach;
+    const Real inv_re = 1 / prm.re;
+    const Real th = 1 - Real(0.5) * prm.l0 * inv_re;
+    const Real inv_w_half = 1 / (th * th * th);  // 1 / w(l0/2)
+    const Real lam = prm.lambda, pmin = prm.p_min, pcap = prm.lambda * prm.p_max;
+    const Real kp = prm.dt / prm.rho0;
+    long long pairs = 0;
+#pragma omp parallel default(none)                                                            \
+    firstprivate(n, x, y, u, v, p, kind, cells, reach2, half2, eta2, inv_re, inv_w_half, lam, \
+                 pmin, pcap, kp, du, dv) shared(pairs)
+    {
+        long long mine = 0;
+#pragma omp for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            if (kind[i] != kFluid) {
+                du[i] = dv[i] = 0;
+                continue;
+            }
+            const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i], pi = p[i];
+            detail::Acc sx, sy, cnt;
+            detail::for_each_candidate(
+                cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+                    const Real kj = static_cast<Real>(kind[j]);
+                    const Real rx = xi - x[j], ry = yi - y[j];  // r_ij = r_i - r_j
+                    const Real r2 = rx * rx + ry * ry;
+                    const bool in = (r2 > Real(0)) & (r2 < reach2);
+                    const Real r = std::sqrt(in ? r2 : reach2);
+                    const Real t = Real(1) - r * inv_re;
+                    const Real chi = std::sqrt(t * t * t * inv_w_half);
+                    const Real k = r2 < half2 ? Real(1) : chi;
+                    const Real un = (ui - u[j]) * rx + (vi - v[j]) * ry;  // u_ij . r_ij
+                    const bool approach = un < Real(0);
+                    const Real fm = kj == Real(kFluid) ? Real(0.5) : Real(1);
+                    const Real pb = chi * std::min(std::max(lam * std::abs(pi + p[j]), pmin), pcap);
+                    const Real inv = 1 / (r2 + eta2);
+                    const Real s = approach ? -k * fm * un * inv : kp * pb * inv;
+                    const Real sel = in ? s : Real(0);
+                    sx.v[l] += sel * rx;
+                    sy.v[l] += sel * ry;
+                    cnt.v[l] += (in & approach) ? Real(1) : Real(0);
+                });
+            du[i] = sx.sum();
+            dv[i] = sy.sum();
+            mine += static_cast<long long>(cnt.sum());
         }
 #pragma omp atomic
         pairs += mine;

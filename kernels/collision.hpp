@@ -35,4 +35,30 @@ long long collision(Index n, const Real* x, const Real* y, const Real* u, const 
                     const CellListView& cells, Real distance, Real restitution, Real* du, Real* dv,
                     const Index* targets = nullptr, Index n_targets = 0);
 
+/// Parameters of the dynamic pair-wise collision (DPC) of Jandaghian et al. 2021 (method.md §4.4).
+struct DpcParams {
+    Real l0;      ///< particle spacing [m]
+    Real reach;   ///< pairs closer than this interact (0.85 l0 in PolyMPS) [m]
+    Real re;      ///< effective radius of the weight w = (1 - r/re)^3 [m]
+    Real lambda;  ///< lambda_c of the background pressure [1]
+    Real p_min;   ///< lower bound of the background pressure [Pa]
+    Real p_max;   ///< largest fluid pressure of the step (bound lambda_c p_max) [Pa]
+    Real dt;      ///< time step [s]
+    Real rho0;    ///< reference density [kg/m^3]
+};
+
+/// Velocity changes du, dv [m/s] of the fluid particles of the dynamic pair-wise collision
+/// (method.md §4.4), for every pair with r_ij < reach (j fluid, wall or dummy; u_ij = u_i - u_j,
+/// r_ij = r_i - r_j, eta = 0.1 l0):
+///   approaching (u_ij.r_ij < 0): du_i += -k_ij f_m (u_ij.r_ij) / (r^2 + eta^2) r_ij
+///     with f_m = 1/2 for a fluid j (equal masses: the pair's momentum is conserved) and 1 for
+///     a fixed wall or dummy j;
+///   otherwise:                  du_i += (dt/rho0) p^b_ij r_ij / (r^2 + eta^2)
+///     with p^b_ij = chi_ij clamp(lambda |p_i + p_j|, p_min, lambda p_max),
+///   chi_ij = sqrt(w(r)/w(l0/2)), k_ij = chi_ij for r >= l0/2 and 1 below.
+/// Returns the number of approaching pairs. Gather form; thread-count independent.
+long long dpc(Index n, const Real* x, const Real* y, const Real* u, const Real* v, const Real* p,
+              const std::int32_t* kind, const CellListView& cells, const DpcParams& prm, Real* du,
+              Real* dv);
+
 }  // namespace wcmps::kernels

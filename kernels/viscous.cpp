@@ -4,6 +4,7 @@
 #include "kernels/detail/neighbor_blocks.hpp"
 #include "kernels/weight.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace wcmps::kernels {
@@ -19,8 +20,10 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
     const Real* WCMPS_RESTRICT nut = out.nut;
     const Real* WCMPS_RESTRICT nc = out.nc;
     const Real hc = out.hydro_coef;
-#pragma omp parallel for default(none) firstprivate( \
-    n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, re2, nut, nc, hc) schedule(static)
+    const bool ca = out.av_compressive_only;
+#pragma omp parallel for default(none)                                                          \
+    firstprivate(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, re2, nut, nc, hc, ca) \
+        schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             out.lap_u[i] = out.lap_v[i] = 0;
@@ -57,7 +60,8 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                     // Fluid pairs only: against a wall the pressure must stop the water, not a
                     // viscosity that would keep the wall pressure from building up.
                     const Real fa = static_cast<Real>(kind[j]) == Real(kFluid) ? Real(1) : Real(0);
-                    const Real q = fa * (du * dx + dv * dy) * s;  // (u_ij . r_ij) w / r^2
+                    const Real un = du * dx + dv * dy;
+                    const Real q = fa * (ca ? std::min(un, Real(0)) : un) * s;  // (u.r) w / r^2
                     ax.v[l] += q * dx;
                     ay.v[l] += q * dy;
                 }

@@ -33,10 +33,13 @@ struct VelocityDerivatives {
     Real hydro_coef = 0;
     /// Optional: the pair-normal velocity Laplacian of an artificial (acoustic) viscosity,
     ///   sum_j ((u_j - u_i).(r_j - r_i) / r_ij^2) (r_j - r_i) w_ij        [m/s]
-    /// over fluid neighbours (Monaghan-type, for approaching and separating pairs: damps
-    /// compression, not rotation; walls excluded so that the wall pressure still stops water).
+    /// over fluid neighbours (Monaghan-type: damps compression, not rotation; walls excluded so
+    /// that the wall pressure still stops water). With av_compressive_only (Monaghan 1992's
+    /// switch) only approaching pairs, (u_j - u_i).(r_j - r_i) < 0, contribute: a spreading
+    /// surge is not slowed down.
     Real* av_x = nullptr;
     Real* av_y = nullptr;
+    bool av_compressive_only = true;
 };
 
 /// One neighbour pass computing the Laplacian and the gradient of velocity for fluid targets

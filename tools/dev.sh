@@ -8,6 +8,8 @@
 #   tools/dev.sh sanitize            build with ASan + UBSan, then the unit tests under them
 #   tools/dev.sh validation          build, then the long validation runs (ctest label validation)
 #   tools/dev.sh bench [args]        build, then the Google Benchmark suite
+#   tools/dev.sh bench-report [DIR]  the whole suite to DIR/bench.json (default out/bench),
+#                                    then its table and charts (DIR/bench.md, *.png)
 #   tools/dev.sh build               only install and build
 set -euo pipefail
 
@@ -69,11 +71,19 @@ case "$what" in
     build release wcmps_bench
     OMP_NUM_THREADS=${OMP_NUM_THREADS:-2} exec build/release/bench/wcmps_bench "$@"
     ;;
+  bench-report)
+    build release wcmps_bench
+    dir=${1:-out/bench}
+    mkdir -p "$dir"
+    OMP_NUM_THREADS=2 build/release/bench/wcmps_bench --benchmark_out="$dir/bench.json" \
+      --benchmark_out_format=json
+    exec /usr/bin/python3 tools/bench_report.py "$dir/bench.json" "$dir"
+    ;;
   build)
     build release
     ;;
   *)
-    sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
     ;;
 esac

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Run a case over a list of settings and chart the results (issues 4 and 5).
 
-Usage: tools/sweep.py SPEC.toml OUT_DIR [--bin BUILD/apps] [--report-only]
+Usage: tools/sweep.py SPEC.toml OUT_DIR [--bin BUILD/apps] [--report-only] [--resume]
 
 SPEC (TOML):
   title = "..."                 # chart and report title
@@ -13,6 +13,16 @@ SPEC (TOML):
   label = "plain WC-MPS"        # folder name is derived from it
   family = "WC-MPS"             # runs of a family share a colour and are joined by a line
   args = ["--set", "remedies.shifting=2"]
+  [peers]                       # optional: other solvers' series scored the same way
+  time_origin = 3.37            # s, subtracted from the reference times (case's reference.time_origin)
+  t_max = 1.5                   # s, end of the error window
+  lowpass_hz = 20               # for the metrics named rmse_lowpass
+  reference = { H1 = "cases/.../H1.csv", P = "cases/.../P.csv" }   # metric -> reference CSV
+  [[peer]]
+  label = "DualSPHysics"
+  dir = "cases/zhou_1999/peers/dualsphysics_dp0.01"
+  wall = 85.0                   # s, its wall time (stated where it was measured)
+  files = { H1 = "depth_x2.725.csv", P = "pressure_rightwall_y0.16.csv" }
 
 Each run writes OUT_DIR/<slug>/ (summary.json, probes.csv). The report OUT_DIR/sweep.md has a
 table of every metric, and one PNG per y metric of y against x (log-log) with the Pareto front
@@ -72,6 +82,37 @@ def resolve(summary, path):
     return abs(node) if absolute else float(node)
 
 
+def peer_metrics(spec, root):
+    """Errors of the [[peer]] series against the references, as the engine computes them:
+    RMSE at the reference points in [0, t_max] (reference time minus time_origin), the peer
+    series interpolated linearly; for metrics whose path ends in rmse_lowpass, the peer series
+    is first low-passed (zero-phase 4th-order Butterworth, as engine/signal)."""
+    import numpy as np
+    from scipy.signal import butter, filtfilt
+    cfg = spec.get("peers", {})
+    out = []
+    for peer in spec.get("peer", []):
+        vals = {"wall": float(peer.get("wall", math.nan))}
+        for key, fname in peer.get("files", {}).items():
+            ref_path = cfg.get("reference", {}).get(key)
+            if not ref_path:
+                continue
+            ref = np.genfromtxt(os.path.join(root, ref_path), delimiter=",", skip_header=1)
+            ps = np.genfromtxt(os.path.join(root, peer["dir"], fname), delimiter=",",
+                               skip_header=1)
+            t, v = ps[:, 0], ps[:, 1]
+            if METRICS.get(key, (key,))[0].endswith("rmse_lowpass"):
+                fs = 1 / (t[1] - t[0])
+                b, a_ = butter(4, min(cfg.get("lowpass_hz", 20), 0.45 * fs), fs=fs)
+                v = filtfilt(b, a_, v)
+            tr = ref[:, 0] - cfg.get("time_origin", 0.0)
+            keep = (tr >= 0) & (tr <= min(cfg.get("t_max", math.inf), t[-1]))
+            d = np.interp(tr[keep], t, v) - ref[keep, 1]
+            vals[key] = float(np.sqrt(np.mean(d * d))) if keep.any() else math.nan
+        out.append((peer, vals))
+    return out
+
+
 def slug(label):
     return re.sub(r"[^A-Za-z0-9_.=+-]+", "_", label).strip("_")
 
@@ -97,6 +138,8 @@ def main():
     ap.add_argument("--bin", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                                   "..", "build", "release", "apps"))
     ap.add_argument("--report-only", action="store_true")
+    ap.add_argument("--resume", action="store_true",
+                    help="skip runs whose summary.json (or failed summary) already exists")
     a = ap.parse_args()
     with open(a.spec, "rb") as f:
         spec = tomllib.load(f)
@@ -106,6 +149,9 @@ def main():
     for r in runs:
         d = os.path.join(a.out, slug(r["label"]))
         if a.report_only:
+            continue
+        if a.resume and (os.path.exists(os.path.join(d, "summary.json")) or
+                         os.path.exists(d + ".failed/summary.json")):
             continue
         cmd = [os.path.join(a.bin, spec.get("app", "dambreak_dry"))] + spec.get("args", []) + \
             r.get("args", []) + ["--out", d, "--quiet", "--no-plots"]
@@ -144,6 +190,11 @@ def main():
         star = "*" if any(i in f for f in fronts.values()) else ""
         md.append(f"| {r['label']}{star} | {r.get('family', '')} | {s['status']} | " +
                   " | ".join("" if math.isnan(x) else f"{x:.4g}" for x in v) + " |")
+    peers = peer_metrics(spec, os.getcwd()) if spec.get("peer") else []
+    for peer, pv in peers:
+        md.append(f"| {peer['label']} | other solver | peer | " +
+                  " | ".join("" if math.isnan(pv.get(k, math.nan)) else f"{pv[k]:.4g}"
+                             for k in cols) + " |")
     md.append("")
     families = list(dict.fromkeys(r.get("family", "") for r, _ in rows))
     colours = plt.cm.tab10.colors
@@ -157,6 +208,12 @@ def main():
                     lw=0.8)
             for i in idx:
                 ax.annotate(rows[i][0]["label"], pts[i], fontsize=6, xytext=(3, 3),
+                            textcoords="offset points")
+        for peer, pv in peers:
+            px, py = pv.get(xkey, math.nan), pv.get(k, math.nan)
+            if not (math.isnan(px) or math.isnan(py)):
+                ax.plot([px], [py], "k*", ms=9)
+                ax.annotate(peer["label"], (px, py), fontsize=6, xytext=(3, -8),
                             textcoords="offset points")
         f = sorted(fronts[k], key=lambda i: pts[i][0])
         ax.plot([pts[i][0] for i in f], [pts[i][1] for i in f], "k--", lw=1.5, alpha=0.5,

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace wcmps::kernels {
@@ -119,6 +120,85 @@ TEST(Collision, ConservesMomentumOfARandomCloud) {
     }
     EXPECT_NEAR(sx, 0.0, 1e-12);
     EXPECT_NEAR(sy, 0.0, 1e-12);
+}
+
+namespace {
+// DPC on a pair, l0 = 0.01 m, re = 3.1 l0, reach 0.85 l0, lambda 0.2, dt 1e-4 s.
+DpcParams dpc_params(Real p_max) {
+    return {0.01, 0.0085, 0.031, 0.2, 0.0, p_max, 1e-4, 1000.0};
+}
+long long run_dpc(Pair& p, Real p_max, std::vector<Real>& du, std::vector<Real>& dv) {
+    du.assign(static_cast<std::size_t>(p.s.size()), 0);
+    dv.assign(du.size(), 0);
+    return dpc(p.s.size(), p.s.data(RealField::X), p.s.data(RealField::Y), p.s.data(RealField::U),
+               p.s.data(RealField::V), p.s.data(RealField::P), p.s.data(IntField::Kind),
+               p.cl.view(), dpc_params(p_max), du.data(), dv.data());
+}
+}  // namespace
+
+TEST(Dpc, ApproachingFluidPairMeetsAtTheirMeanVelocityBelowHalfSpacing) {
+    // r = 0.004 m < l0/2: k = 1, f_m = 1/2, so du_i = -(u_ij.r_ij)/(r^2 + eta^2) r_ij / 2 and the
+    // approaching normal velocity is removed up to the eta^2 = 0.01 l0^2 regularisation.
+    Pair p;
+    p.s.append(Kind::Fluid, 0.0, 0.0, -1);
+    p.s.append(Kind::Fluid, 0.004, 0.0, -1);
+    p.s.data(RealField::U)[0] = 1.0;  // the left one moves right, the right one left
+    p.s.data(RealField::U)[1] = -1.0;
+    p.sort();
+    const Real* x = p.s.data(RealField::X);
+    const Real* u = p.s.data(RealField::U);
+    std::vector<Real> du, dv;
+    EXPECT_EQ(run_dpc(p, 0.0, du, dv), 2);
+    const Index a = x[0] < x[1] ? 0 : 1, b = 1 - a;
+    const Real ua = u[a] + du[static_cast<std::size_t>(a)];
+    const Real ub = u[b] + du[static_cast<std::size_t>(b)];
+    EXPECT_NEAR(ua + ub, 0.0, 1e-14);  // momentum conserved
+    const Real r2 = 0.004 * 0.004, eta2 = 1e-6;
+    // Still approaching (ub - ua < 0), at 2 eta^2/(r^2 + eta^2) m/s instead of 2 m/s.
+    EXPECT_NEAR(ub - ua, -2.0 * eta2 / (r2 + eta2), 1e-12);
+    EXPECT_NEAR(dv[0], 0.0, 1e-15);
+}
+
+TEST(Dpc, SeparatingPairFeelsTheBackgroundPressureRepulsion) {
+    // Not approaching: du_i = (dt/rho0) chi clamp(lambda |p_i + p_j|, p_min, lambda p_max)
+    // r_ij/(r^2 + eta^2), with chi = sqrt(w(r)/w(l0/2)) for r = 0.007 m.
+    Pair p;
+    p.s.append(Kind::Fluid, 0.0, 0.0, -1);
+    p.s.append(Kind::Fluid, 0.007, 0.0, -1);
+    p.s.data(RealField::P)[0] = 3000.0;
+    p.s.data(RealField::P)[1] = 1000.0;
+    p.sort();
+    const Real* x = p.s.data(RealField::X);
+    std::vector<Real> du, dv;
+    EXPECT_EQ(run_dpc(p, 1.0e4, du, dv), 0);
+    const Index a = x[0] < x[1] ? 0 : 1, b = 1 - a;
+    const Real w = std::pow(1 - 0.007 / 0.031, 3), wh = std::pow(1 - 0.005 / 0.031, 3);
+    const Real pb = std::sqrt(w / wh) * 0.2 * 4000.0;
+    const Real expect = 1e-4 / 1000.0 * pb * 0.007 / (0.007 * 0.007 + 1e-6);
+    EXPECT_NEAR(du[static_cast<std::size_t>(a)], -expect, 1e-15);  // a is on the left: pushed left
+    EXPECT_NEAR(du[static_cast<std::size_t>(b)], expect, 1e-15);
+    // The background pressure is capped at lambda p_max.
+    EXPECT_EQ(run_dpc(p, 1000.0, du, dv), 0);
+    EXPECT_NEAR(du[static_cast<std::size_t>(b)], expect * 1000.0 / 4000.0, 1e-15);
+}
+
+TEST(Dpc, LatticeAtItsSpacingIsUntouched) {
+    // Neighbours at l0 are beyond the 0.85 l0 reach: a compressed-but-ordered lattice keeps
+    // its pressure support to the pressure gradient alone.
+    Pair p;
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+            p.s.append(Kind::Fluid, 0.0099 * i, 0.0099 * j, -1);
+    Real* pr = p.s.data(RealField::P);
+    for (Index i = 0; i < p.s.size(); ++i)
+        pr[i] = 5000.0;
+    p.sort();
+    std::vector<Real> du, dv;
+    EXPECT_EQ(run_dpc(p, 5000.0, du, dv), 0);
+    for (std::size_t i = 0; i < du.size(); ++i) {
+        EXPECT_EQ(du[i], 0.0);
+        EXPECT_EQ(dv[i], 0.0);
+    }
 }
 
 }  // namespace wcmps::kernels

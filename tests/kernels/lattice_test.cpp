@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <string>
 
 namespace wcmps::kernels {
@@ -14,6 +15,11 @@ struct Row {
     bool cubic;
     double re, n0, lambda_l02, lambda_re2;
 };
+
+// Printed by ctest in the test's name line instead of the raw bytes of the struct.
+void PrintTo(const Row& r, std::ostream* os) {
+    *os << (r.cubic ? "cubic" : "Koshizuka") << " re = " << r.re << " l0";
+}
 
 class LatticeTable : public ::testing::TestWithParam<Row> {};
 

@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// \brief Implicit incompressible SPH (IISPH; Ihmsen, Cornelis, Solenthaler, Horvath & Teschner
+/// 2014) in 2-D with Akinci et al. (2012) boundary particles: method.md §5.
+///
+/// A standalone kernel module: it does not depend on the MPS weights or the MPS step. Units
+/// (2-D, per unit depth): W [1/m^2], grad W [1/m^3], fluid mass m and boundary pseudo-mass
+/// Psi_b = rho0 V_b [kg/m], boundary volume V_b [m^2], density [kg/m^3], pressure [Pa],
+/// d_ii [s^2 m^2/kg] (d_ii p is a displacement [m]), a_ii [s^2/m^2] (a_ii p is a density).
+///
+/// Order of the calls in one time step (method.md §5 step numbers):
+///   boundary_volume   once for fixed walls (again whenever boundary particles move)
+///   density           step 1                                       1 neighbour pass
+///   advection_terms   steps 3-5 (d_ii, rho_adv from v_adv)           1 neighbour pass
+///   a_ii              step 7                                       1 neighbour pass
+///   solve_pressure    steps 6 and 8 (relaxed Jacobi)               2 neighbour passes / iteration
+///   pressure_acceleration  step 9                                  1 neighbour pass
+/// Step 10 (symplectic Euler) is the caller's.
+///
+/// Conventions shared by every function:
+/// - Kinds (engine/types.hpp): kFluid particles are the unknowns; every other kind (wall and
+///   dummy alike) is an Akinci boundary particle. Outputs of boundary entries are written too
+///   (0, or rho0 for the density) so that no entry is left undefined.
+/// - Gather form with fixed-order per-lane sums: every i writes only its own outputs, so all
+///   results are bitwise independent of the number of threads.
+/// - Precondition: the cell list was built with a cell size >= the kernel support 2h (the 3 x 3
+///   stencil then holds every neighbour within 2h). `CellListView` does not carry the cell size,
+///   so `Params::cell_size` must be set to it (e.g. `CellGrid::cell_size()`): every entry point
+///   throws std::invalid_argument if it is smaller than 2h, or if a parameter is out of range.
+#pragma once
+
+#include "engine/cell_list.hpp"
+#include "engine/types.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+namespace wcmps::kernels::iisph {
+
+/// Cubic-spline SPH kernel of Monaghan (1992) in 2-D, smoothing length h, support 2h:
+///   W(r) = sigma [ 1 - 3/2 q^2 + 3/4 q^3 ]   0 <= q < 1,
+///          sigma [ (2 - q)^3 / 4 ]            1 <= q < 2,        q = r / h,
+///          0                                  q >= 2,
+///   sigma = 10 / (7 pi h^2)  [1/m^2],  so that the integral of W over the plane is 1.
+/// Written as W = sigma/4 [ (2 - q)_+^3 - 4 (1 - q)_+^3 ], with no branch.
+/// Unlike the MPS weights (kernels/weight.hpp), `masked` includes the particle itself:
+/// masked(0) = W(0) = sigma.
+struct CubicSpline2D {
+    Real h;         ///< smoothing length [m]
+    Real inv_h;     ///< 1 / h [1/m]
+    Real support;   ///< 2 h [m]
+    Real support2;  ///< (2 h)^2 [m^2]
+    Real sigma;     ///< 10 / (7 pi h^2) [1/m^2]
+
+    explicit CubicSpline2D(Real smoothing_length)
+        : h(smoothing_length),
+          inv_h(1 / smoothing_length),
+          support(2 * smoothing_length),
+          support2(4 * smoothing_length * smoothing_length),
+          sigma(Real(10) / (7 * std::numbers::pi_v<Real> * smoothing_length * smoothing_length)) {}
+
+    /// W(r) [1/m^2] for 0 <= r (reference form with branches; for tests and set-up).
+    Real of_r(Real r) const {
+        const Real q = r * inv_h;
+        if (q < 1) return sigma * (1 - Real(1.5) * q * q + Real(0.75) * q * q * q);
+        if (q < 2) return sigma * Real(0.25) * (2 - q) * (2 - q) * (2 - q);
+        return 0;
+    }
+    /// W from the squared distance r2 [m^2]: W(0) = sigma at r2 = 0, exactly 0 for r2 >= 4h^2.
+    /// Branch-free (vectorises in the neighbour loops).  [1/m^2]
+    Real masked(Real r2) const {
+        const bool in = r2 < support2;
+        const Real q = std::sqrt(in ? r2 : support2) * inv_h;  // q <= 2 (within round-off)
+        const Real a = Real(2) - q;
+        const Real b0 = Real(1) - q;
+        const Real b = b0 > Real(0) ? b0 : Real(0);
+        const Real wr = Real(0.25) * sigma * (a * a * a - Real(4) * b * b * b);
+        return in ? wr : Real(0);
+    }
+    /// (dW/dr) / r [1/m^4], so that grad_i W_ij = grad_factor(r_ij^2) (r_i - r_j) [1/m^3]:
+    ///   sigma/h^2 (-3 + 9/4 q)            0 < q < 1,
+    ///   sigma/h^2 (-3/4 (2 - q)^2 / q)    1 <= q < 2,
+    /// and 0 at r = 0 (the self term has no gradient) and for r >= 2h. Branch-free.
+    Real grad_factor(Real r2) const {
+        const bool in = (r2 > Real(0)) & (r2 < support2);
+        const Real q = std::sqrt(in ? r2 : support2) * inv_h;  // in (0, 2]
+        const Real a = Real(2) - q;
+        const Real inner = Real(-3) + Real(2.25) * q;
+        const Real outer = Real(-0.75) * a * a / q;
+        const Real g = (q < Real(1) ? inner : outer) * sigma * inv_h * inv_h;
+        return in ? g : Real(0);
+    }
+};
+
+/// Fluid particle mass [kg/m] that gives rho = rho0 exactly to an interior particle of a square
+/// lattice of spacing l0: m = rho0 / sum_j W(|r_ij|) over the lattice, self included
+/// (method.md §5, "calibrate m"). For h = l0, sum_j W l0^2 = 1.000862 and m = 0.999139 rho0 l0^2.
+inline Real calibrated_mass(Real h, Real l0, Real rho0) {
+    const CubicSpline2D w(h);
+    const int m = static_cast<int>(std::ceil(w.support / l0)) + 1;
+    Real s = 0;
+    for (int a = -m; a <= m; ++a)
+        for (int b = -m; b <= m; ++b) {
+            const Real dx = a * l0, dy = b * l0;
+            s += w.masked(dx * dx + dy * dy);
+        }
+    return rho0 / s;
+}
+
+/// Scalar parameters of the solver. Every entry point validates the ones it uses.
+struct Params {
+    Real rho0 = 1000;    ///< rest density [kg/m^3]
+    Real mass = 0;       ///< fluid particle mass per unit depth [kg/m] (e.g. calibrated_mass)
+    Real dt = 0;         ///< time step [s]
+    Real omega = 0.5;    ///< relaxation of the Jacobi iteration, in (0, 1] [1]
+    Real cell_size = 0;  ///< cell size of the cell list [m]; must be >= the support 2h
+};
+
+/// Boundary volumes of Akinci et al. (2012), method.md §5 "Boundary":
+///   V_b = 1 / sum_{k boundary} W_bk   (k = b included)                       [m^2]
+/// for every particle of kind != kFluid; vb[i] = 0 for fluid particles. Only the boundary
+/// neighbours count: fluid particles never change V_b.
+void boundary_volume(Index n, const Real* x, const Real* y, const std::int32_t* kind,
+                     const CellListView& cells, const CubicSpline2D& w, const Params& prm,
+                     Real* vb);
+
+/// Density, method.md §5 step 1 (Psi_b = rho0 V_b):
+///   rho_i = sum_{j fluid} m W_ij (j = i included) + sum_{b boundary} rho0 V_b W_ib  [kg/m^3]
+/// for fluid i; rho[i] = rho0 for boundary particles (not used by the solver; it keeps
+/// p/rho^2 finite should anyone form it).
+void density(Index n, const Real* x, const Real* y, const std::int32_t* kind, const Real* vb,
+             const CellListView& cells, const CubicSpline2D& w, const Params& prm, Real* rho);
+
+/// Advection terms, method.md §5 steps 4 and 5, for fluid i (boundary entries get 0):
+///   d_ii     = -dt^2 sum_j (m/rho_i^2) grad W_ij - dt^2 sum_b (Psi_b/rho_i^2) grad W_ib
+///   rho_adv_i = rho_i + dt sum_j m (v_i - v_j).grad W_ij + dt sum_b Psi_b (v_i - v_b).grad W_ib
+/// u, v hold the predicted velocity v_adv (step 3) for fluid entries and the boundary velocity
+/// v_b [m/s] for boundary entries (0 for a fixed wall). rho from `density`.
+void advection_terms(Index n, const Real* x, const Real* y, const Real* u, const Real* v,
+                     const std::int32_t* kind, const Real* vb, const Real* rho,
+                     const CellListView& cells, const CubicSpline2D& w, const Params& prm,
+                     Real* dii_x, Real* dii_y, Real* rho_adv);
+
+/// Diagonal of the IISPH system, method.md §5 step 7 (PySPH boundary form), for fluid i
+/// (boundary entries get 0):
+///   a_ii = sum_j m (d_ii - d_ji).grad W_ij + sum_b Psi_b d_ii.grad W_ib,
+///   d_ji = dt^2 (m/rho_i^2) grad W_ij.                                          [s^2/m^2]
+/// a_ii < 0 for every fluid particle with a neighbour; 0 for an isolated one.
+void a_ii(Index n, const Real* x, const Real* y, const std::int32_t* kind, const Real* vb,
+          const Real* rho, const Real* dii_x, const Real* dii_y, const CellListView& cells,
+          const CubicSpline2D& w, const Params& prm, Real* aii);
+
+/// |a_ii| at or below this is "tiny" (method.md §5 step 8): p = 0. Scaled with dt^2/h^2, the
+/// size of a_ii: at h = l0 an interior lattice particle has a_ii = -0.519 dt^2/h^2, one next to
+/// a 3-layer wall -0.36, one in the free-surface row -0.89.
+inline constexpr Real kTinyAii = 1e-9;  ///< in units of dt^2 / h^2
+
+/// Scratch arrays of the Jacobi iteration (n entries each, caller-owned, any content on entry).
+struct JacobiScratch {
+    Real* sx;   ///< S_i = sum_j d_ij p_j, x component [m] (step 8, first pass)
+    Real* sy;   ///< y component [m]
+    Real* err;  ///< predicted density error rho_i^{l+1} - rho0 of fluid i [kg/m^3]; 0 elsewhere
+};
+
+/// One relaxed Jacobi iteration, method.md §5 step 8, in two neighbour passes:
+///   pass 1: S_i = sum_j d_ij p_j^l = -dt^2 sum_{j fluid} (m/rho_j^2) p_j^l grad W_ij
+///   pass 2: sigma_i = sum_{j fluid} m (S_i - d_jj p_j^l - (S_j - d_ji p_i^l)).grad W_ij
+///                     + sum_b Psi_b S_i.grad W_ib,
+///           p_i^{l+1} = max(0, (1 - omega) p_i^l + omega/a_ii (rho0 - rho_adv_i - sigma_i)),
+///           p^{l+1} = 0 where |a_ii| <= kTinyAii dt^2/h^2,
+///           err_i = rho_adv_i + a_ii p_i^{l+1} + sigma_i - rho0 (all fluid i).
+/// Reads p_in, writes p_out (distinct arrays: a pure Jacobi sweep). Boundary entries of p_in
+/// are ignored (the boundary mirrors p_i) and those of p_out are set to 0.
+/// Returns the average of err_i / rho0 over the fluid particles with p_i^{l+1} > 0 (0 if none),
+/// summed in a fixed order.
+Real jacobi_iteration(Index n, const Real* x, const Real* y, const std::int32_t* kind,
+                      const Real* vb, const Real* rho, const Real* dii_x, const Real* dii_y,
+                      const Real* rho_adv, const Real* aii, const Real* p_in,
+                      const CellListView& cells, const CubicSpline2D& w, const Params& prm,
+                      const JacobiScratch& scratch, Real* p_out);
+
+/// Stopping rule of the iteration (method.md §5 step 8 and the parameter table).
+struct SolveControl {
+    Real eta = 1e-3;   ///< tolerated average density error, as a fraction of rho0 [1]
+    int min_iter = 2;  ///< at least this many iterations
+    int max_iter = 100;
+};
+
+struct SolveStats {
+    int iterations = 0;          ///< Jacobi iterations done
+    Real avg_density_error = 0;  ///< of the last iteration, as a fraction of rho0 [1]
+    bool converged = false;      ///< avg_density_error <= eta after >= min_iter iterations
+};
+
+/// Pressure solve, method.md §5 steps 6 and 8: warm start p^0 = 0.5 p(t - dt) (step 6), then
+/// relaxed Jacobi iterations until avg error <= eta with l >= min_iter, or l = max_iter.
+/// p: on entry the pressure of the previous step p(t - dt) (fluid entries; boundary entries are
+/// ignored), on return the solution [Pa] (0 at boundary entries). p_tmp: one more scratch array
+/// of n entries (the other Jacobi buffer).
+SolveStats solve_pressure(Index n, const Real* x, const Real* y, const std::int32_t* kind,
+                          const Real* vb, const Real* rho, const Real* dii_x, const Real* dii_y,
+                          const Real* rho_adv, const Real* aii, const CellListView& cells,
+                          const CubicSpline2D& w, const Params& prm, const SolveControl& ctl,
+                          const JacobiScratch& scratch, Real* p_tmp, Real* p);
+
+/// Pressure acceleration, method.md §5 step 9 (the boundary mirrors p_i), for fluid i
+/// (boundary entries get 0):
+///   a_i^p = -sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij - sum_b Psi_b (p_i/rho_i^2) grad W_ib
+/// [m/s^2]. Boundary entries of p are ignored.
+void pressure_acceleration(Index n, const Real* x, const Real* y, const std::int32_t* kind,
+                           const Real* vb, const Real* rho, const Real* p,
+                           const CellListView& cells, const CubicSpline2D& w, const Params& prm,
+                           Real* ax, Real* ay);
+
+/// Pressure of the boundary particles, for the wall probes and the output only (the solver
+/// mirrors p_i at the boundary, method.md §5 step 9): the Shepard average of the fluid
+/// neighbours' pressure carried hydrostatically to the boundary particle (the static part of
+/// Adami, Hu & Adams 2012):
+///   p_b = sum_f W_bf (p_f + rho0 g (y_f - y_b)) / sum_f W_bf,  clipped at 0,      [Pa]
+/// and 0 with no fluid neighbour. g [m/s^2] acts in -y. Reads p (fluid entries), writes
+/// p_out: p_b for the boundary entries, a copy of p for the fluid ones (distinct arrays).
+void boundary_pressure(Index n, const Real* x, const Real* y, const std::int32_t* kind,
+                       const CellListView& cells, const CubicSpline2D& w, const Params& prm, Real g,
+                       const Real* p, Real* p_out);
+
+}  // namespace wcmps::kernels::iisph

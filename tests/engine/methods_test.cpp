@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+// The comparator methods in the engine (issue 6): implicit MPS (method.md §3) and IISPH
+// (method.md §5) on the particles, walls and cell list of WC-MPS. Their kernels are tested in
+// tests/kernels/ppe_test.cpp and iisph_test.cpp; here: the case keys, a still tank that must
+// start hydrostatic, the detection of a solver that fails, and thread independence.
+#include "engine/case_loader.hpp"
+#include "engine/simulation.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace wcmps {
+
+namespace {
+const std::string kStill = R"(
+[case]
+name = "still"
+[tank]
+length = 0.4
+height = 0.4
+[water.w]
+x_min = 0.0
+x_max = 0.4
+y_max = 0.3
+[particles]
+spacing = 0.01
+[eos]
+sound_speed = 20.0
+[time]
+end = 1.0
+)";
+
+/// Mean pressure of the fluid in the bottom row (y < 1.2 l0) away from the side walls, and the
+/// hydrostatic pressure rho0 g (0.3 m - y) at the row's mean height [Pa].
+std::pair<Real, Real> bottom_row(const Simulation& sim) {
+    const ParticleStore& s = sim.particles();
+    Real p = 0, y = 0;
+    int k = 0;
+    for (Index i = 0; i < s.size(); ++i) {
+        const Real xi = s.data(RealField::X)[i], yi = s.data(RealField::Y)[i];
+        if (s.data(IntField::Kind)[i] != kFluid || yi > 0.012 || xi < 0.1 || xi > 0.3) continue;
+        p += s.data(RealField::P)[i];
+        y += yi;
+        ++k;
+    }
+    return {p / k, 1000 * 9.81 * (0.3 - y / k)};
+}
+
+void run_until(Simulation& sim, Real t) {
+    while (sim.time() < t - 1e-12)
+        sim.step();
+}
+}  // namespace
+
+TEST(MethodKeys, ImplicitMethodsRejectTheWcmpsRemedies) {
+    // The remedies of method.md §4 act on the equation of state, which the implicit methods
+    // do not have: asking for one must name the key, not be silently ignored.
+    try {
+        load_case_text(kStill, "still", ".", {"solver.method=mps", "remedies.shifting=2"});
+        FAIL() << "accepted remedies.shifting with solver.method = mps";
+    } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find("remedies.shifting"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(load_case_text(kStill, "still", ".", {"solver.method=lbm"}), std::exception);
+    EXPECT_THROW(load_case_text(kStill, "still", ".",
+                                {"implicit_mps.re_density=3.0", "implicit_mps.re_laplacian=2.5"}),
+                 std::exception);
+    const CaseConfig c = load_case_text(kStill, "still", ".", {"solver.method=iisph"});
+    EXPECT_EQ(c.method, Method::Iisph);
+}
+
+TEST(ImplicitMps, DerivesTheKoshizukaLatticeAndHasNoAcousticLimit) {
+    const Simulation sim(load_case_text(kStill, "still", ".", {"solver.method=mps"}));
+    // w = re/r - 1 at re = 2.1 l0 on the square lattice: 4 (2.1 - 1) + 4 (2.1/sqrt 2 - 1)
+    // + 4 (2.1/2 - 1) = 6.5397 (neighbours at l0, sqrt(2) l0 and 2 l0).
+    EXPECT_NEAR(sim.derived().n0, 4 * 1.1 + 4 * (2.1 / std::sqrt(2.0) - 1) + 4 * 0.05, 1e-12);
+    EXPECT_TRUE(std::isinf(sim.derived().dt_acoustic));
+    // At rest only the body-force limit 0.25 sqrt(l0/g) = 8e-3 s and time.dt_max = 1e-3 s act.
+    EXPECT_DOUBLE_EQ(sim.next_dt(), 1e-3);
+}
+
+TEST(ImplicitMps, StillTankStartsHydrostatic) {
+    // From an uncompressed lattice at rest the first Poisson solves must build the hydrostatic
+    // pressure: after 30 steps (0.03 s) the bottom row is within 5 % of rho0 g (H - y). Runs of
+    // this tank gave -1.5 % to +3 % over 0.015-0.06 s.
+    Simulation sim(load_case_text(kStill, "still", ".", {"solver.method=mps"}));
+    run_until(sim, 0.03);
+    const auto [p, ph] = bottom_row(sim);
+    EXPECT_NEAR(p / ph, 1.0, 0.05) << "bottom row " << p << " Pa, hydrostatic " << ph << " Pa";
+    EXPECT_EQ(sim.solver_stats().solves, sim.steps());
+    EXPECT_LE(sim.solver_stats().max_residual, 1e-9);  // implicit_mps.tolerance
+    EXPECT_GT(sim.solver_stats().rows, 1000);          // 1200 fluid + wall-layer unknowns
+}
+
+TEST(ImplicitMps, IterationCapBelowTheNeedIsASolverFailure) {
+    Simulation sim(load_case_text(
+        kStill, "still", ".",
+        {"solver.method=mps", "implicit_mps.max_iterations=1", "implicit_mps.tolerance=1e-12"}));
+    try {
+        run_until(sim, 0.01);
+        FAIL() << "a one-iteration solve to 1e-12 did not fail";
+    } catch (const SimulationFailure& f) {
+        EXPECT_EQ(f.failure().kind, "solver");
+        EXPECT_NE(std::string(f.what()).find("implicit_mps.max_iterations"), std::string::npos);
+    }
+}
+
+TEST(Iisph, IterationEndingFarAboveTheToleranceIsASolverFailure) {
+    // One Jacobi sweep cannot bring the density error below 10 x 1e-6.
+    Simulation sim(load_case_text(kStill, "still", ".",
+                                  {"solver.method=iisph", "iisph.eta=1e-6",
+                                   "iisph.max_iterations=1", "iisph.min_iterations=1"}));
+    try {
+        run_until(sim, 0.05);
+        FAIL() << "no solver failure";
+    } catch (const SimulationFailure& f) {
+        EXPECT_EQ(f.failure().kind, "solver");
+        EXPECT_NE(std::string(f.what()).find("iisph.max_iterations"), std::string::npos);
+    }
+}
+
+TEST(Methods, ImplicitStepsAreIndependentOfTheThreadCount) {
+    // Gather-form kernels, a row-parallel matrix assembly and Eigen's row-wise products: the
+    // state after 20 steps must be bitwise the same on 1 and 2 threads.
+    for (const char* m : {"solver.method=mps", "solver.method=iisph"}) {
+        std::vector<std::vector<Real>> states;
+        for (int threads : {1, 2}) {
+            omp_set_num_threads(threads);
+            Simulation sim(load_case_text(kStill, "still", ".", {m}));
+            for (int k = 0; k < 20; ++k)
+                sim.step();
+            const ParticleStore& s = sim.particles();
+            std::vector<Real> st;
+            for (Index i = 0; i < s.size(); ++i)
+                for (RealField f :
+                     {RealField::X, RealField::Y, RealField::U, RealField::V, RealField::P})
+                    st.push_back(s.data(f)[i]);
+            states.push_back(st);
+        }
+        omp_set_num_threads(2);
+        ASSERT_EQ(states[0].size(), states[1].size());
+        EXPECT_TRUE(states[0] == states[1]) << m;
+    }
+}
+
+}  // namespace wcmps
