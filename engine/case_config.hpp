@@ -145,7 +145,8 @@ struct CaseConfig {
     Real iisph_omega = 0.5;
     int iisph_min_iterations = 2;
     int iisph_max_iterations = 100;
-    Real iisph_h = 1.0;  ///< smoothing length, in l0
+    Real iisph_h = 1.0;                ///< smoothing length, in l0
+    bool iisph_lattice_volume = true;  ///< boundary volume m/rho0 (else Akinci 1/sum W)
     bool sps = true;
     Real cs = 0.15;
 

@@ -401,6 +401,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     if (c.iisph_min_iterations > c.iisph_max_iterations)
         fail(source, "iisph.min_iterations", "must not exceed iisph.max_iterations");
     c.iisph_h = real_at(t, "iisph.smoothing_length");
+    c.iisph_lattice_volume = str_at(t, "iisph.boundary_volume") == "lattice";
     if (c.method != Method::Wcmps) {
         // The remedies of method.md §4 are cures of the weakly compressible scheme; the implicit
         // methods have no equation of state for them to act on.

@@ -65,6 +65,7 @@ constexpr std::array kSchema{
     KeySpec{"iisph.omega", T::Number, "1", "0.5", 0, 1, true, "", "relaxation factor of the Jacobi iteration"},
     KeySpec{"iisph.min_iterations", T::Integer, "1", "2", 1, 100000, false, "", "iterations done at least"},
     KeySpec{"iisph.max_iterations", T::Integer, "1", "100", 1, 100000, false, "", "iteration cap per step; a step that ends there with an average density error above 10 eta stops the run (kind solver)"},
+    KeySpec{"iisph.boundary_volume", T::Text, "", "\"lattice\"", -kInf, kInf, false, "lattice|akinci", "volume V_b of the boundary particles (pseudo-mass rho0 V_b): lattice (m/rho0, for the multi-layer lattice walls of this engine) or akinci (1 / sum_b W_bk, Akinci et al. 2012, made for one layer)"},
     KeySpec{"iisph.smoothing_length", T::Number, "l0", "1.0", 0.5, 2, false, "", "smoothing length h of the cubic spline (support 2h), in units of l0"},
 
     KeySpec{"walls.layers", T::Integer, "1", "0", 0, 12, false, "", "wall layer + dummy layers; 0 derives the smallest count that covers re (at least 4: one wall and three dummy layers)"},

@@ -1,16 +1,16 @@
 // SPDX-License-Identifier: MIT
 #include "engine/oscillation.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include "engine/signal.hpp"
 #include "kernels/weight.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace wcmps::oscillation {
 
-SignalStats signal_stats(const std::vector<double>& p, double fs, double fc, double t0,
-                         double t1, double scale) {
+SignalStats signal_stats(const std::vector<double>& p, double fs, double fc, double t0, double t1,
+                         double scale) {
     SignalStats st;
     st.fc_hz = fc;
     const auto n = static_cast<long>(p.size());
@@ -23,12 +23,14 @@ SignalStats signal_stats(const std::vector<double>& p, double fs, double fc, dou
     const std::vector<double> lp = signal::lowpass(p, fs, fc);
     std::vector<double> w(p.begin() + a, p.begin() + b + 1), wl(lp.begin() + a, lp.begin() + b + 1);
     double s2 = 0;
-    for (std::size_t k = 0; k < w.size(); ++k) s2 += (w[k] - wl[k]) * (w[k] - wl[k]);
+    for (std::size_t k = 0; k < w.size(); ++k)
+        s2 += (w[k] - wl[k]) * (w[k] - wl[k]);
     st.noise_rms = std::sqrt(s2 / static_cast<double>(w.size())) / scale;
     const double tvl = signal::total_variation(wl);
     st.tv_ratio = tvl > 0 ? signal::total_variation(w) / tvl : 0;
     int seg = 8;
-    while (2 * seg <= static_cast<int>(w.size()) / 2) seg *= 2;
+    while (2 * seg <= static_cast<int>(w.size()) / 2)
+        seg *= 2;
     st.segment_s = seg / fs;
     st.hf_fraction = signal::high_frequency_fraction(signal::welch(w, fs, seg), fc);
     return st;

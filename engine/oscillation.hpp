@@ -14,29 +14,29 @@
 ///   hydrostatic      RMS_i (p_i - rho0 g (H - y_i)) / (rho0 g H), same particles.
 #pragma once
 
-#include <vector>
-
 #include "engine/cell_list.hpp"
 #include "engine/particle_store.hpp"
+
+#include <vector>
 
 namespace wcmps::oscillation {
 
 struct SignalStats {
-    double fc_hz = 0;                   ///< cut-off [Hz]
-    double t0 = 0, t1 = 0;              ///< window [s]
+    double fc_hz = 0;       ///< cut-off [Hz]
+    double t0 = 0, t1 = 0;  ///< window [s]
     int samples = 0;
-    double noise_rms = 0;               ///< sigma_n [1]
-    double hf_fraction = 0;             ///< E_hf [1]
-    double tv_ratio = 0;                ///< TV(p) / TV(p~) [1]
-    double segment_s = 0;               ///< Welch segment length [s]
+    double noise_rms = 0;    ///< sigma_n [1]
+    double hf_fraction = 0;  ///< E_hf [1]
+    double tv_ratio = 0;     ///< TV(p) / TV(p~) [1]
+    double segment_s = 0;    ///< Welch segment length [s]
 };
 
 /// Statistics of p (uniform samples at fs, p[0] at t = 0) on [t0, t1]; `scale` = rho0 g H.
 /// The low-pass runs on the whole signal (no edge effects in the window); the Welch segment is
 /// the largest power of two not above half the window (at least 8 samples): three or more
 /// overlapping segments, long enough that a strong low-frequency signal leaks little above fc.
-SignalStats signal_stats(const std::vector<double>& p, double fs, double fc, double t0,
-                         double t1, double scale);
+SignalStats signal_stats(const std::vector<double>& p, double fs, double fc, double t0, double t1,
+                         double scale);
 
 /// Start of the default window: the first time the low-passed signal exceeds `fraction` of
 /// rho0 g H (the first impact on a sensor), or -1 if it never does.

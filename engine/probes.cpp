@@ -101,12 +101,10 @@ Real probe_bore(const ParticleStore& s, Real width, Real threshold, Real l0) {
     return 0;
 }
 
-Profile probe_surface_profile(const ParticleStore& s, Real x_min, Real x_max, Real width,
-                              Real l0) {
+Profile probe_surface_profile(const ParticleStore& s, Real x_min, Real x_max, Real width, Real l0) {
     const Real* x = s.data(RealField::X);
     const std::int32_t* kind = s.data(IntField::Kind);
-    const auto nb =
-        static_cast<std::size_t>(std::max<Real>(1, std::ceil((x_max - x_min) / width)));
+    const auto nb = static_cast<std::size_t>(std::max<Real>(1, std::ceil((x_max - x_min) / width)));
     Profile p;
     p.value.assign(nb, 0);
     for (std::size_t k = 0; k < nb; ++k)
@@ -157,13 +155,22 @@ std::vector<std::string> ProbeSet::columns() const {
     std::vector<std::string> cols{"t_s"};
     for (const ProbeConfig& p : series_) {
         switch (p.kind) {
-            case ProbeKind::Depth: cols.push_back(p.name + "_depth_m"); break;
-            case ProbeKind::WallPressure: cols.push_back(p.name + "_pressure_Pa"); break;
+            case ProbeKind::Depth:
+                cols.push_back(p.name + "_depth_m");
+                break;
+            case ProbeKind::WallPressure:
+                cols.push_back(p.name + "_pressure_Pa");
+                break;
             case ProbeKind::Front:
-            case ProbeKind::Bore: cols.push_back(p.name + "_x_m"); break;
-            case ProbeKind::ColumnHeight: cols.push_back(p.name + "_height_m"); break;
+            case ProbeKind::Bore:
+                cols.push_back(p.name + "_x_m");
+                break;
+            case ProbeKind::ColumnHeight:
+                cols.push_back(p.name + "_height_m");
+                break;
             case ProbeKind::SurfaceProfile:
-            case ProbeKind::VelocityProfile: break;  // not time series
+            case ProbeKind::VelocityProfile:
+                break;  // not time series
         }
     }
     return cols;
@@ -181,16 +188,21 @@ std::vector<Real> ProbeSet::evaluate(const ParticleStore& s) const {
                 out.push_back(
                     probe_wall_pressure(s, p.wall, length_, p.y, p.diameter, l0_, p.source));
                 break;
-            case ProbeKind::Front: out.push_back(probe_front(s, l0_)); break;
-            case ProbeKind::Bore: out.push_back(probe_bore(s, p.width, p.threshold, l0_)); break;
+            case ProbeKind::Front:
+                out.push_back(probe_front(s, l0_));
+                break;
+            case ProbeKind::Bore:
+                out.push_back(probe_bore(s, p.width, p.threshold, l0_));
+                break;
             case ProbeKind::ColumnHeight: {
-                const Real xg = p.wall == WallSide::Left ? Real(0.5) * p.width
-                                                         : length_ - Real(0.5) * p.width;
+                const Real xg =
+                    p.wall == WallSide::Left ? Real(0.5) * p.width : length_ - Real(0.5) * p.width;
                 out.push_back(probe_depth(s, xg, p.width, l0_, p.method));
                 break;
             }
             case ProbeKind::SurfaceProfile:
-            case ProbeKind::VelocityProfile: break;
+            case ProbeKind::VelocityProfile:
+                break;
         }
     }
     return out;

@@ -40,8 +40,7 @@ struct Profile {
 };
 
 /// Water depth (volume method) in strips of `width` between x_min and x_max.
-Profile probe_surface_profile(const ParticleStore& s, Real x_min, Real x_max, Real width,
-                              Real l0);
+Profile probe_surface_profile(const ParticleStore& s, Real x_min, Real x_max, Real width, Real l0);
 
 /// Mean horizontal velocity of the fluid in |x_j - x| < width/2, in layers of height l0 from
 /// the floor up (layers without water are left out).

@@ -64,9 +64,8 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
     // bed. 20 % and 2 re of margin cover the non-hydrostatic start and the kernel support.
     s.length = c.tank.length;
     if (c.tank.truncate) {
-        const shallow_water::DamBreak dam(s.water_height,
-                                          std::min(s.downstream_depth, 0.999 * s.water_height),
-                                          s.dam_x, c.g);
+        const shallow_water::DamBreak dam(
+            s.water_height, std::min(s.downstream_depth, 0.999 * s.water_height), s.dam_x, c.g);
         const Real speed = dam.front_speed();
         const Real reach = s.dam_x + 1.2 * speed * t_end + 2 * re;
         const Real cut = std::ceil(reach / l0) * l0;

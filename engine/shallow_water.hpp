@@ -22,7 +22,7 @@ struct State {
 };
 
 class DamBreak {
-public:
+  public:
     DamBreak(double h0, double h1, double x0, double g);
 
     /// Depth and velocity at (x, t), t > 0.
@@ -35,7 +35,7 @@ public:
     double c0() const { return c0_; }
     bool wet() const { return h1_ > 0; }
 
-private:
+  private:
     double h0_, h1_, x0_, g_, c0_;
     double h2_ = 0, u2_ = 0, speed_ = 0;
 };

@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "engine/signal.hpp"
 
-#include <unsupported/Eigen/FFT>
-
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
 #include <stdexcept>
+#include <unsupported/Eigen/FFT>
 
 namespace wcmps::signal {
 
@@ -65,9 +64,11 @@ std::vector<double> filtfilt(const std::vector<Biquad>& sos, const std::vector<d
         std::min<std::size_t>(n - 1, static_cast<std::size_t>(std::ceil(6 * fs / fc)));
     std::vector<double> e;
     e.reserve(n + 2 * pad);
-    for (std::size_t k = pad; k >= 1; --k) e.push_back(2 * x.front() - x[k]);
+    for (std::size_t k = pad; k >= 1; --k)
+        e.push_back(2 * x.front() - x[k]);
     e.insert(e.end(), x.begin(), x.end());
-    for (std::size_t k = 1; k <= pad; ++k) e.push_back(2 * x.back() - x[n - 1 - k]);
+    for (std::size_t k = 1; k <= pad; ++k)
+        e.push_back(2 * x.back() - x[n - 1 - k]);
     std::vector<double> y = run(sos, e, true);
     std::reverse(y.begin(), y.end());
     y = run(sos, y, true);
@@ -84,7 +85,8 @@ std::vector<double> moving_average(const std::vector<double>& x, int window) {
     const auto n = static_cast<std::ptrdiff_t>(x.size());
     const std::ptrdiff_t h = std::max(0, window / 2);
     std::vector<double> prefix(x.size() + 1, 0.0);
-    for (std::ptrdiff_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + x[k];
+    for (std::ptrdiff_t k = 0; k < n; ++k)
+        prefix[k + 1] = prefix[k] + x[k];
     std::vector<double> y(x.size());
     for (std::ptrdiff_t k = 0; k < n; ++k) {
         const std::ptrdiff_t a = std::max<std::ptrdiff_t>(0, k - h);
@@ -96,7 +98,8 @@ std::vector<double> moving_average(const std::vector<double>& x, int window) {
 
 double total_variation(const std::vector<double>& x) {
     double tv = 0;
-    for (std::size_t k = 1; k < x.size(); ++k) tv += std::abs(x[k] - x[k - 1]);
+    for (std::size_t k = 1; k < x.size(); ++k)
+        tv += std::abs(x[k] - x[k - 1]);
     return tv;
 }
 
@@ -107,23 +110,28 @@ Spectrum welch(const std::vector<double>& x, double fs, int segment) {
     std::vector<double> w(m);
     double w2 = 0;
     for (std::size_t k = 0; k < m; ++k) {
-        w[k] = 0.5 * (1 - std::cos(2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(m)));
+        w[k] =
+            0.5 *
+            (1 - std::cos(2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(m)));
         w2 += w[k] * w[k];
     }
     const std::size_t nf = m / 2 + 1;
     Spectrum s;
     s.f.resize(nf);
     s.psd.assign(nf, 0.0);
-    for (std::size_t k = 0; k < nf; ++k) s.f[k] = static_cast<double>(k) * fs / static_cast<double>(m);
+    for (std::size_t k = 0; k < nf; ++k)
+        s.f[k] = static_cast<double>(k) * fs / static_cast<double>(m);
     Eigen::FFT<double> fft;
     std::vector<double> seg(m);
     std::vector<std::complex<double>> spec;
     int count = 0;
     for (std::size_t start = 0; start + m <= x.size(); start += m / 2) {
         double mean = 0;
-        for (std::size_t k = 0; k < m; ++k) mean += x[start + k];
+        for (std::size_t k = 0; k < m; ++k)
+            mean += x[start + k];
         mean /= static_cast<double>(m);
-        for (std::size_t k = 0; k < m; ++k) seg[k] = (x[start + k] - mean) * w[k];
+        for (std::size_t k = 0; k < m; ++k)
+            seg[k] = (x[start + k] - mean) * w[k];
         fft.fwd(spec, seg);
         for (std::size_t k = 0; k < nf; ++k) {
             double p = std::norm(spec[k]) / (fs * w2);
@@ -132,7 +140,8 @@ Spectrum welch(const std::vector<double>& x, double fs, int segment) {
         }
         ++count;
     }
-    for (double& p : s.psd) p /= count;
+    for (double& p : s.psd)
+        p /= count;
     return s;
 }
 

@@ -145,9 +145,10 @@ class Simulation {
 
     void derive();
     void step_wcmps(Real dt);
-    void step_mps(Real dt);    // step_mps.cpp
-    void step_iisph(Real dt);  // step_iisph.cpp
-    void init_iisph();         // step_iisph.cpp
+    void step_mps(Real dt);           // step_mps.cpp
+    void step_iisph(Real dt);         // step_iisph.cpp
+    void init_iisph();                // step_iisph.cpp
+    void boundary_volumes(Real* vb);  // step_iisph.cpp
     void collide(Real dt, Real disp2b, Real shift2);
     void dummy_pressure_from_walls(const Real* ys);
     /// Pressure-gradient corrector shared by WC-MPS and implicit MPS: a_p = -grad p / rho0 at

@@ -28,6 +28,27 @@ void density_to_fields(Index n, const std::int32_t* kind, const Real* rho, Real 
 
 }  // namespace
 
+void Simulation::boundary_volumes(Real* vb) {
+    const Implicit& im = *implicit_;
+    const Index n = store_.size();
+    if (cfg_.iisph_lattice_volume) {
+        // The walls here are several lattice layers that continue the fluid lattice, so each
+        // boundary particle stands for the volume of a fluid particle, m / rho0: the initial
+        // lattice then has rho = rho0 next to a wall and in a corner. Akinci's
+        // 1 / sum_b W_bk (below) is made for a single layer: on the first of several layers it
+        // misses the fluid side and comes out up to twice too large (fluid next to the floor
+        // 3 % too dense, 4.5 % in a corner, at h = l0).
+        const std::int32_t* kind = store_.data(IntField::Kind);
+        const Real v = im.iisph.mass / cfg_.rho0;
+        for (Index i = 0; i < n; ++i)
+            vb[i] = kind[i] == kFluid ? Real(0) : v;
+        return;
+    }
+    kernels::iisph::boundary_volume(n, store_.data(RealField::X), store_.data(RealField::Y),
+                                    store_.data(IntField::Kind), cells_.view(), im.spline, im.iisph,
+                                    vb);
+}
+
 void Simulation::init_iisph() {
     Implicit& im = *implicit_;
     const Index n = store_.size();
@@ -36,7 +57,7 @@ void Simulation::init_iisph() {
     const std::int32_t* kind = store_.data(IntField::Kind);
     Real* vb = store_.data(RealField::Vb);
     Real* rho = store_.data(RealField::Rho);
-    kernels::iisph::boundary_volume(n, x, y, kind, cells_.view(), im.spline, im.iisph, vb);
+    boundary_volumes(vb);
     kernels::iisph::density(n, x, y, kind, vb, cells_.view(), im.spline, im.iisph, rho);
     density_to_fields(n, kind, rho, cfg_.rho0, d_.n0, cfg_.beta, store_.data(RealField::N),
                       store_.data(IntField::Surface));
@@ -77,7 +98,7 @@ void Simulation::step_iisph(Real dt) {
     // ---- Steps 1, 4, 5, 7: V_b (every step: the gate moves), rho, d_ii, rho_adv, a_ii ----
     {
         ScopedTimer tm(times_.iisph_setup);
-        kernels::iisph::boundary_volume(n, x, y, kind, cl, w, prm, vb);
+        boundary_volumes(vb);
         kernels::iisph::density(n, x, y, kind, vb, cl, w, prm, rho);
         kernels::iisph::advection_terms(n, x, y, us, vs, kind, vb, rho, cl, w, prm, diix, diiy,
                                         rho_adv);
