@@ -16,6 +16,7 @@ add_library(wcmps_engine
   step_mps.cpp
   step_iisph.cpp
   io/snapshot_writer.cpp
+  io/checkpoint.cpp
 )
 add_library(wcmps::engine ALIAS wcmps_engine)
 target_include_directories(wcmps_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -157,6 +157,8 @@ struct CaseConfig {
     Real snapshot_interval = 0.05;
     Real probe_interval = 2e-4;
     bool snapshots = true;
+    long checkpoint_steps = 0;            ///< steps between checkpoints (0: off)
+    Real checkpoint_wall_interval = 600;  ///< wall time between checkpoints [s] (0: off)
 
     Real max_density_error = 0.2;
     int max_lost_particles = 0;

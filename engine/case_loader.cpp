@@ -421,6 +421,8 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.courant = real_at(t, "time.courant");
     c.dt_max = real_at(t, "time.dt_max");
     c.snapshots = bool_at(t, "output.snapshots");
+    c.checkpoint_steps = static_cast<long>(int_at(t, "output.checkpoint_steps"));
+    c.checkpoint_wall_interval = real_at(t, "output.checkpoint_wall_interval");
     c.snapshot_interval = real_at(t, "output.snapshot_interval");
     c.probe_interval = real_at(t, "output.probe_interval");
     c.max_density_error = real_at(t, "limits.max_density_error");
@@ -582,6 +584,21 @@ CaseConfig load_case_text(std::string_view text, std::string_view source, std::s
     os << root;
     c.toml_text = os.str();
     return c;
+}
+
+std::string restart_signature(const CaseConfig& c) {
+    // Everything that shapes the particles' evolution, and the probes (their rows so far are
+    // carried over): the resolved case without the output keys, the analysis (reference,
+    // oscillation), the description and time.end.
+    toml::table root = toml::parse(std::string_view(c.toml_text), std::string_view("<resolved case>"));
+    root.erase("output");
+    root.erase("reference");
+    root.erase("oscillation");
+    if (toml::table* cs = root["case"].as_table()) cs->erase("description");
+    if (toml::table* tm = root["time"].as_table()) tm->erase("end");
+    std::ostringstream os;
+    os << root;
+    return os.str();
 }
 
 CaseConfig load_case_file(const std::string& path, const std::vector<std::string>& overrides) {

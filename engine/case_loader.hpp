@@ -27,4 +27,8 @@ CaseConfig load_case_file(const std::string& path, const std::vector<std::string
 CaseConfig load_case_text(std::string_view text, std::string_view source, std::string case_dir,
                           const std::vector<std::string>& overrides = {});
 
+/// The part of a resolved case that a restart must keep (io/checkpoint.hpp): all but the
+/// [output], [reference] and [oscillation] tables, case.description and time.end.
+std::string restart_signature(const CaseConfig& c);
+
 }  // namespace wcmps

@@ -89,6 +89,8 @@ constexpr std::array kSchema{
 
     KeySpec{"output.snapshots", T::Boolean, "", "true", -kInf, kInf, false, "", "write HDF5 particle snapshots (+ XDMF)"},
     KeySpec{"output.snapshot_interval", T::Number, "s", "0.05", 0, kInf, true, "", "simulated time between snapshots"},
+    KeySpec{"output.checkpoint_steps", T::Integer, "1", "0", 0, 1000000000, false, "", "write checkpoint.h5 (the whole state, for --restart) every this many steps (0: off); one is written at the end, and on SIGINT or SIGTERM, in any case"},
+    KeySpec{"output.checkpoint_wall_interval", T::Number, "s", "600.0", 0, kInf, false, "", "also write checkpoint.h5 every this many seconds of wall time (0: off)"},
     KeySpec{"output.probe_interval", T::Number, "s", "2.0e-4", 0, kInf, true, "", "uniform sampling interval of probes.csv (linear interpolation between steps)"},
 
     KeySpec{"limits.max_density_error", T::Number, "1", "0.2", 0, kInf, true, "", "blow-up bound on max |n*/n0 - 1| over interior fluid particles"},

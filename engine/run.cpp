@@ -2,6 +2,7 @@
 #include "engine/run.hpp"
 
 #include "engine/case_loader.hpp"
+#include "engine/io/checkpoint.hpp"
 #include "engine/io/snapshot_writer.hpp"
 #include "engine/oscillation.hpp"
 #include "engine/probes.hpp"
@@ -15,10 +16,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -103,6 +106,20 @@ class ProbeRecorder {
         prev_t_ = t;
     }
     void flush() { std::fflush(file_); }
+    /// The recorder's state for a checkpoint, and its restoration (which rewrites the rows).
+    nlohmann::json state() const {
+        return {{"rows", rows_}, {"prev", prev_}, {"prev_t", prev_t_}, {"next", next_}};
+    }
+    void restore(const nlohmann::json& j) {
+        prev_ = j.at("prev").get<std::vector<Real>>();
+        prev_t_ = j.at("prev_t").get<Real>();
+        next_ = j.at("next").get<long>();
+        for (const auto& r : j.at("rows")) {
+            const auto v = r.get<std::vector<Real>>();
+            if (v.empty()) continue;
+            row(v[0], std::vector<Real>(v.begin() + 1, v.end()));
+        }
+    }
     /// Every row written so far: t_s and one value per series probe.
     const std::vector<std::vector<Real>>& rows() const { return rows_; }
 
@@ -202,7 +219,28 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
                           {"pressure_gradient", pt.gradient},
                           {"corrector", pt.corrector},
                           {"collision", pt.collision},
-                          {"checks", pt.checks}};
+                          {"checks", pt.checks},
+                          {"ppe_assembly", pt.ppe_assembly},
+                          {"ppe_preconditioner", pt.ppe_setup},
+                          {"ppe_iterations", pt.ppe_solve},
+                          {"iisph_setup", pt.iisph_setup},
+                          {"iisph_iterations", pt.iisph_solve}};
+    const SolverStats& ss = sim.solver_stats();
+    j["solver"] = {
+        {"method", cfg.method == Method::Mps     ? "mps"
+                   : cfg.method == Method::Iisph ? "iisph"
+                                                 : "wcmps"},
+        {"solves", ss.solves},
+        {"iterations", ss.iterations},
+        {"mean_iterations", ss.solves > 0 ? static_cast<double>(ss.iterations) / static_cast<double>(ss.solves) : 0.0},
+        {"max_iterations", ss.max_iterations},
+        {"last_residual", ss.last_residual},
+        {"max_residual", ss.max_residual},
+        {"residual_is", cfg.method == Method::Iisph ? "average density error / rho0"
+                                                    : "relative residual ||b - A p|| / ||b||"},
+        {"steps_not_converged", ss.not_converged},
+        {"solves_with_fallback", ss.fallbacks},
+        {"unknowns_last", ss.rows}};
     json probes = json::array();
     const ProbeSet ps(cfg, d.scene);
     const auto cols = ps.columns();
@@ -457,22 +495,91 @@ void print_banner(const Simulation& sim, const CaseConfig& cfg) {
               << " dummy" << (s.n_gate ? " (" + std::to_string(s.n_gate) + " in the gate)" : "")
               << "; " << s.wall_layers << " wall layers (1 wall + " << s.wall_layers - 1
               << " dummy)\n"
-              << "  l0 = " << d.l0 << " m, re = " << cfg.re_over_l0
+              << "  method "
+              << (cfg.method == Method::Mps     ? "implicit MPS"
+                  : cfg.method == Method::Iisph ? "IISPH"
+                                                : "WC-MPS")
+              << "; l0 = " << d.l0 << " m, re = " << fmt("%.3g", d.re / d.l0)
               << " l0, n0 = " << fmt("%.4f", d.n0)
               << ", lambda = " << fmt("%.4f", d.lambda / (d.l0 * d.l0)) << " l0^2 (lattice, "
               << d.lattice_neighbours << " neighbours)\n"
               << "  c0 = " << fmt("%.3g", d.c0) << " m/s"
               << (d.c0_derived ? " (derived: 20 sqrt(gH))" : "")
-              << ", B = " << fmt("%.4g", d.stiffness) << " Pa, dt = " << fmt("%.3g", d.dt_acoustic)
-              << " s (C = " << cfg.courant << " acoustic limit), end time " << cfg.t_end << " s, "
-              << omp_get_max_threads() << " threads\n";
+              << ", B = " << fmt("%.4g", d.stiffness) << " Pa, "
+              << (std::isfinite(d.dt_acoustic)
+                      ? "dt = " + fmt("%.3g", d.dt_acoustic) + " s (C = " + fmt("%g", cfg.courant) +
+                            " acoustic limit)"
+                      : "dt = C l0 / u_max (C = " + fmt("%g", cfg.courant) + ", no acoustic limit)")
+              << ", end time " << cfg.t_end << " s, " << omp_get_max_threads() << " threads\n";
     if (s.truncated) std::cerr << "  " << s.truncation_note << "\n";
+}
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_stop_signal(int sig) {
+    g_signal = sig;
+}
+
+/// SIGINT and SIGTERM set a flag that the step loop reads (a checkpoint, then a clean end);
+/// the previous handlers come back when the run ends.
+class StopSignals {
+  public:
+    StopSignals() {
+        g_signal = 0;
+        struct sigaction sa {};
+        sa.sa_handler = on_stop_signal;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, &old_int_);
+        sigaction(SIGTERM, &sa, &old_term_);
+    }
+    ~StopSignals() {
+        sigaction(SIGINT, &old_int_, nullptr);
+        sigaction(SIGTERM, &old_term_, nullptr);
+    }
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+
+  private:
+    struct sigaction old_int_ {
+    }, old_term_{};
+};
+
+/// The first line in which two texts differ (for the restart refusal).
+std::string first_difference(const std::string& a, const std::string& b) {
+    std::istringstream ia(a), ib(b);
+    std::string la, lb;
+    while (true) {
+        const bool ga = static_cast<bool>(std::getline(ia, la));
+        const bool gb = static_cast<bool>(std::getline(ib, lb));
+        if (!ga && !gb) return "";
+        if (!ga) la = "(nothing)";
+        if (!gb) lb = "(nothing)";
+        if (la != lb || !ga || !gb) return "checkpoint '" + la + "', this run '" + lb + "'";
+    }
 }
 
 }  // namespace
 
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     RunResult result;
+    // A restart: the checkpoint must be readable and of this case before anything is written.
+    std::optional<io::Checkpoint> ck;
+    nlohmann::json run_state;
+    if (!opt.restart.empty()) {
+        try {
+            ck = io::read_checkpoint(opt.restart);
+        } catch (const io::CheckpointError& e) {
+            throw CaseError(std::string("--restart: ") + e.what());
+        }
+        const CaseConfig orig =
+            load_case_text(ck->case_toml, "<checkpoint " + opt.restart + ">", ck->case_dir);
+        const std::string a = restart_signature(orig), b = restart_signature(cfg);
+        if (a != b)
+            throw CaseError("--restart: " + opt.restart + " is a checkpoint of another case ('" +
+                            ck->case_name +
+                            "') or of other settings; first difference: " + first_difference(a, b) +
+                            " (only time.end, [output], [reference] and [oscillation] may change)");
+        run_state = nlohmann::json::parse(ck->run_state);
+    }
     const fs::path final_dir = fs::absolute(opt.out_dir).lexically_normal();
     const fs::path parent = final_dir.parent_path();
     std::error_code ec;
@@ -488,12 +595,36 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     }
 
     Simulation sim(cfg);
+    if (ck) {
+        try {
+            sim.restore_state(ck->particles, ck->sim_state);
+        } catch (const std::exception& e) {
+            // With tank.truncate the channel is cut where the front cannot reach by time.end,
+            // so a later time.end can build other walls than the checkpoint's.
+            fs::remove_all(staging, ec);
+            throw CaseError(std::string("--restart: ") + e.what() +
+                            (cfg.tank.truncate ? "; tank.truncate cuts the channel by time.end, "
+                                                 "so restart with the original time.end (or "
+                                                 "run with tank.truncate = false)"
+                                               : ""));
+        }
+    }
     if (!opt.quiet) print_banner(sim, cfg);
+    if (!opt.quiet) {
+        std::cerr << "  working folder " << staging.string()
+                  << " (renamed to the output folder at the end)\n";
+        if (ck)
+            std::cerr << "  restarting from " << opt.restart << " at t = " << sim.time()
+                      << " s (step " << sim.steps() << ")\n";
+    }
     write_text_atomic(staging / "case.toml", cfg.toml_text);
 
     const ProbeSet probes(cfg, sim.derived().scene);
     ProbeRecorder recorder(staging / "probes.csv", probes, cfg.probe_interval);
-    recorder.start(sim.particles());
+    if (ck)
+        recorder.restore(run_state.at("recorder"));
+    else
+        recorder.start(sim.particles());
 
     std::vector<io::SnapshotEntry> snaps;
     auto snapshot = [&](const ParticleStore& s, Real t, long step, const std::string& name) {
@@ -525,14 +656,44 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
                 next_snap += cfg.snapshot_interval;
         }
     };
-    maybe_snapshot(false);
+    double wall_before = 0;  // wall time of the runs before a restart [s]
+    long long particle_steps = 0;
+    std::vector<std::vector<std::pair<Real, Profile>>> profiles(probes.profiles().size());
+    if (ck) {
+        // The earlier snapshots stay listed, and are copied from the checkpoint's folder when
+        // they are still there, so that the output folder holds the whole run.
+        const fs::path from = fs::absolute(opt.restart).parent_path();
+        for (const auto& e : run_state.at("snaps")) {
+            snaps.push_back(
+                {e[0].get<std::string>(), e[1].get<double>(), e[2].get<long>(), e[3].get<Index>()});
+            std::error_code cec;
+            if (fs::exists(from / snaps.back().file))
+                fs::copy_file(from / snaps.back().file, staging / snaps.back().file,
+                              fs::copy_options::overwrite_existing, cec);
+        }
+        if (!snaps.empty()) io::write_xdmf((staging / "particles.xdmf").string(), snaps);
+        snap_index = run_state.at("snap_index").get<int>();
+        next_snap = run_state.at("next_snap").get<Real>();
+        field_t = run_state.at("field_t").get<std::vector<Real>>();
+        spatial = run_state.at("spatial").get<std::vector<Real>>();
+        hydro = run_state.at("hydro").get<std::vector<Real>>();
+        const auto& pj = run_state.at("profiles");
+        for (std::size_t k = 0; k < profiles.size() && k < pj.size(); ++k)
+            for (const auto& e : pj[k])
+                profiles[k].emplace_back(e[0].get<Real>(), Profile{e[1].get<std::vector<Real>>(),
+                                                                   e[2].get<std::vector<Real>>()});
+        particle_steps = run_state.at("particle_steps").get<long long>();
+        wall_before = run_state.at("wall_s").get<double>();
+    } else {
+        maybe_snapshot(false);
+    }
 
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&] {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     double next_progress = opt.progress_interval_s, next_flush = 1.0;
-    long long particle_steps = 0;
+    double next_checkpoint = cfg.checkpoint_wall_interval;
     const bool tty = isatty(fileno(stderr));
     auto progress = [&](bool last) {
         const double w = elapsed();
@@ -555,8 +716,6 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         events.insert(events.end(), p.times.begin(), p.times.end());
     std::sort(events.begin(), events.end());
     std::size_t next_event = 0;
-    // Profiles: for each profile probe, (time, profile) pairs.
-    std::vector<std::vector<std::pair<Real, Profile>>> profiles(probes.profiles().size());
     auto sample_profiles = [&] {
         for (std::size_t k = 0; k < probes.profiles().size(); ++k) {
             const ProbeConfig& p = probes.profiles()[k];
@@ -567,6 +726,42 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         }
     };
     sample_profiles();  // profiles at t = 0
+
+    // The whole state (io/checkpoint.hpp), written under a temporary name and renamed.
+    auto write_checkpoint = [&] {
+        io::Checkpoint c;
+        c.time = sim.time();
+        c.step = sim.steps();
+        c.case_name = cfg.name;
+        c.case_toml = cfg.toml_text;
+        c.case_dir = cfg.case_dir;
+        c.sim_state = sim.save_state();
+        nlohmann::json sj = nlohmann::json::array();
+        for (const io::SnapshotEntry& e : snaps)
+            sj.push_back({e.file, e.time, e.step, e.count});
+        nlohmann::json pj = nlohmann::json::array();
+        for (const auto& pk : profiles) {
+            nlohmann::json a = nlohmann::json::array();
+            for (const auto& [tk, pr] : pk)
+                a.push_back({tk, pr.coord, pr.value});
+            pj.push_back(a);
+        }
+        const nlohmann::json rs = {{"recorder", recorder.state()},
+                                   {"snaps", sj},
+                                   {"snap_index", snap_index},
+                                   {"next_snap", next_snap},
+                                   {"field_t", field_t},
+                                   {"spatial", spatial},
+                                   {"hydro", hydro},
+                                   {"profiles", pj},
+                                   {"particle_steps", particle_steps},
+                                   {"wall_s", wall_before + elapsed()}};
+        c.run_state = rs.dump();
+        c.particles.copy_state_from(sim.particles());
+        io::write_checkpoint((staging / "checkpoint.h5").string(), c);
+    };
+    const StopSignals signals;
+    bool interrupted = false;
 
     const Failure* failure = nullptr;
     Failure fail_copy;
@@ -590,7 +785,20 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
                 recorder.flush();
                 next_flush = w + 1.0;
             }
+            const bool by_steps =
+                cfg.checkpoint_steps > 0 && sim.steps() % cfg.checkpoint_steps == 0;
+            const bool by_wall = cfg.checkpoint_wall_interval > 0 && w >= next_checkpoint;
+            if (g_signal != 0) {
+                write_checkpoint();
+                interrupted = true;
+                break;
+            }
+            if (by_steps || by_wall) {
+                write_checkpoint();
+                if (by_wall) next_checkpoint = w + cfg.checkpoint_wall_interval;
+            }
         }
+        if (!interrupted) write_checkpoint();  // the end state: continue with a later time.end
         if (!snaps.empty() && snaps.back().step != sim.steps()) maybe_snapshot(true);
         if (!opt.quiet) progress(true);
     } catch (const SimulationFailure& e) {
@@ -606,11 +814,17 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         }
     }
     recorder.flush();
-    const double wall = elapsed();
+    const double wall = wall_before + elapsed();
     write_profiles(staging, probes, profiles);
     write_analytic(staging, cfg, sim.derived(), probes, recorder.rows(), profiles);
-    auto summary = summary_json(sim, cfg, wall, particle_steps, failure ? "failed" : "completed",
+    auto summary = summary_json(sim, cfg, wall, particle_steps,
+                                failure       ? "failed"
+                                : interrupted ? "interrupted"
+                                              : "completed",
                                 failure, static_cast<int>(snaps.size()));
+    if (ck)
+        summary["run"]["restarted_from"] = {
+            {"file", opt.restart}, {"t_s", ck->time}, {"step", ck->step}};
     summary["errors"] =
         errors_json(cfg, sim.derived(), probes, recorder.rows(), profiles, sim.time());
     summary["oscillation"] = oscillation_json(cfg, sim.derived(), probes, recorder.rows(),
@@ -637,6 +851,15 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     fs::rename(staging, final_dir);
     fs::remove_all(old, ec);
     result.out_dir = final_dir.string();
+    if (interrupted) {
+        result.exit_code = kExitInterrupted;
+        result.message = "interrupted by signal " + std::to_string(static_cast<int>(g_signal));
+        std::cerr << "\nwcmps: interrupted (signal " << static_cast<int>(g_signal)
+                  << ") at t = " << sim.time() << " s (step " << sim.steps()
+                  << "); results so far in " << final_dir.string() << "; continue with --restart "
+                  << (final_dir / "checkpoint.h5").string() << "\n";
+        return result;
+    }
     if (!opt.quiet)
         std::cerr << "wcmps: done in " << fmt("%.1f", wall) << " s, "
                   << fmt("%.2f", wall > 0 ? static_cast<double>(particle_steps) / wall / 1e6 : 0.0)

@@ -15,13 +15,17 @@ struct RunOptions {
     std::string out_dir;               ///< final output folder
     bool quiet = false;                ///< no banner and no progress line
     double progress_interval_s = 2.0;  ///< wall time between progress lines [s]
+    /// Continue from this checkpoint (io/checkpoint.hpp) instead of t = 0. The case must match
+    /// the checkpoint's (restart_signature); time.end and the output keys may differ.
+    std::string restart;
 };
 
 enum ExitCode : int {
     kExitOk = 0,
-    kExitBadInput = 2,  ///< malformed or impossible case (CaseError)
-    kExitBlowUp = 3,    ///< the run stopped: blow-up or escaping particles
-    kExitIoError = 4,   ///< could not write the results
+    kExitBadInput = 2,     ///< malformed or impossible case (CaseError)
+    kExitBlowUp = 3,       ///< the run stopped: blow-up or escaping particles
+    kExitIoError = 4,      ///< could not write the results
+    kExitInterrupted = 5,  ///< SIGINT or SIGTERM: stopped cleanly after a checkpoint
 };
 
 struct RunResult {

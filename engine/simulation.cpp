@@ -7,10 +7,12 @@
 #include "kernels/number_density.hpp"
 #include "kernels/viscous.hpp"
 
+#include <nlohmann/json.hpp>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -45,9 +47,11 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
         q.mass = kernels::iisph::calibrated_mass(h, d_.l0, cfg_.rho0);  // method.md §5
         q.omega = cfg_.iisph_omega;
         q.cell_size = d_.cell_size;
+        q.boundary_force_factor = cfg_.iisph_lattice_volume ? 2 : 1;
         implicit_->control.eta = cfg_.iisph_eta;
         implicit_->control.min_iter = cfg_.iisph_min_iterations;
         implicit_->control.max_iter = cfg_.iisph_max_iterations;
+        if (const char* e = std::getenv("WCMPS_WARM")) implicit_->control.warm_start = std::atof(e);
     }
     eos_.rho0 = cfg_.rho0;
     eos_.c0 = d_.c0;
@@ -147,6 +151,75 @@ Index Simulation::count(Kind k) const {
 }
 
 Simulation::~Simulation() = default;
+
+std::string Simulation::save_state() const {
+    // Doubles are written with enough digits to be read back exactly (nlohmann::json).
+    nlohmann::json lost = nlohmann::json::array();
+    for (const LostParticle& p : lost_)
+        lost.push_back({p.id, p.t, p.x, p.y, p.reason});
+    const nlohmann::json j = {
+        {"t", t_},
+        {"steps", steps_},
+        {"dt", dt_},
+        {"dt_min", dt_min_},
+        {"dt_max_seen", dt_max_seen_},
+        {"u_max", u_max_},
+        {"nut_max", nut_max_},
+        {"density_error", density_error_},
+        {"peak_density_error", peak_density_error_},
+        {"collisions", collisions_},
+        {"resorts", resorts_},
+        {"outflow", outflow_},
+        {"gate_removed", gate_removed_},
+        {"lost", lost},
+        {"solver",
+         {solver_.solves, solver_.iterations, solver_.max_iterations, solver_.last_residual,
+          solver_.max_residual, solver_.not_converged, solver_.fallbacks, solver_.rows}},
+        {"fluid", count(Kind::Fluid)},
+    };
+    return j.dump();
+}
+
+void Simulation::restore_state(const ParticleStore& particles, const std::string& state) {
+    const nlohmann::json j = nlohmann::json::parse(state);
+    const Index fluid = j.at("fluid").get<Index>();
+    Index nf = 0, nb = 0;
+    for (Index i = 0; i < particles.size(); ++i)
+        (particles.data(IntField::Kind)[i] == kFluid ? nf : nb) += 1;
+    // The walls are rebuilt from the case: their number must match (the gate may be gone).
+    Index nb_case = 0;
+    for (Index i = 0; i < store_.size(); ++i)
+        nb_case += store_.data(IntField::Kind)[i] != kFluid ? 1 : 0;
+    if (nf != fluid || (nb != nb_case && !j.at("gate_removed").get<bool>() &&
+                        !(cfg_.gate.enabled && nb < nb_case)))
+        throw std::runtime_error("the checkpoint's particles (" + std::to_string(nf) + " fluid, " +
+                                 std::to_string(nb) + " boundary) do not fit this case (" +
+                                 std::to_string(nb_case) + " boundary)");
+    store_.copy_state_from(particles);
+    t_ = j.at("t").get<Real>();
+    steps_ = j.at("steps").get<long>();
+    dt_ = j.at("dt").get<Real>();
+    dt_min_ = j.at("dt_min").get<Real>();
+    dt_max_seen_ = j.at("dt_max_seen").get<Real>();
+    u_max_ = j.at("u_max").get<Real>();
+    nut_max_ = j.at("nut_max").get<Real>();
+    density_error_ = j.at("density_error").get<Real>();
+    peak_density_error_ = j.at("peak_density_error").get<Real>();
+    collisions_ = j.at("collisions").get<long long>();
+    resorts_ = j.at("resorts").get<long>();
+    outflow_ = j.at("outflow").get<long>();
+    gate_removed_ = j.at("gate_removed").get<bool>();
+    lost_.clear();
+    for (const auto& e : j.at("lost"))
+        lost_.push_back({e[0].get<std::int32_t>(), e[1].get<Real>(), e[2].get<Real>(),
+                         e[3].get<Real>(), e[4].get<std::string>()});
+    const auto& s = j.at("solver");
+    solver_ = {s[0].get<long>(),   s[1].get<long long>(), s[2].get<int>(),  s[3].get<double>(),
+               s[4].get<double>(), s[5].get<long>(),      s[6].get<long>(), s[7].get<long>()};
+    backup_.copy_state_from(store_);
+    backup_time_ = t_;
+    backup_step_ = steps_;
+}
 
 Real Simulation::gate_velocity(Real t) const {
     if (!cfg_.gate.enabled || cfg_.gate.instant) return 0;

@@ -135,6 +135,15 @@ class Simulation {
     /// Keep a copy of the state before each step (for the last good snapshot). Default on.
     void keep_last_good(bool on) { keep_backup_ = on; }
 
+    /// The scalar state of the engine (time, step, dt history, maxima that set the next dt,
+    /// counters, lost particles) as JSON text, for a checkpoint (io/checkpoint.hpp). Together
+    /// with the non-scratch particle fields it is everything the next step depends on.
+    std::string save_state() const;
+    /// Continue from a checkpoint: the particles (every non-scratch field) and save_state()'s
+    /// text. The Simulation must have been built from the same case. Throws std::runtime_error
+    /// if the state does not fit it.
+    void restore_state(const ParticleStore& particles, const std::string& state);
+
     /// The time step the next call to step() will take [s].
     Real next_dt() const;
     /// Make the time step land exactly on `t` (a snapshot or profile time) if it would pass it.

@@ -123,9 +123,10 @@ void advection_terms(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RE
                      const CubicSpline2D& w, const Params& prm, Real* WCMPS_RESTRICT dii_x,
                      Real* WCMPS_RESTRICT dii_y, Real* WCMPS_RESTRICT rho_adv) {
     validate(w, prm, kNeedMass | kNeedDt);
-    const Real m = prm.mass, rho0 = prm.rho0, dt = prm.dt;
-#pragma omp parallel for default(none) firstprivate( \
-    n, x, y, u, v, kind, vb, rho, cells, w, m, rho0, dt, dii_x, dii_y, rho_adv) schedule(static)
+    const Real m = prm.mass, rho0 = prm.rho0, dt = prm.dt, kb = prm.boundary_force_factor;
+#pragma omp parallel for default(none)                                                           \
+    firstprivate(n, x, y, u, v, kind, vb, rho, cells, w, m, rho0, dt, dii_x, dii_y, rho_adv, kb) \
+        schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             dii_x[i] = dii_y[i] = rho_adv[i] = 0;
@@ -139,10 +140,13 @@ void advection_terms(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RE
                 const Real rx = xi - x[j], ry = yi - y[j];  // r_i - r_j
                 const Real f = w.grad_factor(rx * rx + ry * ry);
                 const Real wx = f * rx, wy = f * ry;  // grad_i W_ij [1/m^3]
-                // m for a fluid j, Psi_b = rho0 V_b for a boundary j (steps 4 and 5).
-                const Real c = kj == Real(kFluid) ? m : rho0 * vb[j];
-                gx.v[l] += c * wx;
-                gy.v[l] += c * wy;
+                // m for a fluid j, Psi_b = rho0 V_b for a boundary j (steps 4 and 5); d_ii
+                // takes the boundary pressure factor of the pressure force (Params).
+                const bool fl = kj == Real(kFluid);
+                const Real c = fl ? m : rho0 * vb[j];
+                const Real cd = fl ? m : kb * rho0 * vb[j];
+                gx.v[l] += cd * wx;
+                gy.v[l] += cd * wy;
                 // v_j is v_j^adv for a fluid j and v_b for a boundary j.
                 div.v[l] += c * ((ui - u[j]) * wx + (vi - v[j]) * wy);
             });
@@ -281,10 +285,12 @@ SolveStats solve_pressure(Index n, const Real* x, const Real* y, const std::int3
                           const JacobiScratch& scratch, Real* p_tmp, Real* p) {
     validate(w, prm, kNeedMass | kNeedDt);
     if (ctl.max_iter < 1) throw std::invalid_argument("iisph: max_iter must be >= 1");
-        // §5 step 6: warm start p^0 = 0.5 p(t - dt); boundary entries 0 (they mirror p_i).
-#pragma omp parallel for default(none) firstprivate(n, kind, p) schedule(static)
+    // §5 step 6: warm start p^0 = f p(t - dt), f = ctl.warm_start (0.5 in Ihmsen et al.);
+    // boundary entries 0 (they mirror p_i).
+    const Real f = ctl.warm_start;
+#pragma omp parallel for default(none) firstprivate(n, kind, p, f) schedule(static)
     for (Index i = 0; i < n; ++i)
-        p[i] = kind[i] == kFluid ? Real(0.5) * p[i] : Real(0);
+        p[i] = kind[i] == kFluid ? f * p[i] : Real(0);
 
     SolveStats st;
     Real* cur = p;
@@ -315,9 +321,9 @@ void pressure_acceleration(Index n, const Real* WCMPS_RESTRICT x, const Real* WC
                            const CellListView& cells, const CubicSpline2D& w, const Params& prm,
                            Real* WCMPS_RESTRICT ax, Real* WCMPS_RESTRICT ay) {
     validate(w, prm, kNeedMass);
-    const Real m = prm.mass, rho0 = prm.rho0;
+    const Real m = prm.mass, rho0 = prm.rho0, kb = prm.boundary_force_factor;
 #pragma omp parallel for default(none) \
-    firstprivate(n, x, y, kind, vb, rho, p, cells, w, m, rho0, ax, ay) schedule(static)
+    firstprivate(n, x, y, kind, vb, rho, p, cells, w, m, rho0, ax, ay, kb) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             ax[i] = ay[i] = 0;
@@ -334,7 +340,8 @@ void pressure_acceleration(Index n, const Real* WCMPS_RESTRICT x, const Real* WC
                 const Real rj = rho[j];
                 // §5 step 9: m (p_i/rho_i^2 + p_j/rho_j^2) for a fluid j, Psi_b p_i/rho_i^2 for a
                 // boundary b (the boundary mirrors p_i).
-                const Real c = kj == Real(kFluid) ? m * (qi + p[j] / (rj * rj)) : rho0 * vb[j] * qi;
+                const Real c =
+                    kj == Real(kFluid) ? m * (qi + p[j] / (rj * rj)) : kb * rho0 * vb[j] * qi;
                 sx.v[l] += c * f * rx;
                 sy.v[l] += c * f * ry;
             });

@@ -115,6 +115,13 @@ struct Params {
     Real dt = 0;         ///< time step [s]
     Real omega = 0.5;    ///< relaxation of the Jacobi iteration, in (0, 1] [1]
     Real cell_size = 0;  ///< cell size of the cell list [m]; must be >= the support 2h
+    /// k_b of the boundary pressure force -k_b Psi_b (p_i/rho_i^2) grad W_ib (and of its d_ii
+    /// part) [1]. 1: Akinci et al. (2012), whose one-layer V_b is about twice a fluid particle's
+    /// volume. 2: the symmetric form with the mirrored pressure, Psi_b (p_i/rho_i^2 +
+    /// p_b/rho_i^2) with p_b = p_i, for boundary particles of a fluid particle's volume (lattice
+    /// walls, V_b = m/rho0): with k_b = 1 there, uniform pressure would push the first fluid
+    /// row into the wall, since sum_b grad W_ib = -sum_j grad W_ij on a full lattice.
+    Real boundary_force_factor = 1;
 };
 
 /// Boundary volumes of Akinci et al. (2012), method.md §5 "Boundary":
@@ -185,6 +192,8 @@ struct SolveControl {
     Real eta = 1e-3;   ///< tolerated average density error, as a fraction of rho0 [1]
     int min_iter = 2;  ///< at least this many iterations
     int max_iter = 100;
+    /// Warm start p^0 = warm_start p(t - dt), in [0, 1] (method.md §5 step 6: 0.5).
+    Real warm_start = 0.5;
 };
 
 struct SolveStats {

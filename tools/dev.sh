@@ -10,6 +10,9 @@
 #   tools/dev.sh bench [args]        build, then the Google Benchmark suite
 #   tools/dev.sh bench-report [DIR]  the whole suite to DIR/bench.json (default out/bench),
 #                                    then its table and charts (DIR/bench.md, *.png)
+#   tools/dev.sh fuzz [SECONDS]      libFuzzer on the case loader and --set parser (clang;
+#                                    default 120 s), corpus tests/fuzz/corpus, findings in
+#                                    build/fuzz/findings
 #   tools/dev.sh build               only install and build
 set -euo pipefail
 
@@ -62,6 +65,19 @@ case "$what" in
   sanitize)
     build asan
     exec ctest --preset asan "$@"
+    ;;
+  fuzz)
+    packages+=(clang)
+    install_missing
+    secs=${1:-120}
+    cmake -S tests/fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ >/dev/null
+    cmake --build build/fuzz
+    mkdir -p build/fuzz/corpus build/fuzz/findings
+    # New inputs go to build/fuzz/corpus (the checked-in seeds are read only); bounded time,
+    # 10 s per input, 2 GiB of memory: a hang or an unbounded allocation is a finding.
+    exec build/fuzz/case_loader_fuzz build/fuzz/corpus tests/fuzz/corpus \
+      -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+      -artifact_prefix=build/fuzz/findings/ -print_final_stats=1
     ;;
   validation)
     build release

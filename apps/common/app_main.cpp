@@ -3,6 +3,7 @@
 
 #include "engine/case_loader.hpp"
 #include "engine/case_schema.hpp"
+#include "engine/io/checkpoint.hpp"
 #include "engine/run.hpp"
 
 #include <CLI/CLI.hpp>
@@ -59,6 +60,10 @@ int app_main(const AppInfo& info, int argc, char** argv) {
         ->expected(1)
         ->take_all();
     cli.add_option("--out", out_dir, "output folder (default: out/<case.name>)");
+    std::string restart;
+    cli.add_option("--restart", restart,
+                   "continue from a checkpoint (<out>/checkpoint.h5); without --case the "
+                   "checkpoint's own case is used, and --set may change time.end and output.*");
     cli.add_flag("--quiet", quiet, "no banner and no progress line");
     cli.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
     cli.add_flag("--list-keys", list_keys,
@@ -80,11 +85,23 @@ int app_main(const AppInfo& info, int argc, char** argv) {
 
     CaseConfig cfg;
     try {
-        cfg = case_file.empty()
-                  ? load_case_text(info.default_text,
-                                   std::string("<embedded ") + info.default_name + ">",
-                                   info.default_dir, sets)
-                  : load_case_file(case_file, sets);
+        if (!restart.empty() && case_file.empty()) {
+            // The checkpoint carries its resolved case (and the folder of its reference data).
+            io::Checkpoint ck;
+            try {
+                ck = io::read_checkpoint(restart);
+            } catch (const io::CheckpointError& e) {
+                std::cerr << info.name << ": --restart: " << e.what() << "\n";
+                return kExitBadInput;
+            }
+            cfg = load_case_text(ck.case_toml, "<checkpoint " + restart + ">", ck.case_dir, sets);
+        } else {
+            cfg = case_file.empty()
+                      ? load_case_text(info.default_text,
+                                       std::string("<embedded ") + info.default_name + ">",
+                                       info.default_dir, sets)
+                      : load_case_file(case_file, sets);
+        }
     } catch (const CaseError& e) {
         std::cerr << info.name << ": bad case: " << e.what() << "\n";
         return kExitBadInput;
@@ -100,6 +117,7 @@ int app_main(const AppInfo& info, int argc, char** argv) {
         RunOptions opt;
         opt.out_dir = out_dir;
         opt.quiet = quiet;
+        opt.restart = restart;
         r = run_case(cfg, opt);
     } catch (const CaseError& e) {
         std::cerr << info.name << ": bad case: " << e.what() << "\n";

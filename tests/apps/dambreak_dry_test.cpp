@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: MIT
 // apps/dambreak_dry as a user runs it: exit status, messages and outputs.
+#include "engine/io/checkpoint.hpp"
+#include "engine/io/snapshot_writer.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -130,13 +133,84 @@ TEST(DambreakWet, RunsTheJanosiCaseByDefaultAndRejectsBadInput) {
     FILE* p = popen((wet + " --print-case 2>&1").c_str(), "r");
     std::string out;
     std::array<char, 4096> buf{};
-    while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+    while (p && fgets(buf.data(), buf.size(), p))
+        out += buf.data();
     EXPECT_EQ(WEXITSTATUS(pclose(p)), 0);
     EXPECT_NE(out.find("janosi_2004"), std::string::npos);
     EXPECT_NE(out.find("lift_speed = 1.5"), std::string::npos);
     p = popen((wet + " --set gate.lift_speed=-1 2>&1").c_str(), "r");
     out.clear();
-    while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+    while (p && fgets(buf.data(), buf.size(), p))
+        out += buf.data();
     EXPECT_EQ(WEXITSTATUS(pclose(p)), 2);
     EXPECT_NE(out.find("key 'gate.lift_speed': must be >= 0"), std::string::npos) << out;
+}
+
+TEST(DambreakDry, SigkillAtAnyMomentLeavesEveryEarlierOutputReadable) {
+    // Fault injection (issue 7): SIGKILL at three moments (1.2, 1.6 and 2 s of wall time after
+    // the first checkpoint, so that probes.csv has been flushed at least once) of a run that
+    // writes a snapshot every 2 ms of simulated time and a checkpoint every 20 steps. In the
+    // working folder every snapshot and the checkpoint must read, probes.csv must hold whole rows
+    // (all but perhaps the last), and the checkpoint must continue the run.
+    for (const int ms : {1200, 1600, 2000}) {
+        const fs::path out = scratch("killed_" + std::to_string(ms));
+        const std::string cmd =
+            std::string(WCMPS_DAMBREAK_DRY) + " " + kFast +
+            "--set time.end=20 --set tank.truncate=false --set output.snapshot_interval=0.002 "
+            "--set output.checkpoint_steps=20 --out " +
+            out.string() + " >/dev/null 2>&1 & p=$!; n=0; until ls " + out.parent_path().string() +
+            "/." + out.filename().string() +
+            ".partial-*/checkpoint.h5 >/dev/null 2>&1 || [ $n -gt 600 ]; do "
+            "sleep 0.05; n=$((n+1)); done; sleep " +
+            std::to_string(ms / 1000.0) + "; kill -9 $p; wait $p";
+        ASSERT_NE(std::system(cmd.c_str()), -1);
+        EXPECT_FALSE(fs::exists(out));  // the output folder appears only at the end
+        fs::path work;
+        for (const auto& e : fs::directory_iterator(out.parent_path()))
+            if (e.path().filename().string().rfind("." + out.filename().string() + ".partial-",
+                                                   0) == 0)
+                work = e.path();
+        ASSERT_FALSE(work.empty()) << "no working folder of the killed run";
+        int snaps = 0;
+        for (const auto& e : fs::directory_iterator(work / "snapshots")) {
+            if (e.path().extension() != ".h5") continue;  // *.h5.tmp: the write that was cut
+            EXPECT_NO_THROW(wcmps::io::read_snapshot_attribute(e.path().string(), "time_s"))
+                << e.path();
+            ++snaps;
+        }
+        EXPECT_GT(snaps, 0);
+        ASSERT_TRUE(fs::exists(work / "checkpoint.h5")) << ms << " ms";
+        const wcmps::io::Checkpoint c =
+            wcmps::io::read_checkpoint((work / "checkpoint.h5").string());
+        EXPECT_GT(c.step, 0);
+        std::istringstream csv(read(work / "probes.csv"));
+        std::string line, header;
+        std::getline(csv, header);
+        const auto cols = std::count(header.begin(), header.end(), ',');
+        std::vector<std::string> lines;
+        while (std::getline(csv, line))
+            lines.push_back(line);
+        ASSERT_GT(lines.size(), 1u);
+        for (std::size_t k = 0; k + 1 < lines.size(); ++k)
+            ASSERT_EQ(std::count(lines[k].begin(), lines[k].end(), ','), cols) << lines[k];
+        // The checkpoint continues the run (a little further than where it was written).
+        const fs::path cont = scratch("killed_cont_" + std::to_string(ms));
+        const Result r =
+            run("--restart " + (work / "checkpoint.h5").string() +
+                " --no-plots --quiet --set time.end=" + std::to_string(c.time + 0.005) + " --out " +
+                cont.string());
+        EXPECT_EQ(r.status, 0) << r.output;
+        fs::remove_all(work);
+    }
+}
+
+TEST(DambreakDry, RestartFromSomethingElseIsRejectedWithExitStatus2) {
+    const fs::path junk = scratch("junk.h5");
+    std::ofstream(junk) << "not hdf5";
+    Result r = run("--restart " + junk.string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("not a readable HDF5 file"), std::string::npos) << r.output;
+    r = run("--restart " + scratch("missing.h5").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("no such file"), std::string::npos) << r.output;
 }
