@@ -51,7 +51,6 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
         implicit_->control.eta = cfg_.iisph_eta;
         implicit_->control.min_iter = cfg_.iisph_min_iterations;
         implicit_->control.max_iter = cfg_.iisph_max_iterations;
-        if (const char* e = std::getenv("WCMPS_WARM")) implicit_->control.warm_start = std::atof(e);
     }
     eos_.rho0 = cfg_.rho0;
     eos_.c0 = d_.c0;
