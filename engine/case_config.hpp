@@ -133,13 +133,14 @@ struct CaseConfig {
     // Implicit MPS (method.md §3).
     PpeSource ppe_source = PpeSource::Pnd;
     PpeLaplacian ppe_laplacian = PpeLaplacian::Standard;
-    Real mps_re_density = 2.1;    ///< in l0
-    Real mps_re_laplacian = 2.1;  ///< in l0
-    Real ppe_tolerance = 1e-9;    ///< relative residual [1]
+    bool mps_cubic_weight = true;  ///< (1 - r/re)^3 instead of re/r - 1
+    Real mps_re_density = 3.1;     ///< in l0
+    Real mps_re_laplacian = 3.1;   ///< in l0
+    Real ppe_tolerance = 1e-9;     ///< relative residual [1]
     int ppe_max_iterations = 1000;
     Real ppe_compressibility = 1e-7;  ///< alpha [1/Pa]
     Real ppe_gamma_r = 0.01;
-    bool ppe_incomplete_cholesky = true;
+    bool ppe_incomplete_cholesky = false;
     // IISPH (method.md §5).
     Real iisph_eta = 1e-3;  ///< average density error tolerated [1]
     Real iisph_omega = 0.5;

@@ -384,6 +384,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
                                      : PpeSource::Pnd;
     c.ppe_laplacian =
         str_at(t, "implicit_mps.laplacian") == "hl" ? PpeLaplacian::Hl : PpeLaplacian::Standard;
+    c.mps_cubic_weight = str_at(t, "implicit_mps.weight") == "cubic";
     c.mps_re_density = real_at(t, "implicit_mps.re_density");
     c.mps_re_laplacian = real_at(t, "implicit_mps.re_laplacian");
     if (c.mps_re_laplacian < c.mps_re_density)
@@ -590,7 +591,8 @@ std::string restart_signature(const CaseConfig& c) {
     // Everything that shapes the particles' evolution, and the probes (their rows so far are
     // carried over): the resolved case without the output keys, the analysis (reference,
     // oscillation), the description and time.end.
-    toml::table root = toml::parse(std::string_view(c.toml_text), std::string_view("<resolved case>"));
+    toml::table root =
+        toml::parse(std::string_view(c.toml_text), std::string_view("<resolved case>"));
     root.erase("output");
     root.erase("reference");
     root.erase("oscillation");

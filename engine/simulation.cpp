@@ -31,7 +31,8 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
                                                          : ppe::Source::Pnd;
         q.rho0 = cfg_.rho0;
         q.n0 = d_.n0;
-        const auto ll = kernels::square_lattice_constants(wl_, d_.l0);
+        const auto ll = cfg_.mps_cubic_weight ? kernels::square_lattice_constants(wlc_, d_.l0)
+                                              : kernels::square_lattice_constants(wl_, d_.l0);
         q.n0_lap = ll.n0;
         q.lambda_lap = ll.lambda;
         q.gamma_r = cfg_.ppe_gamma_r;
@@ -71,8 +72,12 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
         compute_pressure(store_.data(RealField::Y));
     } else if (cfg_.method == Method::Mps) {
         // p = 0 at rest on the uncompressed lattice: the first solve builds the pressure.
-        kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
-                                cells_.view(), wd_, store_.data(RealField::N));
+        if (cfg_.mps_cubic_weight)
+            kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
+                                    cells_.view(), wdc_, store_.data(RealField::N));
+        else
+            kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
+                                    cells_.view(), wd_, store_.data(RealField::N));
         hydrostatic_guess();
     } else {
         init_iisph();
@@ -85,12 +90,17 @@ void Simulation::derive() {
     Real reach = 0;  // largest interaction radius of the method [m]
     if (cfg_.method == Method::Mps) {
         // method.md §3.1: w = re/r - 1 with re = 2.1 l0 for n, grad and the sources, 4.0 l0 for
-        // the Laplacian (Poisson equation and viscosity).
+        // the Laplacian (Poisson equation and viscosity); or the WC-MPS weight (1 - r/re)^3
+        // (implicit_mps.weight = "cubic"), finite at r = 0.
         d_.re = cfg_.mps_re_density * d_.l0;
         wd_ = kernels::KoshizukaWeight(d_.re);
         wl_ = kernels::KoshizukaWeight(cfg_.mps_re_laplacian * d_.l0);
-        const auto ld = kernels::square_lattice_constants(wd_, d_.l0);
-        const auto ll = kernels::square_lattice_constants(wl_, d_.l0);
+        wdc_ = kernels::CubicWeight(d_.re);
+        wlc_ = kernels::CubicWeight(cfg_.mps_re_laplacian * d_.l0);
+        const auto ld = cfg_.mps_cubic_weight ? kernels::square_lattice_constants(wdc_, d_.l0)
+                                              : kernels::square_lattice_constants(wd_, d_.l0);
+        const auto ll = cfg_.mps_cubic_weight ? kernels::square_lattice_constants(wlc_, d_.l0)
+                                              : kernels::square_lattice_constants(wl_, d_.l0);
         d_.n0 = ld.n0;
         d_.lambda = ll.lambda;
         d_.lattice_neighbours = ld.neighbours;

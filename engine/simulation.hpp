@@ -154,10 +154,12 @@ class Simulation {
 
     void derive();
     void step_wcmps(Real dt);
-    void step_mps(Real dt);           // step_mps.cpp
-    void step_iisph(Real dt);         // step_iisph.cpp
-    void init_iisph();                // step_iisph.cpp
-    void boundary_volumes(Real* vb);  // step_iisph.cpp
+    void step_mps(Real dt);  // step_mps.cpp
+    template <class Weight>
+    void step_mps_with(Real dt, const Weight& wd, const Weight& wl);  // step_mps.cpp
+    void step_iisph(Real dt);                                         // step_iisph.cpp
+    void init_iisph();                                                // step_iisph.cpp
+    void boundary_volumes(Real* vb);                                  // step_iisph.cpp
     void collide(Real dt, Real disp2b, Real shift2);
     void dummy_pressure_from_walls(const Real* ys);
     /// Pressure-gradient corrector shared by WC-MPS and implicit MPS: a_p = -grad p / rho0 at
@@ -184,6 +186,8 @@ class Simulation {
     kernels::CubicWeight w_{1.0};
     kernels::KoshizukaWeight wd_{1.0};  ///< implicit MPS: number density, gradient, sources
     kernels::KoshizukaWeight wl_{1.0};  ///< implicit MPS: Laplacian
+    kernels::CubicWeight wdc_{1.0};     ///< the same with implicit_mps.weight = "cubic"
+    kernels::CubicWeight wlc_{1.0};
     std::unique_ptr<Implicit> implicit_;
     kernels::EosParams eos_;
     ParticleStore store_;

@@ -100,6 +100,21 @@ void Simulation::step_iisph(Real dt) {
         ScopedTimer tm(times_.iisph_setup);
         boundary_volumes(vb);
         kernels::iisph::density(n, x, y, kind, vb, cl, w, prm, rho);
+        if (prm.boundary_force_factor == 2) {
+            // The hydrostatic part of the mirrored boundary pressure, a non-pressure term.
+            Real* hx = store_.data(RealField::JSx);  // scratch until the Jacobi iteration
+            Real* hy = store_.data(RealField::JSy);
+            kernels::iisph::boundary_hydrostatic_acceleration(n, x, y, kind, vb, rho, cl, w, prm,
+                                                              cfg_.g, hx, hy);
+            Real* usw = store_.data(RealField::Us);
+            Real* vsw = store_.data(RealField::Vs);
+#pragma omp parallel for default(none) firstprivate(n, kind, hx, hy, usw, vsw, dt) schedule(static)
+            for (Index i = 0; i < n; ++i)
+                if (kind[i] == kFluid) {
+                    usw[i] += dt * hx[i];
+                    vsw[i] += dt * hy[i];
+                }
+        }
         kernels::iisph::advection_terms(n, x, y, us, vs, kind, vb, rho, cl, w, prm, diix, diiy,
                                         rho_adv);
         kernels::iisph::a_ii(n, x, y, kind, vb, rho, diix, diiy, cl, w, prm, aii);

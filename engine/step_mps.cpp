@@ -14,9 +14,17 @@
 namespace wcmps {
 
 void Simulation::step_mps(Real dt) {
+    if (cfg_.mps_cubic_weight)
+        step_mps_with(dt, wdc_, wlc_);
+    else
+        step_mps_with(dt, wd_, wl_);
+}
+
+template <class Weight>
+void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
     // ---- Step 1: predictor with gravity, viscosity and SPS; no pressure (theta = 1) ----
-    // The Laplacian of the viscous term uses the Laplacian weight (re = 4.0 l0, method.md §3.1).
-    const Real disp2 = predict(dt, wl_, Real(1));
+    // The Laplacian of the viscous term uses the Laplacian weight (method.md §3.1).
+    const Real disp2 = predict(dt, wl, Real(1));
     resort_predicted(disp2);
     const Index n = store_.size();
     const Real* xs = store_.data(RealField::Xs);
@@ -32,7 +40,7 @@ void Simulation::step_mps(Real dt) {
     // ---- Step 2: n* at r* (all particles: dummies complete the wall support) ----
     {
         ScopedTimer tm(times_.density);
-        kernels::number_density(n, xs, ys, cl, wd_, nd);
+        kernels::number_density(n, xs, ys, cl, wd, nd);
     }
     // Free surface (method.md §3.1 step 2): fluid or wall-layer particles with n* < beta n0
     // take the Dirichlet condition p = 0; a wall particle with no water over it is one.
@@ -47,7 +55,7 @@ void Simulation::step_mps(Real dt) {
     prm.dt = dt;
     {
         ScopedTimer tm(times_.ppe_assembly);
-        kernels::ppe::assemble(n, xs, ys, us, vs, nd, kind, surf, cl, wl_, wd_, prm, im.system);
+        kernels::ppe::assemble(n, xs, ys, us, vs, nd, kind, surf, cl, wl, wd, prm, im.system);
         kernels::ppe::gather_guess(im.system, p, im.solution);  // warm start: p of the last step
     }
     PpeSolveOptions opt;
@@ -94,7 +102,7 @@ void Simulation::step_mps(Real dt) {
 
     // ---- Step 4: corrector u^{n+1} = u* - dt grad p^{n+1} / rho0 (gradient with re 2.1 l0) ----
     Real disp2b = 0, shift2 = 0;
-    gradient_and_corrector(dt, wd_, Real(1), disp2b, shift2);
+    gradient_and_corrector(dt, wd, Real(1), disp2b, shift2);
     if (cfg_.collision) collide(dt, disp2b, shift2);
 }
 

@@ -350,6 +350,39 @@ void pressure_acceleration(Index n, const Real* WCMPS_RESTRICT x, const Real* WC
     }
 }
 
+void boundary_hydrostatic_acceleration(Index n, const Real* WCMPS_RESTRICT x,
+                                       const Real* WCMPS_RESTRICT y,
+                                       const std::int32_t* WCMPS_RESTRICT kind,
+                                       const Real* WCMPS_RESTRICT vb,
+                                       const Real* WCMPS_RESTRICT rho, const CellListView& cells,
+                                       const CubicSpline2D& w, const Params& prm, Real g,
+                                       Real* WCMPS_RESTRICT ax, Real* WCMPS_RESTRICT ay) {
+    validate(w, prm, 0);
+    const Real rho0 = prm.rho0, rg = prm.rho0 * g;
+#pragma omp parallel for default(none) \
+    firstprivate(n, x, y, kind, vb, rho, cells, w, rho0, rg, ax, ay) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kFluid) {
+            ax[i] = ay[i] = 0;
+            continue;
+        }
+        const Real xi = x[i], yi = y[i];
+        detail::Acc gx, gy;
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+                const Real kj = static_cast<Real>(kind[j]);
+                const Real rx = xi - x[j], ry = yi - y[j];  // ry = y_i - y_b
+                const Real f = w.grad_factor(rx * rx + ry * ry);
+                const Real c = kj == Real(kFluid) ? Real(0) : rho0 * vb[j] * rg * ry;
+                gx.v[l] += c * f * rx;
+                gy.v[l] += c * f * ry;
+            });
+        const Real k = Real(1) / (rho[i] * rho[i]);
+        ax[i] = -k * gx.sum();
+        ay[i] = -k * gy.sum();
+    }
+}
+
 void boundary_pressure(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                        const std::int32_t* WCMPS_RESTRICT kind, const CellListView& cells,
                        const CubicSpline2D& w, const Params& prm, Real g,

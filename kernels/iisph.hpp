@@ -222,6 +222,18 @@ void pressure_acceleration(Index n, const Real* x, const Real* y, const std::int
                            const CellListView& cells, const CubicSpline2D& w, const Params& prm,
                            Real* ax, Real* ay);
 
+/// Hydrostatic part of the boundary pressure force for the mirrored form (Params::
+/// boundary_force_factor = 2), for fluid i (boundary entries get 0):
+///   a_i^h = -sum_b Psi_b (rho0 g (y_i - y_b) / rho_i^2) grad W_ib              [m/s^2]
+/// It makes the mirrored boundary pressure p_b = p_i + rho0 g (y_i - y_b) (the static part of
+/// Adami, Hu & Adams 2012) instead of p_i. It does not depend on the unknown pressure, so it
+/// belongs to the non-pressure acceleration (method.md §5 step 2). Without it the first fluid
+/// row over a floor lacks rho0 g l0 of support and the column sinks into its bottom rows.
+void boundary_hydrostatic_acceleration(Index n, const Real* x, const Real* y,
+                                       const std::int32_t* kind, const Real* vb, const Real* rho,
+                                       const CellListView& cells, const CubicSpline2D& w,
+                                       const Params& prm, Real g, Real* ax, Real* ay);
+
 /// Pressure of the boundary particles, for the wall probes and the output only (the solver
 /// mirrors p_i at the boundary, method.md §5 step 9): the Shepard average of the fluid
 /// neighbours' pressure carried hydrostatically to the boundary particle (the static part of

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -74,7 +75,10 @@ TEST(MethodKeys, ImplicitMethodsRejectTheWcmpsRemedies) {
 }
 
 TEST(ImplicitMps, DerivesTheKoshizukaLatticeAndHasNoAcousticLimit) {
-    const Simulation sim(load_case_text(kStill, "still", ".", {"solver.method=mps"}));
+    const Simulation sim(
+        load_case_text(kStill, "still", ".",
+                       {"solver.method=mps", "implicit_mps.weight=koshizuka",
+                        "implicit_mps.re_density=2.1", "implicit_mps.re_laplacian=2.1"}));
     // w = re/r - 1 at re = 2.1 l0 on the square lattice: 4 (2.1 - 1) + 4 (2.1/sqrt 2 - 1)
     // + 4 (2.1/2 - 1) = 6.5397 (neighbours at l0, sqrt(2) l0 and 2 l0).
     EXPECT_NEAR(sim.derived().n0, 4 * 1.1 + 4 * (2.1 / std::sqrt(2.0) - 1) + 4 * 0.05, 1e-12);
@@ -94,6 +98,29 @@ TEST(ImplicitMps, StillTankStartsHydrostatic) {
     EXPECT_EQ(sim.solver_stats().solves, sim.steps());
     EXPECT_LE(sim.solver_stats().max_residual, 1e-9);  // implicit_mps.tolerance
     EXPECT_GT(sim.solver_stats().rows, 1000);          // 1200 fluid + wall-layer unknowns
+}
+
+TEST(ImplicitMps, StillTankHoldsHydrostaticPressureFor2s) {
+    // The default implicit MPS (cubic weight, re = 3.1 l0): a 20 s run of this tank kept the
+    // RMS departure from hydrostatic pressure at 1.3-2.5 % of rho0 g H (mean 1.6 %), against
+    // 2.6 % for WC-MPS. At 2 s: the bottom row within 3 % of rho0 g (H - y); the fastest
+    // particle (a jittering surface particle: 0.11-0.21 m/s over 0-2 s for implicit MPS and
+    // WC-MPS alike) below 0.3 m/s; the water level (mean height of the 40 highest particles
+    // plus l0/2) within l0/2 of 0.3 m.
+    Simulation sim(load_case_text(kStill, "still", ".", {"solver.method=mps"}));
+    run_until(sim, 2.0);
+    const auto [p, ph] = bottom_row(sim);
+    EXPECT_NEAR(p / ph, 1.0, 0.03) << "bottom row " << p << " Pa, hydrostatic " << ph << " Pa";
+    EXPECT_LT(sim.u_max(), 0.3);
+    std::vector<Real> ys;
+    const ParticleStore& s = sim.particles();
+    for (Index i = 0; i < s.size(); ++i)
+        if (s.data(IntField::Kind)[i] == kFluid) ys.push_back(s.data(RealField::Y)[i]);
+    std::sort(ys.rbegin(), ys.rend());
+    Real top = 0;
+    for (int k = 0; k < 40; ++k)
+        top += ys[static_cast<std::size_t>(k)] / 40;
+    EXPECT_NEAR(top + 0.005, 0.3, 0.005);
 }
 
 TEST(ImplicitMps, IterationCapBelowTheNeedIsASolverFailure) {

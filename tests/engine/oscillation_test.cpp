@@ -2,15 +2,15 @@
 // Oscillation statistics on synthetic signals and fields whose answers are known.
 #include "engine/oscillation.hpp"
 
+#include "kernels/lattice.hpp"
+#include "kernels/weight.hpp"
+#include "tests/support/lattice.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include "kernels/lattice.hpp"
-#include "kernels/weight.hpp"
-#include "tests/support/lattice.hpp"
 
 namespace wcmps::oscillation {
 
@@ -20,7 +20,8 @@ std::vector<double> tones(double seconds, double b, double f1, double a, double 
     std::vector<double> x(static_cast<std::size_t>(seconds * kFs));
     for (std::size_t k = 0; k < x.size(); ++k) {
         const double t = static_cast<double>(k) / kFs;
-        x[k] = b * std::sin(2 * std::numbers::pi * f1 * t) + a * std::sin(2 * std::numbers::pi * f2 * t);
+        x[k] = b * std::sin(2 * std::numbers::pi * f1 * t) +
+               a * std::sin(2 * std::numbers::pi * f2 * t);
     }
     return x;
 }
@@ -58,13 +59,15 @@ TEST(SignalStats, WhiteNoiseRmsIsItsStandardDeviation) {
     std::mt19937 rng(5);
     std::normal_distribution<double> g(0, 30.0);
     auto p = tones(4, 1000, 1.0, 0, 0);
-    for (double& v : p) v += g(rng);
+    for (double& v : p)
+        v += g(rng);
     const SignalStats s = signal_stats(p, kFs, 10, 0.5, 3.5, 1.0);
     // The low-pass keeps the 2 fc / fs share of white noise below fc: sigma sqrt(1 - 2 fc/fs).
     EXPECT_NEAR(s.noise_rms, 30.0 * std::sqrt(1 - 2 * 10 / kFs), 0.6);
     // White noise alone has a flat spectrum: E_hf = 1 - 2 fc / fs.
     std::vector<double> w(p.size());
-    for (double& v : w) v = g(rng);
+    for (double& v : w)
+        v = g(rng);
     EXPECT_NEAR(signal_stats(w, kFs, 10, 0.5, 3.5, 1.0).hf_fraction, 1 - 2 * 10 / kFs, 0.01);
 }
 
@@ -75,7 +78,8 @@ TEST(SignalStats, WindowTooShortGivesNothing) {
 
 TEST(FirstRise, FindsAStep) {
     std::vector<double> p(static_cast<std::size_t>(2 * kFs), 0.0);
-    for (std::size_t k = static_cast<std::size_t>(0.8 * kFs); k < p.size(); ++k) p[k] = 3000;
+    for (std::size_t k = static_cast<std::size_t>(0.8 * kFs); k < p.size(); ++k)
+        p[k] = 3000;
     EXPECT_NEAR(first_rise(p, kFs, 20, 5886, 0.1), 0.8, 0.02);
     EXPECT_EQ(first_rise(std::vector<double>(1000, 0.0), kFs, 20, 5886), -1);
 }

@@ -43,7 +43,7 @@ TEST(Stoker, SatisfiesTheBoreConditionsAndTheRiemannInvariant) {
     const double s = d.front_speed(), h2 = d.h2(), u2 = d.u2();
     EXPECT_GT(h2, h1);
     EXPECT_LT(h2, h0);
-    EXPECT_NEAR(s * (h2 - h1), h2 * u2, 1e-9);                                   // mass
+    EXPECT_NEAR(s * (h2 - h1), h2 * u2, 1e-9);                                     // mass
     EXPECT_NEAR(s * h2 * u2, h2 * u2 * u2 + 0.5 * g * (h2 * h2 - h1 * h1), 1e-9);  // momentum
     EXPECT_NEAR(u2 + 2 * std::sqrt(g * h2), 2 * std::sqrt(g * h0), 1e-9);
     // Janosi et al.: h2 = 0.0832 m, bore at 1.14 m/s (computed independently in Python).

@@ -20,7 +20,8 @@ std::vector<double> sine(double f, double fs, double seconds, double amp = 1, do
 }
 double rms(const std::vector<double>& x, std::size_t from, std::size_t to) {
     double s = 0;
-    for (std::size_t k = from; k < to; ++k) s += x[k] * x[k];
+    for (std::size_t k = from; k < to; ++k)
+        s += x[k] * x[k];
     return std::sqrt(s / static_cast<double>(to - from));
 }
 }  // namespace
@@ -45,20 +46,24 @@ TEST(Filtfilt, PassesASlowSineWithoutLagAndRemovesAFastOne) {
     auto slow = sine(1.0, fs, 4.0);
     const auto fast = sine(400.0, fs, 4.0, 0.5);
     std::vector<double> x(slow.size());
-    for (std::size_t k = 0; k < x.size(); ++k) x[k] = slow[k] + fast[k];
+    for (std::size_t k = 0; k < x.size(); ++k)
+        x[k] = slow[k] + fast[k];
     const auto y = lowpass(x, fs, fc);
     // Interior: gain |H(1 Hz)|^2 = 1 to 1e-8 and no phase shift, 400 Hz gone (gain 1e-25).
     double err = 0;
-    for (std::size_t k = 2500; k < x.size() - 2500; ++k) err = std::max(err, std::abs(y[k] - slow[k]));
+    for (std::size_t k = 2500; k < x.size() - 2500; ++k)
+        err = std::max(err, std::abs(y[k] - slow[k]));
     EXPECT_LT(err, 1e-3);
 }
 
 TEST(Filtfilt, ConstantAndLinearSignalsAreKeptExactlyAtTheEnds) {
     // Odd extension and steady-state start: a ramp passes unchanged, ends included.
     std::vector<double> x(2000);
-    for (std::size_t k = 0; k < x.size(); ++k) x[k] = 3.0 + 0.01 * static_cast<double>(k);
+    for (std::size_t k = 0; k < x.size(); ++k)
+        x[k] = 3.0 + 0.01 * static_cast<double>(k);
     const auto y = lowpass(x, 1000, 20);
-    for (std::size_t k = 0; k < x.size(); ++k) EXPECT_NEAR(y[k], x[k], 1e-6) << k;
+    for (std::size_t k = 0; k < x.size(); ++k)
+        EXPECT_NEAR(y[k], x[k], 1e-6) << k;
 }
 
 TEST(MovingAverage, AveragesTheCentredWindow) {
@@ -80,12 +85,14 @@ TEST(Welch, WhiteNoiseHasAFlatDensityWithTheRightVariance) {
     std::mt19937 rng(1);
     std::normal_distribution<double> g(0, 2.0);
     std::vector<double> x(1 << 16);
-    for (double& v : x) v = g(rng);
+    for (double& v : x)
+        v = g(rng);
     const double fs = 1000;
     const auto s = welch(x, fs, 1024);
     // Parseval: the integral of the one-sided density is the variance (4).
     double integral = 0;
-    for (std::size_t k = 0; k < s.f.size(); ++k) integral += s.psd[k] * fs / 1024;
+    for (std::size_t k = 0; k < s.f.size(); ++k)
+        integral += s.psd[k] * fs / 1024;
     EXPECT_NEAR(integral, 4.0, 0.1);
     // Flat: the energy above fs/4 is half.
     EXPECT_NEAR(high_frequency_fraction(s, fs / 4), 0.5, 0.02);
