@@ -2,6 +2,7 @@
 # Run: build/release/bench/wcmps_bench --benchmark_out=bench.json --benchmark_out_format=json
 add_executable(wcmps_bench
   kernels/kernels_bench.cpp
+  kernels/implicit_bench.cpp
   engine/cell_list_bench.cpp
   engine/step_bench.cpp
 )

@@ -85,7 +85,7 @@ constexpr std::array kSchema{
     KeySpec{"sps.cs", T::Number, "1", "0.15", 0, 0.5, false, "", "Smagorinsky constant Cs (nu_t = (Cs l0)^2 |S|)"},
 
     KeySpec{"time.end", T::Number, "s", "", 0, kInf, true, "", "simulated end time"},
-    KeySpec{"time.courant", T::Number, "1", "0.2", 0, 0.5, true, "", "Courant number C: dt <= C l0 / c0 and dt <= C l0 / u_max (stable range: at most 0.5)"},
+    KeySpec{"time.courant", T::Number, "1", "0.2", 0, 2, true, "", "Courant number C: dt <= C l0 / u_max, and for WC-MPS also dt <= C l0 / c0 (stability limits of each method: README, stability maps)"},
     KeySpec{"time.dt_max", T::Number, "s", "1.0e-3", 0, kInf, true, "", "upper bound of the time step"},
 
     KeySpec{"output.snapshots", T::Boolean, "", "true", -kInf, kInf, false, "", "write HDF5 particle snapshots (+ XDMF)"},

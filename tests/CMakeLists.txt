@@ -40,6 +40,7 @@ wcmps_add_test(kernels/threading unit)
 wcmps_add_test(kernels/iisph unit)
 wcmps_add_test(engine/simulation physics)
 wcmps_add_test(engine/methods physics)
+wcmps_add_test(engine/stability physics)
 wcmps_add_test(engine/oscillation_regression physics)
 
 # The apps, run as a user runs them (exit status, messages, outputs).

@@ -26,6 +26,48 @@ static void BM_WholeStep(benchmark::State& state) {
     state.counters["particles"] = sim.particles().size();
     set_rates(state, sim.particles().size(), 0);
 }
+static void BM_WholeStepMethod(benchmark::State& state) {
+    // One time step of each method on the Zhou case at N particles (range 2: 0 WC-MPS,
+    // 1 implicit MPS, 2 IISPH). The implicit methods take about 10x longer steps, so the
+    // counter simulated_s_per_s (dt / wall time of a step) compares time to solution; the
+    // implicit-MPS split into assembly, preconditioner and iterations is per step [s].
+    Threads t(static_cast<int>(state.range(1)));
+    const double n = static_cast<double>(state.range(0));
+    const double l0 = (44 + std::sqrt(44.0 * 44 + 4 * 0.72 * n)) / (2 * n);
+    const char* method[] = {"solver.method=wcmps", "solver.method=mps", "solver.method=iisph"};
+    CaseConfig c = load_case_file(
+        std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml",
+        {"particles.spacing=" + std::to_string(l0), "time.end=100", method[state.range(2)]});
+    Simulation sim(c);
+    sim.keep_last_good(false);
+    for (int k = 0; k < 20; ++k)
+        sim.step();
+    const PhaseTimes t0 = sim.phase_times();
+    const long s0 = sim.steps();
+    const long long it0 = sim.solver_stats().iterations;
+    double dt_sum = 0;
+    for (auto _ : state) {
+        sim.step();
+        dt_sum += sim.last_dt();
+    }
+    const double steps = static_cast<double>(sim.steps() - s0);
+    const PhaseTimes& t1 = sim.phase_times();
+    state.counters["particles"] = sim.particles().size();
+    state.counters["simulated_s_per_s"] =
+        benchmark::Counter(dt_sum / steps, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["solver_iterations"] =
+        static_cast<double>(sim.solver_stats().iterations - it0) / steps;
+    state.counters["ppe_assembly_s"] = (t1.ppe_assembly - t0.ppe_assembly) / steps;
+    state.counters["ppe_preconditioner_s"] = (t1.ppe_setup - t0.ppe_setup) / steps;
+    state.counters["ppe_iterations_s"] = (t1.ppe_solve - t0.ppe_solve) / steps;
+    state.SetLabel(method[state.range(2)] + 14);
+    set_rates(state, sim.particles().size(), 0);
+}
+BENCHMARK(BM_WholeStepMethod)
+    ->ArgsProduct({{10000, 100000}, {1, 2}, {0, 1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_WholeStep)
     ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}})
     ->UseRealTime()

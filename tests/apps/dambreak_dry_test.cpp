@@ -65,7 +65,7 @@ TEST(DambreakDry, BadInputIsRejectedWithExitStatus2AndANamedProblem) {
         {"--case /no/such/case.toml", "cannot open the case file"},
         {"--set particles.spacing=-0.01", "key 'particles.spacing': must be > 0"},
         {"--set water.column.x_max=4.0", "key 'water.column.x_max': lies outside the tank"},
-        {"--set time.courant=0.9", "key 'time.courant': must be <= 0.5"},
+        {"--set time.courant=2.5", "key 'time.courant': must be <= 2"},
         {"--set eos.sound_speed=fast", "key 'eos.sound_speed': must be a number"},
         {"--set time.edn=1", "unknown key 'time.edn' (did you mean 'time.end'?)"},
         {"--bogus-option", "bogus"},

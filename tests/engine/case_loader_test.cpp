@@ -120,7 +120,7 @@ TEST(CaseLoader, ImpossibleValuesNameKeyAndProblem) {
     const std::vector<Case> cases{
         {{"particles.spacing=-0.01"}, "particles.spacing", "must be > 0"},
         {{"particles.spacing=0"}, "particles.spacing", "must be > 0"},
-        {{"time.courant=0.8"}, "time.courant", "must be <= 0.5"},
+        {{"time.courant=2.5"}, "time.courant", "must be <= 2"},
         {{"time.end=-1"}, "time.end", "must be > 0"},
         {{"eos.sound_speed=0"}, "eos.sound_speed", "must be > 0"},
         {{"mps.re=1.5"}, "mps.re", "must be >= 2"},
