@@ -31,10 +31,8 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
                                                          : ppe::Source::Pnd;
         q.rho0 = cfg_.rho0;
         q.n0 = d_.n0;
-        const auto ll = cfg_.mps_cubic_weight ? kernels::square_lattice_constants(wlc_, d_.l0)
-                                              : kernels::square_lattice_constants(wl_, d_.l0);
-        q.n0_lap = ll.n0;
-        q.lambda_lap = ll.lambda;
+        q.n0_lap = d_.n0_lap;
+        q.lambda_lap = d_.lambda;
         q.gamma_r = cfg_.ppe_gamma_r;
         q.alpha = cfg_.ppe_compressibility;
         q.dummy_gravity = cfg_.g;
@@ -105,6 +103,7 @@ void Simulation::derive() {
         d_.lambda = ll.lambda;
         d_.lattice_neighbours = ld.neighbours;
         d_.grad_coef = kDim / d_.n0;
+        d_.n0_lap = ll.n0;
         d_.lap_coef = 2 * kDim / (ll.lambda * ll.n0);
         w_ = kernels::CubicWeight(d_.re);  // not used by the step; keeps kappa defined
         reach = wl_.re;
@@ -120,6 +119,7 @@ void Simulation::derive() {
         d_.lambda = lat.lambda;
         d_.lattice_neighbours = lat.neighbours;
         d_.grad_coef = kDim / d_.n0;
+        d_.n0_lap = d_.n0;
         d_.lap_coef = 2 * kDim / (d_.lambda * d_.n0);
         reach = d_.re;
     }
@@ -311,11 +311,12 @@ void Simulation::step() {
     }
 }
 
-void Simulation::resort_predicted(Real disp2) {
+void Simulation::resort_if_moved(Real disp2, RealField fx, RealField fy) {
     if (4 * disp2 > d_.skin * d_.skin) {
-        // Particles moved more than skin/2: the cell list at r^n no longer covers re at r*.
-        ScopedTimer tm(times_.sort);
-        sort_cells(store_.data(RealField::Xs), store_.data(RealField::Ys), true);
+        // Particles moved more than skin/2 since the sort at r^n: the cell list no longer
+        // covers re at the positions (fx, fy) (r* after the predictor, r^{n+1} after the
+        // corrector). Re-sort at them, every field along.
+        sort_cells(store_.data(fx), store_.data(fy), true);
         ++resorts_;
     }
 }
@@ -447,7 +448,10 @@ template Real Simulation::predict<kernels::KoshizukaWeight>(Real, const kernels:
 
 void Simulation::step_wcmps(Real dt) {
     const Real disp2 = predict(dt, w_, cfg_.theta);
-    resort_predicted(disp2);
+    {
+        ScopedTimer tm(times_.sort);
+        resort_if_moved(disp2, RealField::Xs, RealField::Ys);
+    }
     const Index n = store_.size();
     const std::int32_t* kind = store_.data(IntField::Kind);
     Real* xs = store_.data(RealField::Xs);
@@ -505,10 +509,7 @@ void Simulation::step_wcmps(Real dt) {
         // Dynamic pair-wise collision (Jandaghian et al. 2021, method.md §4.4) in place of the
         // fixed-restitution collision: every fluid particle, pairs closer than dpc_distance.
         ScopedTimer tm(times_.collision);
-        if (4 * disp2b > d_.skin * d_.skin) {
-            sort_cells(store_.data(RealField::X), store_.data(RealField::Y), true);
-            ++resorts_;
-        }
+        resort_if_moved(disp2b, RealField::X, RealField::Y);
         Real* x = store_.data(RealField::X);
         Real* y = store_.data(RealField::Y);
         Real* u = store_.data(RealField::U);
@@ -653,10 +654,7 @@ void Simulation::collide(Real dt, Real disp2b, Real shift2) {
     // The flags were set at r*; pairs may have closed by at most 2 |r^{n+1} - r*| since,
     // which must stay below the 0.2 d_c margin, else every particle is visited.
     const bool flags_valid = 4 * shift2 < (Real(0.2) * dc) * (Real(0.2) * dc);
-    if (4 * disp2b > d_.skin * d_.skin) {
-        sort_cells(store_.data(RealField::X), store_.data(RealField::Y), true);
-        ++resorts_;
-    }
+    resort_if_moved(disp2b, RealField::X, RealField::Y);
     Real* x = store_.data(RealField::X);
     Real* y = store_.data(RealField::Y);
     Real* u = store_.data(RealField::U);
@@ -746,13 +744,17 @@ void Simulation::hydrostatic_guess() {
     const Real* x = store_.data(RealField::X);
     const Real* y = store_.data(RealField::Y);
     const std::int32_t* kind = store_.data(IntField::Kind);
-    for (Index i = 0; i < store_.size(); ++i) {
-        p[i] = 0;
-        if (kind[i] != kFluid) continue;
-        for (const WaterBlock& b : cfg_.water)
-            if (x[i] >= b.x_min && x[i] <= b.x_max && y[i] >= b.y_min && y[i] <= b.y_max + d_.l0)
-                p[i] = std::max(p[i], cfg_.rho0 * cfg_.g * std::max(Real(0), b.y_max - y[i]));
-    }
+    for (Index i = 0; i < store_.size(); ++i)
+        p[i] = kind[i] == kFluid ? cfg_.rho0 * cfg_.g * (water_top(x[i], y[i]) - y[i]) : Real(0);
+}
+
+Real Simulation::water_top(Real x, Real y) const {
+    // The still-water level of the block that holds (x, y) (its surface layer included), or y.
+    Real top = y;
+    for (const WaterBlock& b : cfg_.water)
+        if (x >= b.x_min && x <= b.x_max && y >= b.y_min && y <= b.y_max + d_.l0)
+            top = std::max(top, b.y_max);
+    return top;
 }
 
 void Simulation::init_continuity_pnd() {
@@ -767,10 +769,7 @@ void Simulation::init_continuity_pnd() {
     for (Index i = 0; i < store_.size(); ++i) {
         nc[i] = ncs[i] = 0;
         if (kind[i] != kFluid) continue;
-        Real top = y[i];
-        for (const WaterBlock& b : cfg_.water)
-            if (x[i] >= b.x_min && x[i] <= b.x_max && y[i] >= b.y_min && y[i] <= b.y_max + d_.l0)
-                top = std::max(top, b.y_max);
+        const Real top = water_top(x[i], y[i]);
         nc[i] = ncs[i] =
             d_.n0 * std::pow(1 + cfg_.rho0 * cfg_.g * (top - y[i]) / d_.stiffness, 1 / cfg_.gamma);
     }
@@ -809,6 +808,25 @@ void Simulation::dummy_pressure_from_walls(const Real* ys) {
                                         cfg_.rho0 * cfg_.g, store_.data(RealField::P));
 }
 
+void Simulation::raise_failure(const std::string& kind, Index i, const std::string& what,
+                               const std::string& hint) const {
+    Failure f;
+    f.kind = kind;
+    f.t = t_;
+    f.step = steps_;
+    if (i >= 0) {
+        f.id = store_.data(IntField::Id)[i];
+        f.x = store_.data(RealField::X)[i];
+        f.y = store_.data(RealField::Y)[i];
+    }
+    std::ostringstream os;
+    os << what << " at t = " << t_ << " s (step " << steps_ << ")";
+    if (i >= 0) os << ", particle " << f.id << " at (" << f.x << ", " << f.y << ") m";
+    if (!hint.empty()) os << "; " << hint;
+    f.message = os.str();
+    throw SimulationFailure(f);
+}
+
 void Simulation::check_state() {
     const Index n = store_.size();
     const Real* x = store_.data(RealField::X);
@@ -843,23 +861,7 @@ void Simulation::check_state() {
         if (!surf[i]) derr = std::max(derr, std::abs((cont ? nc[i] : nd[i]) * inv_n0 - 1));
         escaped += (x[i] < s.x_lo || x[i] > s.x_hi || y[i] < s.y_lo) ? 1 : 0;
     }
-    auto fail = [&](const std::string& kind_name, Index i, const std::string& what) {
-        Failure f;
-        f.kind = kind_name;
-        f.t = t_;
-        f.step = steps_;
-        if (i >= 0) {
-            f.id = id[i];
-            f.x = x[i];
-            f.y = y[i];
-        }
-        std::ostringstream os;
-        os << what << " at t = " << t_ << " s (step " << steps_ << ")";
-        if (i >= 0) os << ", particle " << f.id << " at (" << f.x << ", " << f.y << ") m";
-        f.message = os.str();
-        throw SimulationFailure(f);
-    };
-    if (bad >= 0) fail("nan", bad, "non-finite position, velocity or pressure (blow-up)");
+    if (bad >= 0) raise_failure("nan", bad, "non-finite position, velocity or pressure (blow-up)");
 
     density_error_ = derr;
     peak_density_error_ = std::max(peak_density_error_, derr);
@@ -873,7 +875,7 @@ void Simulation::check_state() {
         os << "density error |n*/n0 - 1| = " << derr
            << " exceeds limits.max_density_error = " << cfg_.max_density_error
            << " (blow-up; lower time.courant or raise eos.sound_speed)";
-        fail("density", worst, os.str());
+        raise_failure("density", worst, os.str());
     }
     if (u_max_ >= d_.c0) {
         for (Index i = 0; i < n; ++i)
@@ -881,7 +883,7 @@ void Simulation::check_state() {
         std::ostringstream os;
         os << "particle speed " << u_max_ << " m/s reached the sound speed c0 = " << d_.c0
            << " m/s (blow-up)";
-        fail("velocity", worst, os.str());
+        raise_failure("velocity", worst, os.str());
     }
 
     // Gate particles that have risen out of the domain are done: drop them silently.
@@ -923,7 +925,7 @@ void Simulation::check_state() {
             std::ostringstream os;
             os << "fluid particle escaped the tank (" << why.front() << "); " << total
                << " lost in all, limits.max_lost_particles = " << cfg_.max_lost_particles;
-            fail("escape", first, os.str());
+            raise_failure("escape", first, os.str());
         }
     }
     if (!gone.empty() || !outflow.empty()) {

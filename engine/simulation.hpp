@@ -27,7 +27,8 @@ struct Derived {
     Real l0 = 0;      ///< particle spacing [m]
     Real re = 0;      ///< effective radius [m]
     Real n0 = 0;      ///< lattice number density [1]
-    Real lambda = 0;  ///< Laplacian correction [m^2]
+    Real lambda = 0;  ///< Laplacian correction [m^2] (of the Laplacian weight)
+    Real n0_lap = 0;  ///< lattice number density of the Laplacian weight [1] (= n0 but for mps)
     int lattice_neighbours = 0;
     Real kappa = 1;  ///< lattice compression exponent, n ~ s^-kappa [1]
     Real c0 = 0;     ///< sound speed [m/s]
@@ -167,18 +168,24 @@ class Simulation {
     /// displacement from r^n and from r*.
     template <class Weight>
     Real predict(Real dt, const Weight& w, Real theta);
-    /// Re-sort at r* if a particle moved more than half the skin (disp2 from predict) [m^2].
-    void resort_predicted(Real disp2);
+    /// Re-sort at the positions (fx, fy) if a particle moved more than half the skin since the
+    /// sort of the step (disp2: its largest squared displacement [m^2]).
+    void resort_if_moved(Real disp2, RealField fx, RealField fy);
     template <class Weight>
     void gradient_and_corrector(Real dt, const Weight& w, Real theta, Real& disp2b, Real& shift2);
     void sort_cells(const Real* x, const Real* y, bool all_fields);
     void check_state();
+    /// Throw SimulationFailure: "what at t = .. s (step ..)[, particle id at (x, y) m][; hint]"
+    /// (i < 0: no particle).
+    [[noreturn]] void raise_failure(const std::string& kind, Index i, const std::string& what,
+                                    const std::string& hint = "") const;
     void remove_particles(const std::vector<Index>& idx, const std::vector<std::string>& why,
                           bool outflow);
     Real gate_velocity(Real t) const;
     void compute_pressure(const Real* ys);
     void init_continuity_pnd();
     void hydrostatic_guess();
+    Real water_top(Real x, Real y) const;
     void shift_particles(Real dt);
 
     CaseConfig cfg_;

@@ -137,18 +137,12 @@ void Simulation::step_iisph(Real dt) {
     if (!st.converged && st.avg_density_error > 10 * cfg_.iisph_eta) {
         // A step that ends at the cap with an error ten times the tolerance is not a slow
         // convergence but a diverging or stalled iteration (time step too large).
-        Failure f;
-        f.kind = "solver";
-        f.t = t_;
-        f.step = steps_;
         std::ostringstream os;
         os << "IISPH pressure iteration stopped at iisph.max_iterations = "
            << cfg_.iisph_max_iterations << " with an average density error of "
            << 100 * st.avg_density_error
-           << " % (more than 10 x iisph.eta = " << 100 * cfg_.iisph_eta << " %) at t = " << t_
-           << " s (step " << steps_ << "); lower time.courant or raise iisph.max_iterations";
-        f.message = os.str();
-        throw SimulationFailure(f);
+           << " % (more than 10 x iisph.eta = " << 100 * cfg_.iisph_eta << " %)";
+        raise_failure("solver", -1, os.str(), "lower time.courant or raise iisph.max_iterations");
     }
     // ---- Step 9: pressure acceleration; step 10: symplectic Euler ----
     {

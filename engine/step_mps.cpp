@@ -25,7 +25,10 @@ void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
     // ---- Step 1: predictor with gravity, viscosity and SPS; no pressure (theta = 1) ----
     // The Laplacian of the viscous term uses the Laplacian weight (method.md §3.1).
     const Real disp2 = predict(dt, wl, Real(1));
-    resort_predicted(disp2);
+    {
+        ScopedTimer tm(times_.sort);
+        resort_if_moved(disp2, RealField::Xs, RealField::Ys);
+    }
     const Index n = store_.size();
     const Real* xs = store_.data(RealField::Xs);
     const Real* ys = store_.data(RealField::Ys);
@@ -72,19 +75,13 @@ void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
     solver_.fallbacks += st.attempts > 1 ? 1 : 0;
     solver_.rows = im.system.rows();
     if (!st.converged) {
-        Failure f;
-        f.kind = "solver";
-        f.t = t_;
-        f.step = steps_;
         std::ostringstream os;
         os << "pressure Poisson solve did not reach implicit_mps.tolerance = " << cfg_.ppe_tolerance
            << " within implicit_mps.max_iterations = " << cfg_.ppe_max_iterations
            << " (relative residual " << st.residual << " after " << st.total_iterations
-           << " iterations, " << st.attempts << " solver(s), " << im.system.rows()
-           << " unknowns) at t = " << t_ << " s (step " << steps_
-           << "); raise implicit_mps.max_iterations or loosen implicit_mps.tolerance";
-        f.message = os.str();
-        throw SimulationFailure(f);
+           << " iterations, " << st.attempts << " solver(s), " << im.system.rows() << " unknowns)";
+        raise_failure("solver", -1, os.str(),
+                      "raise implicit_mps.max_iterations or loosen implicit_mps.tolerance");
     }
     {
         ScopedTimer tm(times_.eos);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/io/checkpoint.hpp"
 
+#include "engine/io/hdf5_handle.hpp"
+
 #include <hdf5.h>
 
 #include <filesystem>
@@ -9,23 +11,6 @@
 namespace wcmps::io {
 
 namespace {
-
-/// RAII for HDF5 handles.
-class Handle {
-  public:
-    Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-    ~Handle() {
-        if (id_ >= 0) close_(id_);
-    }
-    Handle(const Handle&) = delete;
-    Handle& operator=(const Handle&) = delete;
-    operator hid_t() const { return id_; }
-    bool valid() const { return id_ >= 0; }
-
-  private:
-    hid_t id_;
-    herr_t (*close_)(hid_t);
-};
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
     throw CheckpointError("checkpoint " + path + ": " + what);

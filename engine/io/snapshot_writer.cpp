@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/io/snapshot_writer.hpp"
 
+#include "engine/io/hdf5_handle.hpp"
+
 #include <hdf5.h>
 
 #include <cstdio>
@@ -19,22 +21,6 @@ hid_t checked(hid_t id, const std::string& what) {
     if (id < 0) throw std::runtime_error("HDF5: " + what);
     return id;
 }
-
-/// RAII for HDF5 handles.
-class Handle {
-  public:
-    Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-    ~Handle() {
-        if (id_ >= 0) close_(id_);
-    }
-    Handle(const Handle&) = delete;
-    Handle& operator=(const Handle&) = delete;
-    operator hid_t() const { return id_; }
-
-  private:
-    hid_t id_;
-    herr_t (*close_)(hid_t);
-};
 
 void string_attribute(hid_t obj, const char* name, const std::string& value) {
     Handle type(checked(H5Tcopy(H5T_C_S1), "type"), H5Tclose);

@@ -5,6 +5,7 @@
 // start hydrostatic, the detection of a solver that fails, and thread independence.
 #include "engine/case_loader.hpp"
 #include "engine/simulation.hpp"
+#include "tests/support/cases.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -17,23 +18,7 @@
 namespace wcmps {
 
 namespace {
-const std::string kStill = R"(
-[case]
-name = "still"
-[tank]
-length = 0.4
-height = 0.4
-[water.w]
-x_min = 0.0
-x_max = 0.4
-y_max = 0.3
-[particles]
-spacing = 0.01
-[eos]
-sound_speed = 20.0
-[time]
-end = 1.0
-)";
+const std::string& kStill = test::kStillTank;
 
 /// Mean pressure of the fluid in the bottom row (y < 1.2 l0) away from the side walls, and the
 /// hydrostatic pressure rho0 g (0.3 m - y) at the row's mean height [Pa].

@@ -5,6 +5,7 @@
 #include "engine/simulation.hpp"
 
 #include "engine/case_loader.hpp"
+#include "tests/support/cases.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -18,26 +19,10 @@
 namespace wcmps {
 
 namespace {
-const std::string kStill = R"(
-[case]
-name = "still"
-[tank]
-length = 0.4
-height = 0.4
-[water.w]
-x_min = 0.0
-x_max = 0.4
-y_max = 0.3
-[particles]
-spacing = 0.01
-[eos]
-sound_speed = 20.0
-[time]
-end = 1.0
-)";
+const std::string& kStill = test::kStillTank;
 
 std::string zhou_path() {
-    return std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
+    return test::zhou_case_path();
 }
 
 Real total_energy(const Simulation& sim) {

@@ -6,6 +6,7 @@
 #include "engine/case_loader.hpp"
 #include "engine/run.hpp"
 #include "engine/simulation.hpp"
+#include "tests/support/cases.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -23,7 +24,7 @@ namespace wcmps {
 
 namespace {
 std::string zhou_path() {
-    return std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
+    return test::zhou_case_path();
 }
 
 std::vector<std::string> coarse(std::vector<std::string> more) {

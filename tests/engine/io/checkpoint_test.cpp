@@ -8,6 +8,7 @@
 #include "engine/io/snapshot_writer.hpp"
 #include "engine/run.hpp"
 #include "engine/simulation.hpp"
+#include "tests/support/cases.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -34,7 +35,7 @@ fs::path scratch(const std::string& name) {
 }
 
 std::string zhou_path() {
-    return std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
+    return test::zhou_case_path();
 }
 
 /// Every non-scratch field of two stores, bitwise.

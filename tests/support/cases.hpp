@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+/// \file
+/// \brief Test support: the small scenes several tests share.
+#pragma once
+
+#include <string>
+
+namespace wcmps::test {
+
+/// A still tank: 0.4 m x 0.3 m of water in a 0.4 m x 0.4 m tank, l0 = 0.01 m (1200 fluid
+/// particles), c0 = 20 m/s, to t = 1 s.
+inline const std::string kStillTank = R"(
+[case]
+name = "still"
+[tank]
+length = 0.4
+height = 0.4
+[water.w]
+x_min = 0.0
+x_max = 0.4
+y_max = 0.3
+[particles]
+spacing = 0.01
+[eos]
+sound_speed = 20.0
+[time]
+end = 1.0
+)";
+
+/// The Zhou et al. (1999) case shipped in cases/.
+inline std::string zhou_case_path() {
+    return std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
+}
+
+}  // namespace wcmps::test
