@@ -142,8 +142,11 @@ struct CaseConfig {
     Real ppe_gamma_r = 0.01;
     bool ppe_incomplete_cholesky = false;
     // IISPH (method.md §5).
-    Real iisph_eta = 1e-3;  ///< average density error tolerated [1]
+    Real iisph_eta = 1e-4;             ///< average density error tolerated [1]
+    bool iisph_absolute_error = true;  ///< stop on the mean |error| (else the signed mean)
     Real iisph_omega = 0.5;
+    Real iisph_xsph = 0.05;       ///< XSPH viscosity coefficient c [1]
+    Real iisph_warm_start = 0.5;  ///< Jacobi initial guess, fraction of p(t - dt) [1]
     int iisph_min_iterations = 2;
     int iisph_max_iterations = 100;
     Real iisph_h = 1.0;                ///< smoothing length, in l0

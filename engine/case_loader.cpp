@@ -397,6 +397,9 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.ppe_incomplete_cholesky = str_at(t, "implicit_mps.preconditioner") == "ic";
     c.iisph_eta = real_at(t, "iisph.eta");
     c.iisph_omega = real_at(t, "iisph.omega");
+    c.iisph_xsph = real_at(t, "iisph.xsph");
+    c.iisph_absolute_error = str_at(t, "iisph.error_measure") == "absolute";
+    c.iisph_warm_start = real_at(t, "iisph.warm_start");
     c.iisph_min_iterations = static_cast<int>(int_at(t, "iisph.min_iterations"));
     c.iisph_max_iterations = static_cast<int>(int_at(t, "iisph.max_iterations"));
     if (c.iisph_min_iterations > c.iisph_max_iterations)

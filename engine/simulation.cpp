@@ -46,8 +46,10 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
         q.omega = cfg_.iisph_omega;
         q.cell_size = d_.cell_size;
         q.boundary_force_factor = cfg_.iisph_lattice_volume ? 2 : 1;
+        q.absolute_error = cfg_.iisph_absolute_error;
         implicit_->control.eta = cfg_.iisph_eta;
         implicit_->control.min_iter = cfg_.iisph_min_iterations;
+        implicit_->control.warm_start = cfg_.iisph_warm_start;
         implicit_->control.max_iter = cfg_.iisph_max_iterations;
     }
     eos_.rho0 = cfg_.rho0;

@@ -115,6 +115,21 @@ void Simulation::step_iisph(Real dt) {
                     vsw[i] += dt * hy[i];
                 }
         }
+        if (cfg_.iisph_xsph > 0) {
+            // XSPH viscosity from u^n (a non-pressure term, §5 step 2) into v_adv.
+            Real* du = store_.data(RealField::JSx);  // scratch until the Jacobi iteration
+            Real* dv = store_.data(RealField::JSy);
+            kernels::iisph::xsph_velocity_change(n, x, y, u, v, kind, rho, cl, w, prm,
+                                                 cfg_.iisph_xsph, du, dv);
+            Real* usw = store_.data(RealField::Us);
+            Real* vsw = store_.data(RealField::Vs);
+#pragma omp parallel for default(none) firstprivate(n, kind, du, dv, usw, vsw) schedule(static)
+            for (Index i = 0; i < n; ++i)
+                if (kind[i] == kFluid) {
+                    usw[i] += du[i];
+                    vsw[i] += dv[i];
+                }
+        }
         kernels::iisph::advection_terms(n, x, y, us, vs, kind, vb, rho, cl, w, prm, diix, diiy,
                                         rho_adv);
         kernels::iisph::a_ii(n, x, y, kind, vb, rho, diix, diiy, cl, w, prm, aii);

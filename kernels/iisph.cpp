@@ -202,6 +202,7 @@ Real jacobi_iteration(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_R
                       const JacobiScratch& scratch, Real* WCMPS_RESTRICT p_out) {
     validate(w, prm, kNeedMass | kNeedDt);
     const Real m = prm.mass, rho0 = prm.rho0, dt = prm.dt, omega = prm.omega;
+    const bool absolute = prm.absolute_error;
     const Real tiny = kTinyAii * dt * dt * w.inv_h * w.inv_h;
     Real* WCMPS_RESTRICT sx = scratch.sx;
     Real* WCMPS_RESTRICT sy = scratch.sy;
@@ -237,7 +238,7 @@ Real jacobi_iteration(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_R
     // §5 step 8, second pass: sigma_i, then the relaxed Jacobi update and the predicted error.
 #pragma omp parallel for default(none)                                                            \
     firstprivate(n, x, y, kind, vb, rho, dii_x, dii_y, rho_adv, aii, p_in, cells, w, m, rho0, dt, \
-                 omega, tiny, sx, sy, err, p_out) schedule(static)
+                 omega, tiny, sx, sy, err, p_out, absolute) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             p_out[i] = err[i] = 0;
@@ -272,7 +273,8 @@ Real jacobi_iteration(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_R
         }
         p_out[i] = pn;
         // Predicted density error rho_i^{l+1} - rho0 = rho_adv + a_ii p^{l+1} + sigma - rho0.
-        err[i] = rho_adv[i] + a * pn + sigma - rho0;
+        const Real e = rho_adv[i] + a * pn + sigma - rho0;
+        err[i] = absolute ? std::abs(e) : e;
     }
     // Averaged over the particles with p > 0 (PySPH; method.md §5 step 8), relative to rho0.
     return average_over_compressed(n, err, p_out, kind) / rho0;
@@ -380,6 +382,36 @@ void boundary_hydrostatic_acceleration(Index n, const Real* WCMPS_RESTRICT x,
         const Real k = Real(1) / (rho[i] * rho[i]);
         ax[i] = -k * gx.sum();
         ay[i] = -k * gy.sum();
+    }
+}
+
+void xsph_velocity_change(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
+                          const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
+                          const std::int32_t* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT rho,
+                          const CellListView& cells, const CubicSpline2D& w, const Params& prm,
+                          Real c, Real* WCMPS_RESTRICT du, Real* WCMPS_RESTRICT dv) {
+    validate(w, prm, kNeedMass);
+    const Real km = -c * prm.mass;
+#pragma omp parallel for default(none) \
+    firstprivate(n, x, y, u, v, kind, rho, cells, w, km, du, dv) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kFluid) {
+            du[i] = dv[i] = 0;
+            continue;
+        }
+        const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
+        detail::Acc sx, sy;
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+                const Real kj = static_cast<Real>(kind[j]);
+                const Real dx = x[j] - xi, dy = y[j] - yi;
+                // Fluid neighbours only (j = i adds 0): the walls act through the pressure.
+                const Real q = kj == Real(kFluid) ? w.masked(dx * dx + dy * dy) / rho[j] : Real(0);
+                sx.v[l] += (ui - u[j]) * q;
+                sy.v[l] += (vi - v[j]) * q;
+            });
+        du[i] = km * sx.sum();
+        dv[i] = km * sy.sum();
     }
 }
 

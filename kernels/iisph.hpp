@@ -122,6 +122,12 @@ struct Params {
     /// walls, V_b = m/rho0): with k_b = 1 there, uniform pressure would push the first fluid
     /// row into the wall, since sum_b grad W_ib = -sum_j grad W_ij on a full lattice.
     Real boundary_force_factor = 1;
+    /// Stop measure of the Jacobi iteration: true, the mean of |err_i| over the particles with
+    /// p > 0; false, the signed mean of err_i (Ihmsen et al. 2014). With the signed mean the
+    /// expanding particles next to the surface (p > 0, err < 0) cancel the compressed rows over
+    /// the floor: in a still tank (README, comparators) the test passed after 2 iterations with
+    /// the bottom pressure at 5-25 % of hydrostatic, and the tank sloshed at up to 2.6 m/s.
+    bool absolute_error = true;
 };
 
 /// Boundary volumes of Akinci et al. (2012), method.md §5 "Boundary":
@@ -167,7 +173,8 @@ inline constexpr Real kTinyAii = 1e-9;  ///< in units of dt^2 / h^2
 struct JacobiScratch {
     Real* sx;   ///< S_i = sum_j d_ij p_j, x component [m] (step 8, first pass)
     Real* sy;   ///< y component [m]
-    Real* err;  ///< predicted density error rho_i^{l+1} - rho0 of fluid i [kg/m^3]; 0 elsewhere
+    Real* err;  ///< predicted density error rho_i^{l+1} - rho0 of fluid i (or its absolute
+                ///< value, Params::absolute_error) [kg/m^3]; 0 elsewhere
 };
 
 /// One relaxed Jacobi iteration, method.md §5 step 8, in two neighbour passes:
@@ -176,10 +183,12 @@ struct JacobiScratch {
 ///                     + sum_b Psi_b S_i.grad W_ib,
 ///           p_i^{l+1} = max(0, (1 - omega) p_i^l + omega/a_ii (rho0 - rho_adv_i - sigma_i)),
 ///           p^{l+1} = 0 where |a_ii| <= kTinyAii dt^2/h^2,
-///           err_i = rho_adv_i + a_ii p_i^{l+1} + sigma_i - rho0 (all fluid i).
+///           err_i = rho_adv_i + a_ii p_i^{l+1} + sigma_i - rho0 (all fluid i), or its absolute
+///           value with Params::absolute_error.
 /// Reads p_in, writes p_out (distinct arrays: a pure Jacobi sweep). Boundary entries of p_in
 /// are ignored (the boundary mirrors p_i) and those of p_out are set to 0.
-/// Returns the average of err_i / rho0 over the fluid particles with p_i^{l+1} > 0 (0 if none),
+/// Returns the average of err_i / rho0 (or |err_i| / rho0) over the fluid particles with
+/// p_i^{l+1} > 0 (0 if none),
 /// summed in a fixed order.
 Real jacobi_iteration(Index n, const Real* x, const Real* y, const std::int32_t* kind,
                       const Real* vb, const Real* rho, const Real* dii_x, const Real* dii_y,
@@ -233,6 +242,16 @@ void boundary_hydrostatic_acceleration(Index n, const Real* x, const Real* y,
                                        const std::int32_t* kind, const Real* vb, const Real* rho,
                                        const CellListView& cells, const CubicSpline2D& w,
                                        const Params& prm, Real g, Real* ax, Real* ay);
+
+/// XSPH viscosity (Schechter & Bridson 2012; the default viscosity of SPlisHSPlasH's IISPH
+/// scenes), a non-pressure term of method.md §5 step 2, as the velocity change of one step:
+///   du_i = -c sum_{j fluid} (m / rho_j) (u_i - u_j) W_ij                              [m/s]
+/// for fluid i (boundary entries 0); c [1] is the XSPH coefficient. It conserves momentum
+/// (pairwise antisymmetric up to rho_i/rho_j) and damps the velocity noise between
+/// neighbours that the density constraint alone leaves undamped.
+void xsph_velocity_change(Index n, const Real* x, const Real* y, const Real* u, const Real* v,
+                          const std::int32_t* kind, const Real* rho, const CellListView& cells,
+                          const CubicSpline2D& w, const Params& prm, Real c, Real* du, Real* dv);
 
 /// Pressure of the boundary particles, for the wall probes and the output only (the solver
 /// mirrors p_i at the boundary, method.md §5 step 9): the Shepard average of the fluid

@@ -48,6 +48,18 @@ def family(name):
     return name
 
 
+METHOD_NAMES = {"wcmps": "WC-MPS", "mps": "implicit MPS", "iisph": "IISPH"}
+METHOD_STYLES = {"wcmps": "-", "mps": "--", "iisph": ":"}
+
+
+def split_family(fam):
+    """'zhou__mps' -> ('zhou', 'mps'); 'zhou' -> ('zhou', 'wcmps') (run_validation.sh names)."""
+    if "__" in fam:
+        case, method = fam.split("__", 1)
+        return case, method
+    return fam, "wcmps"
+
+
 def error_rows(runs):
     rows = []
     for name, s in runs.items():
@@ -55,12 +67,16 @@ def error_rows(runs):
         for q, e in s.get("errors", {}).items():
             if "times" in e:
                 for t in e["times"]:
-                    rows.append(dict(run=name, family=family(name), quantity=f"{q} t={t['t_s']:g} s",
+                    rows.append(dict(run=name, family=family(name), case=split_family(family(name))[0],
+                                     method=split_family(family(name))[1],
+                                     quantity=f"{q} t={t['t_s']:g} s",
                                      q=q, t=t["t_s"], l0=l0, rmse=t["rmse"], norm=t["rmse_over_H"],
                                      lp=None, peak=None, arrival=None, valid=t["valid"],
                                      solution=e.get("solution", ""), wall=s["run"]["wall_time_s"]))
             elif "rmse" in e:
-                rows.append(dict(run=name, family=family(name), quantity=q, q=q, t=None, l0=l0,
+                rows.append(dict(run=name, family=family(name), case=split_family(family(name))[0],
+                                 method=split_family(family(name))[1], quantity=q, q=q, t=None,
+                                 l0=l0,
                                  rmse=e["rmse"], norm=e["rmse_over_norm"],
                                  lp=e.get("rmse_lowpass"), peak=e.get("peak_error_rel"),
                                  arrival=e.get("arrival_error_s"), valid=True,
@@ -76,16 +92,63 @@ def order(l0s, errs):
     return float(np.polyfit(np.log(l0s), np.log(errs), 1)[0])
 
 
+def self_convergence(runs, out, fam, probes, smooth_s=0.0):
+    """Numerical error of each coarser run against the finest one of the same family: RMSE of
+    the probe series over their common time span (probes.csv is sampled uniformly, at the same
+    interval at every resolution). smooth_s > 0: a moving average first (noisy wall pressure).
+    Returns [(probe, [l0...], [rmse vs finest...], order)] with the order of the two coarser
+    runs, log(e1/e2)/log(l0_1/l0_2)."""
+    members = sorted((n for n in runs if family(n) == fam),
+                     key=lambda n: -runs[n]["derived"]["l0_m"])
+    if len(members) < 3:
+        return []
+    series = {}
+    for n in members:
+        h, d = read_csv(os.path.join(out, n, "probes.csv"))
+        series[n] = (h, d)
+    res = []
+    hf, df = series[members[-1]]
+    for probe in probes:
+        col = [c for c in hf if c.startswith(probe + "_")]
+        if not col:
+            continue
+        col = col[0]
+
+        def values(n):
+            h, d = series[n]
+            v = d[:, h.index(col)]
+            if smooth_s > 0:
+                k = max(1, int(round(smooth_s / (d[1, 0] - d[0, 0]))))
+                v = np.convolve(v, np.ones(k) / k, mode="same")
+            return d[:, 0], v
+
+        tf, vf = values(members[-1])
+        l0s, errs = [], []
+        for n in members[:-1]:
+            t, v = values(n)
+            m = min(len(t), len(tf))
+            errs.append(float(np.sqrt(np.mean((v[:m] - np.interp(t[:m], tf, vf)) ** 2))))
+            l0s.append(runs[n]["derived"]["l0_m"])
+        p = None
+        if len(errs) >= 2 and errs[0] > 0 and errs[1] > 0:
+            p = math.log(errs[0] / errs[1]) / math.log(l0s[0] / l0s[1])
+        res.append((probe, l0s, errs, runs[members[-1]]["derived"]["l0_m"], p))
+    return res
+
+
 def fmt(v, f="{:.4g}"):
     return "" if v is None else f.format(v)
 
 
 def plot_series(runs, fam, probes, fname, title, out, t_scale=1.0, v_scale=1.0, xlabel="t [s]",
                 lowpass=False):
-    members = sorted((n for n in runs if family(n) == fam),
-                     key=lambda n: -runs[n]["derived"]["l0_m"])
+    # Every method's runs of the case: WC-MPS as solid lines, the comparators dashed/dotted.
+    members = sorted((n for n in runs if split_family(family(n))[0] == fam),
+                     key=lambda n: (split_family(family(n))[1] != "wcmps",
+                                    split_family(family(n))[1], -runs[n]["derived"]["l0_m"]))
     if not members:
         return None
+    wc = [n for n in members if family(n) == fam]
     fig, axes = plt.subplots(len(probes), 1, figsize=(9, 3 * len(probes)), squeeze=False)
     for ax, (probe, label) in zip(axes[:, 0], probes):
         for n in members:
@@ -96,9 +159,11 @@ def plot_series(runs, fam, probes, fname, title, out, t_scale=1.0, v_scale=1.0, 
             if lowpass:
                 k = max(1, int(round(0.01 / (d[1, 0] - d[0, 0]))))
                 v = np.convolve(v, np.ones(k) / k, mode="same")
-            ax.plot(d[:, 0] / t_scale, v / v_scale, lw=1,
-                    label=f"l0 = {s['derived']['l0_m']:.4g} m")
-        s = runs[members[-1]]
+            m = split_family(family(n))[1]
+            ax.plot(d[:, 0] / t_scale, v / v_scale, METHOD_STYLES.get(m, "-."), lw=1,
+                    label=f"{METHOD_NAMES.get(m, m)}, l0 = {s['derived']['l0_m']:.4g} m")
+        ref_run = (wc or members)[-1]
+        s = runs[ref_run]
         for p in s["probes"]:
             if p["name"] == probe and p["reference"] and p["reference"] != "shallow_water":
                 _, r = read_csv(os.path.join(s["case"]["case_dir"], p["reference"]))
@@ -107,7 +172,7 @@ def plot_series(runs, fam, probes, fname, title, out, t_scale=1.0, v_scale=1.0, 
                 ax.plot(tr[keep] / t_scale, r[keep, 1] * p["reference_value_scale"] / v_scale, "o",
                         ms=4, mfc="none", color="tab:red", label="experiment")
             if p["name"] == probe and p["reference"] == "shallow_water":
-                ha, da = read_csv(os.path.join(out, members[-1], "analytic.csv"))
+                ha, da = read_csv(os.path.join(out, ref_run, "analytic.csv"))
                 ax.plot(da[:, 0] / t_scale, da[:, ha.index(p["column"])] / v_scale, "k--", lw=1,
                         label=s["errors"][probe]["solution"])
         ax.set_ylabel(label)
@@ -231,11 +296,14 @@ def plot_janosi(runs, out, fname):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", help="folder with one sub-folder per run")
+    ap.add_argument("--note", default="", help="a remark on these runs, printed under the title")
     a = ap.parse_args()
     runs = load_runs(a.runs)
     if not runs:
         print("no runs found in " + a.runs, file=sys.stderr)
         return 1
+    failed = {n: s for n, s in runs.items() if s["status"] != "completed"}
+    runs = {n: s for n, s in runs.items() if n not in failed}
     rows = error_rows(runs)
     lines = ["# wcmps validation report", "",
              "Generated by `tools/validation_report.py` from the runs of `tools/run_validation.sh`. "
@@ -244,38 +312,100 @@ def main():
              "Zhou 1999 and Martin & Moyce 1952 are compared with the experiments; LaRocque 2013 and "
              "Janosi 2004 with the shallow-water solutions (Ritter, Stoker) where they hold "
              "(the case READMEs). Low-passed: zero-phase 4th-order Butterworth at 20 Hz.", ""]
-    failed = [n for n, s in runs.items() if s["status"] != "completed"]
+    if a.note:
+        lines += ["**Note on these runs:** " + a.note, ""]
     if failed:
-        lines += ["**Runs that did not complete:** " + ", ".join(failed), ""]
+        # A failed run keeps its partial results in <name>.failed/ (the engine's rule); its
+        # errors are not tabulated.
+        lines += ["## Runs that did not complete", "",
+                  "| run | failure | at t [s] | message |", "|---|---|---|---|"]
+        for n, s in sorted(failed.items()):
+            f = s.get("failure") or {}
+            msg = str(f.get("message", s["status"])).replace("|", "/")
+            lines.append(f"| {n} | {f.get('kind', s['status'])} | {fmt(f.get('t_s'), '{:.3f}')} "
+                         f"| {msg} |")
+        lines.append("")
     lines += ["## Errors", "",
-              "| case | quantity | l0 [m] | RMSE | RMSE/H | low-passed RMSE | peak error | arrival error [s] | paper | reference | wall time [s] |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for r in sorted(rows, key=lambda r: (r["family"], r["quantity"], -r["l0"])):
+              "| case | method | quantity | l0 [m] | RMSE | RMSE/H | low-passed RMSE | peak error | arrival error [s] | paper | reference | wall time [s] |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    mkey = {"wcmps": 0, "mps": 1, "iisph": 2}
+    for r in sorted(rows, key=lambda r: (r["case"], r["quantity"], mkey.get(r["method"], 9),
+                                         -r["l0"])):
         paper = ""
-        if r["family"] == "larocque_h0.25" and r["t"] is not None:
+        if r["case"] == "larocque_h0.25" and r["t"] is not None:
             paper = fmt(PAPER.get((r["q"], r["t"])))
         flag = "" if r["valid"] else " (outside the validity window)"
-        lines.append(f"| {r['family']} | {r['quantity']}{flag} | {r['l0']:.4g} | {fmt(r['rmse'])} | "
+        lines.append(f"| {r['case']} | {METHOD_NAMES.get(r['method'], r['method'])} | "
+                     f"{r['quantity']}{flag} | {r['l0']:.4g} | {fmt(r['rmse'])} | "
                      f"{fmt(r['norm'], '{:.3g}')} | {fmt(r['lp'])} | "
                      f"{fmt(r['peak'], '{:+.1%}')} | {fmt(r['arrival'], '{:+.3f}')} | {paper} | "
                      f"{r['solution']} | {r['wall']:.0f} |")
     lines += ["", "## Observed order of convergence", "",
               "Least-squares slope of log(RMSE) against log(l0) over the resolutions run "
               "(positive: the error falls as l0 falls).", "",
-              "| case | quantity | l0 [m] | RMSE | order |", "|---|---|---|---|---|"]
+              "| case | method | quantity | l0 [m] | RMSE | order |", "|---|---|---|---|---|---|"]
     groups = {}
     for r in rows:
         groups.setdefault((r["family"], r["quantity"]), []).append(r)
-    for (fam, q), rs in sorted(groups.items()):
+    for (fam, q), rs in sorted(groups.items(),
+                               key=lambda kv: (split_family(kv[0][0])[0], kv[0][1],
+                                               mkey.get(split_family(kv[0][0])[1], 9))):
         rs = sorted(rs, key=lambda r: -r["l0"])
         if len(rs) < 2:
             continue
         p = order([r["l0"] for r in rs], [r["rmse"] for r in rs])
         l0s = ", ".join("{:.4g}".format(r["l0"]) for r in rs)
         errs = ", ".join(fmt(r["rmse"]) for r in rs)
-        lines.append(f"| {fam} | {q} | {l0s} | {errs} | {fmt(p, '{:.2f}')} |")
-    lines += ["", "## Figures", ""]
+        case, m = split_family(fam)
+        lines.append(f"| {case} | {METHOD_NAMES.get(m, m)} | {q} | {l0s} | {errs} | "
+                     f"{fmt(p, '{:.2f}')} |")
+    # Methods side by side at each resolution that more than one method ran (issue 6).
+    side = {}
+    for r in rows:
+        side.setdefault((r["case"], r["quantity"], r["l0"]), {})[r["method"]] = r
+    shared = {k: v for k, v in side.items() if len(v) > 1}
+    if shared:
+        ms = sorted({m for v in shared.values() for m in v}, key=lambda m: mkey.get(m, 9))
+        lines += ["", "## Methods side by side", "",
+                  "RMSE of each method on the same particles, walls, neighbour search and probes "
+                  "(`solver.method`), with the wall time in brackets [s]; the smaller error in "
+                  "bold.", "",
+                  "| case | quantity | l0 [m] | " + " | ".join(METHOD_NAMES.get(m, m) for m in ms)
+                  + " |", "|---|---|---|" + "---|" * len(ms)]
+        wins = {m: 0 for m in ms}
+        for (case, q, l0), v in sorted(shared.items(), key=lambda kv: (kv[0][0], kv[0][1],
+                                                                        -kv[0][2])):
+            best = min(v, key=lambda m: v[m]["rmse"])
+            wins[best] += 1
+            cells = []
+            for m in ms:
+                if m not in v:
+                    cells.append("")
+                    continue
+                e = fmt(v[m]["rmse"])
+                cells.append((f"**{e}**" if m == best else e) + f" ({v[m]['wall']:.0f})")
+            lines.append(f"| {case} | {q} | {l0:.4g} | " + " | ".join(cells) + " |")
+        lines += ["", "Smaller error: " + ", ".join(f"{METHOD_NAMES.get(m, m)} {wins[m]}"
+                                                    for m in ms) + f" of {len(shared)}."]
     out = a.runs
+    # Self-convergence: how far each run is from the finest one of its family. Where the error
+    # against an experiment does not fall with l0 (Martin & Moyce's front, Zhou's H1), this
+    # tells whether the solution itself converges, and the experiment lies elsewhere.
+    sc_rows = []
+    for fam, probes, smooth in (("martin_moyce", ("front", "height"), 0.0),
+                                ("zhou", ("H1", "H2", "P"), 0.01)):
+        for probe, l0s, errs, l0f, p in self_convergence(runs, out, fam, probes, smooth):
+            sc_rows.append(f"| {fam} | {probe} | {', '.join('{:.4g}'.format(v) for v in l0s)} | "
+                           f"{l0f:.4g} | {', '.join(fmt(e) for e in errs)} | "
+                           f"{fmt(p, '{:.2f}')} |")
+    if sc_rows:
+        lines += ["", "## Self-convergence (WC-MPS)", "",
+                  "RMSE of each coarser run's probe series against the finest run's, over the "
+                  "whole run (SI units; the Zhou pressure after a 10 ms moving average), and the "
+                  "order from the two coarser runs (positive: the solution converges).", "",
+                  "| case | probe | l0 [m] | finest l0 [m] | RMSE against the finest | order |",
+                  "|---|---|---|---|---|---|"] + sc_rows
+    lines += ["", "## Figures", ""]
     mm_ts = 0.0763262
     figs = [
         plot_series(runs, "martin_moyce", [("front", "Z = x / a"), ("height", "H = h / a")],

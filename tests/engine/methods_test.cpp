@@ -135,6 +135,54 @@ TEST(Iisph, IterationEndingFarAboveTheToleranceIsASolverFailure) {
     }
 }
 
+/// Extremes over 0.1 s <= t <= t_end of a still-tank run: the bottom-row pressure over the
+/// hydrostatic one, and the fastest particle [m/s].
+struct TankExtremes {
+    Real p_lo = 1e30, p_hi = -1e30, u_max = 0;
+};
+TankExtremes run_tank(Simulation& sim, Real t_end) {
+    TankExtremes e;
+    while (sim.time() < t_end - 1e-12) {
+        sim.step();
+        if (sim.time() < 0.1) continue;
+        const auto [p, ph] = bottom_row(sim);
+        e.p_lo = std::min(e.p_lo, p / ph);
+        e.p_hi = std::max(e.p_hi, p / ph);
+        e.u_max = std::max(e.u_max, sim.u_max());
+    }
+    return e;
+}
+
+TEST(Iisph, StillTankHoldsHydrostaticPressureFor1s) {
+    // The defaults (mean |density error| <= 0.01 %, XSPH 0.05, warm start 0.5): runs of this
+    // tank kept the bottom row at 0.93-1.09 of rho0 g (H - y) and the fastest particle below
+    // 0.17 m/s over 0.1-2 s (implicit MPS and WC-MPS: 0.11-0.21 m/s). Bounds: +-15 % and
+    // 0.3 m/s, the implicit-MPS test's speed bound.
+    Simulation sim(load_case_text(kStill, "still", ".", {"solver.method=iisph"}));
+    const TankExtremes e = run_tank(sim, 1.0);
+    EXPECT_GT(e.p_lo, 0.85);
+    EXPECT_LT(e.p_hi, 1.15);
+    EXPECT_LT(e.u_max, 0.3);
+    // The iteration converges in the normal way: 36 iterations per step on average here (2 of
+    // 1000 steps reached the cap of 100 with an error below 10 eta, which the engine accepts).
+    EXPECT_LT(double(sim.solver_stats().iterations) / double(sim.solver_stats().solves), 60);
+}
+
+TEST(Iisph, PapersStopTestLetsTheStillTankSlosh) {
+    // Why the defaults differ from Ihmsen et al. (2014): with their signed mean error and
+    // eta = 0.1 % the stop test passes after 2-4 iterations while the rows over the floor are
+    // compressed (expanding particles near the surface cancel them), and the same tank sloshes:
+    // measured 0.05-3.4 of hydrostatic at the bottom and up to 2.2 m/s within 1 s, with or
+    // without XSPH. Asserted with margin: the bottom row leaves +-50 % and a particle passes
+    // 0.5 m/s.
+    Simulation sim(
+        load_case_text(kStill, "still", ".",
+                       {"solver.method=iisph", "iisph.error_measure=signed", "iisph.eta=1e-3"}));
+    const TankExtremes e = run_tank(sim, 1.0);
+    EXPECT_TRUE(e.p_lo < 0.5 || e.p_hi > 1.5) << e.p_lo << " - " << e.p_hi;
+    EXPECT_GT(e.u_max, 0.5);
+}
+
 TEST(Methods, ImplicitStepsAreIndependentOfTheThreadCount) {
     // Gather-form kernels, a row-parallel matrix assembly and Eigen's row-wise products: the
     // state after 20 steps must be bitwise the same on 1 and 2 threads.

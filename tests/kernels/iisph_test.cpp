@@ -332,9 +332,28 @@ TEST(IisphAlgebra, TermsMatchBruteForceAndTheResidualIsTheDensityChangeOfThePres
                     sc.w, prm, dx.data(), dy.data(), radv.data());
     a_ii(n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data(), dx.data(), dy.data(), cv, sc.w, prm,
          aii.data());
+    // The signed error, from which sigma_i is recovered below; the absolute measure (the
+    // engine's default stop test) must be its absolute value, and leave p alone.
+    Params signed_prm = prm;
+    signed_prm.absolute_error = false;
     jacobi_iteration(n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data(), dx.data(), dy.data(),
-                     radv.data(), aii.data(), p.data(), cv, sc.w, prm,
+                     radv.data(), aii.data(), p.data(), cv, sc.w, signed_prm,
                      {sx.data(), sy.data(), err.data()}, pout.data());
+    {
+        std::vector<Real> err_abs = sc.zeros(), pout_abs = sc.zeros();
+        Params abs_prm = prm;
+        abs_prm.absolute_error = true;
+        jacobi_iteration(n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data(), dx.data(), dy.data(),
+                         radv.data(), aii.data(), p.data(), cv, sc.w, abs_prm,
+                         {sx.data(), sy.data(), err_abs.data()}, pout_abs.data());
+        int negative = 0;
+        for (std::size_t i = 0; i < un; ++i) {
+            EXPECT_EQ(err_abs[i], std::abs(err[i]));
+            EXPECT_EQ(pout_abs[i], pout[i]);
+            negative += err[i] < 0 ? 1 : 0;
+        }
+        EXPECT_GT(negative, 0);  // the scene has expanding particles: the two measures differ
+    }
     pressure_acceleration(n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data(), p.data(), cv, sc.w,
                           prm, ax.data(), ay.data());
 
@@ -434,6 +453,59 @@ TEST(IisphAlgebra, FluidPressureForcesConserveMomentum) {
     EXPECT_GT(mag, 0.0);
     EXPECT_NEAR(fx / mag, 0.0, 1e-13);
     EXPECT_NEAR(fy / mag, 0.0, 1e-13);
+}
+
+TEST(IisphViscosity, XsphLeavesARigidTranslationAloneAndConservesMomentum) {
+    // du_i = -c sum_j (m/rho_j) (u_i - u_j) W_ij: zero for a uniform velocity; with equal
+    // densities the pair terms are antisymmetric, so sum_i m du_i = 0 to round-off. On a pair
+    // at distance l0 (no other neighbour) it is -c (m/rho) (u_i - u_j) W(l0) exactly.
+    Scene sc;
+    for (int b = 0; b < 10; ++b)
+        for (int a = 0; a < 10; ++a)
+            sc.add(Kind::Fluid, a, b);
+    sc.add(Kind::Wall, -1, 0);  // boundary neighbours do not take part
+    sc.jitter(0.3, 4);
+    sc.sort();
+    const CellListView cv = sc.cl.view();
+    std::vector<Real> u(sc.un(), 0.7), v(sc.un(), -0.2), rho(sc.un(), kRho0), du = sc.zeros(),
+                                                                              dv = sc.zeros();
+    xsph_velocity_change(sc.n(), sc.x(), sc.y(), u.data(), v.data(), sc.kind(), rho.data(), cv,
+                         sc.w, sc.prm, 0.05, du.data(), dv.data());
+    for (std::size_t i = 0; i < sc.un(); ++i) {
+        EXPECT_EQ(du[i], 0.0);
+        EXPECT_EQ(dv[i], 0.0);
+    }
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<Real> d(-1.0, 1.0);
+    for (std::size_t i = 0; i < sc.un(); ++i) {
+        u[i] = d(rng);
+        v[i] = d(rng);
+    }
+    xsph_velocity_change(sc.n(), sc.x(), sc.y(), u.data(), v.data(), sc.kind(), rho.data(), cv,
+                         sc.w, sc.prm, 0.05, du.data(), dv.data());
+    Real px = 0, py = 0, mag = 0;
+    for (std::size_t i = 0; i < sc.un(); ++i) {
+        px += du[i];
+        py += dv[i];
+        mag += std::abs(du[i]) + std::abs(dv[i]);
+    }
+    EXPECT_GT(mag, 0.0);
+    EXPECT_NEAR(px / mag, 0.0, 1e-14);
+    EXPECT_NEAR(py / mag, 0.0, 1e-14);
+
+    Scene pair;
+    pair.add(Kind::Fluid, 0, 0);
+    pair.add(Kind::Fluid, 1, 0);
+    pair.sort();
+    std::vector<Real> u2 = {1.0, 0.0}, v2 = {0.0, 0.0}, r2(2, kRho0), du2(2), dv2(2);
+    // The sort may have swapped the two: set u from the positions.
+    if (pair.x()[0] > pair.x()[1]) std::swap(u2[0], u2[1]);
+    xsph_velocity_change(pair.n(), pair.x(), pair.y(), u2.data(), v2.data(), pair.kind(), r2.data(),
+                         pair.cl.view(), pair.w, pair.prm, 0.05, du2.data(), dv2.data());
+    const Real w1 = pair.w.masked(kL0 * kL0);
+    const std::size_t left = pair.x()[0] < pair.x()[1] ? 0 : 1;
+    EXPECT_NEAR(du2[left], -0.05 * pair.prm.mass / kRho0 * w1, 1e-15);
+    EXPECT_NEAR(du2[1 - left], 0.05 * pair.prm.mass / kRho0 * w1, 1e-15);
 }
 
 TEST(IisphAlgebra, RejectsACellSmallerThanTheSupportAndBadParameters) {
