@@ -40,16 +40,29 @@ static void BM_WholeStepMethod(benchmark::State& state) {
         {"particles.spacing=" + std::to_string(l0), "time.end=100", method[state.range(2)]});
     Simulation sim(c);
     sim.keep_last_good(false);
-    for (int k = 0; k < 20; ++k)
-        sim.step();
+    // A method that stops on this scene (IISPH at 10^5: its iteration cap in the first steps
+    // of the collapse) is reported as a skipped benchmark with the engine's message.
+    try {
+        for (int k = 0; k < 20; ++k)
+            sim.step();
+    } catch (const std::exception& e) {
+        state.SkipWithError(e.what());
+        return;
+    }
     const PhaseTimes t0 = sim.phase_times();
     const long s0 = sim.steps();
     const long long it0 = sim.solver_stats().iterations;
     double dt_sum = 0;
     for (auto _ : state) {
-        sim.step();
+        try {
+            sim.step();
+        } catch (const std::exception& e) {
+            state.SkipWithError(e.what());
+            break;
+        }
         dt_sum += sim.last_dt();
     }
+    if (sim.steps() == s0) return;
     const double steps = static_cast<double>(sim.steps() - s0);
     const PhaseTimes& t1 = sim.phase_times();
     state.counters["particles"] = sim.particles().size();
