@@ -666,10 +666,6 @@ void Simulation::collide(Real dt, Real disp2b, Real shift2) {
     targets_.clear();
     for (Index i = 0; i < n; ++i)
         if (kind[i] == kFluid && (!flags_valid || near[i])) targets_.push_back(i);
-    // No flagged particle: nothing can collide. The kernel must not be called then, since a
-    // null target list (the data() of an empty vector) means "every particle" to it: that
-    // full pass cost 120 ns per particle-step at 10^6 particles, 40 % of the step.
-    if (targets_.empty()) return;
     Real* du = store_.data(RealField::DU);
     Real* dv = store_.data(RealField::DV);
     collisions_ += kernels::collision(n, x, y, u, v, kind, store_.data(RealField::WallNx),

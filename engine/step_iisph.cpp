@@ -100,35 +100,30 @@ void Simulation::step_iisph(Real dt) {
         ScopedTimer tm(times_.iisph_setup);
         boundary_volumes(vb);
         kernels::iisph::density(n, x, y, kind, vb, cl, w, prm, rho);
-        if (prm.boundary_force_factor == 2) {
-            // The hydrostatic part of the mirrored boundary pressure, a non-pressure term.
-            Real* hx = store_.data(RealField::JSx);  // scratch until the Jacobi iteration
-            Real* hy = store_.data(RealField::JSy);
-            kernels::iisph::boundary_hydrostatic_acceleration(n, x, y, kind, vb, rho, cl, w, prm,
-                                                              cfg_.g, hx, hy);
-            Real* usw = store_.data(RealField::Us);
-            Real* vsw = store_.data(RealField::Vs);
-#pragma omp parallel for default(none) firstprivate(n, kind, hx, hy, usw, vsw, dt) schedule(static)
+        // Non-pressure terms that need rho (§5 step 2) go into v_adv: v_adv += f (ax, ay).
+        Real* sx = store_.data(RealField::JSx);  // scratch until the Jacobi iteration
+        Real* sy = store_.data(RealField::JSy);
+        Real* usw = store_.data(RealField::Us);
+        Real* vsw = store_.data(RealField::Vs);
+        const auto add_to_v_adv = [&](Real f) {
+#pragma omp parallel for default(none) firstprivate(n, kind, sx, sy, usw, vsw, f) schedule(static)
             for (Index i = 0; i < n; ++i)
                 if (kind[i] == kFluid) {
-                    usw[i] += dt * hx[i];
-                    vsw[i] += dt * hy[i];
+                    usw[i] += f * sx[i];
+                    vsw[i] += f * sy[i];
                 }
+        };
+        if (prm.boundary_force_factor == 2) {
+            // The hydrostatic part of the mirrored boundary pressure [m/s^2].
+            kernels::iisph::boundary_hydrostatic_acceleration(n, x, y, kind, vb, rho, cl, w, prm,
+                                                              cfg_.g, sx, sy);
+            add_to_v_adv(dt);
         }
         if (cfg_.iisph_xsph > 0) {
-            // XSPH viscosity from u^n (a non-pressure term, §5 step 2) into v_adv.
-            Real* du = store_.data(RealField::JSx);  // scratch until the Jacobi iteration
-            Real* dv = store_.data(RealField::JSy);
+            // XSPH viscosity from u^n, a velocity change [m/s].
             kernels::iisph::xsph_velocity_change(n, x, y, u, v, kind, rho, cl, w, prm,
-                                                 cfg_.iisph_xsph, du, dv);
-            Real* usw = store_.data(RealField::Us);
-            Real* vsw = store_.data(RealField::Vs);
-#pragma omp parallel for default(none) firstprivate(n, kind, du, dv, usw, vsw) schedule(static)
-            for (Index i = 0; i < n; ++i)
-                if (kind[i] == kFluid) {
-                    usw[i] += du[i];
-                    vsw[i] += dv[i];
-                }
+                                                 cfg_.iisph_xsph, sx, sy);
+            add_to_v_adv(Real(1));
         }
         kernels::iisph::advection_terms(n, x, y, us, vs, kind, vb, rho, cl, w, prm, diix, diiy,
                                         rho_adv);

@@ -14,7 +14,10 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
                     const Real* WCMPS_RESTRICT wall_ny, const CellListView& cells, Real distance,
                     Real restitution, Real* WCMPS_RESTRICT du, Real* WCMPS_RESTRICT dv,
                     const Index* targets, Index n_targets) {
-    const Index count_i = targets ? n_targets : n;
+    // The count, not the pointer, says whether a list is given: an empty list's data() may be
+    // null, and it must mean "no target", not "every particle".
+    const bool listed = n_targets >= 0;
+    const Index count_i = listed ? n_targets : n;
     const Real dc2 = distance * distance;
     const Real reach2 = 4 * dc2;  // wall-layer neighbours within 2 d_c (= l0 by default)
     const Real c_fluid = Real(0.5) * (1 + restitution);
@@ -22,14 +25,14 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
     long long pairs = 0;
     // The pair count is summed per thread and added atomically: a reduction clause on the
     // parallel loop keeps GCC 12 from vectorising the inner block loop.
-#pragma omp parallel default(none)                                                           \
-    firstprivate(count_i, targets, x, y, u, v, kind, wall_nx, wall_ny, cells, distance, dc2, \
-                 reach2, c_fluid, c_wall, restitution, du, dv) shared(pairs)
+#pragma omp parallel default(none)                                                              \
+    firstprivate(count_i, listed, targets, x, y, u, v, kind, wall_nx, wall_ny, cells, distance, \
+                 dc2, reach2, c_fluid, c_wall, restitution, du, dv) shared(pairs)
     {
         long long mine = 0;
 #pragma omp for schedule(static)
         for (Index k = 0; k < count_i; ++k) {
-            const Index i = targets ? targets[k] : k;
+            const Index i = listed ? targets[k] : k;
             if (kind[i] != kFluid) {
                 du[i] = dv[i] = 0;
                 continue;

@@ -28,12 +28,13 @@
 namespace wcmps::kernels {
 
 /// Velocity changes du, dv [m/s] of fluid particles (0 for others).
-/// Returns the number of colliding pairs seen from fluid targets. If `targets` is given, only
-/// the `n_targets` particles it lists are computed (du, dv of the others are not written).
+/// Returns the number of colliding pairs seen from fluid targets. With n_targets < 0 (the
+/// default) every particle is a target; with n_targets >= 0 only the n_targets particles that
+/// `targets` lists are computed, none for an empty list (du, dv of the others are not written).
 long long collision(Index n, const Real* x, const Real* y, const Real* u, const Real* v,
                     const std::int32_t* kind, const Real* wall_nx, const Real* wall_ny,
                     const CellListView& cells, Real distance, Real restitution, Real* du, Real* dv,
-                    const Index* targets = nullptr, Index n_targets = 0);
+                    const Index* targets = nullptr, Index n_targets = -1);
 
 /// Parameters of the dynamic pair-wise collision (DPC) of Jandaghian et al. 2021 (method.md §4.4).
 struct DpcParams {

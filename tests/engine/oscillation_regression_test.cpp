@@ -8,6 +8,7 @@
 //   WCMPS_RECORD=1 build/release/tests/test_engine_oscillation_regression
 #include "engine/case_loader.hpp"
 #include "engine/run.hpp"
+#include "tests/support/cases.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -29,22 +30,9 @@ namespace wcmps {
 namespace {
 const std::string kBaselines = std::string(WCMPS_SOURCE_DIR) + "/tests/baselines/oscillation.json";
 
-const std::string kStill = R"(
-[case]
-name = "still_tank"
-[tank]
-length = 0.4
-height = 0.4
-[water.w]
-x_min = 0.0
-x_max = 0.4
-y_max = 0.3
-[particles]
-spacing = 0.01
-[eos]
-sound_speed = 20.0
-[time]
-end = 1.5
+/// The shared still tank (tests/support/cases.hpp) run to 1.5 s, with a wall-pressure probe
+/// near its bottom and the hydrostatic statistics over 0.5-1.5 s.
+const std::string kStill = test::kStillTank + R"(
 [output]
 snapshot_interval = 0.1
 [oscillation]
@@ -105,7 +93,8 @@ struct Runs {
             values["zhou_c0_" + c0] = stats(s, "P");
             if (c0 == "35") zhou35 = s;
         }
-        values["still_tank"] = stats(run(load_case_text(kStill, "still", "."), "still"), "bottom");
+        values["still_tank"] =
+            stats(run(load_case_text(kStill, "still", ".", {"time.end=1.5"}), "still"), "bottom");
     }
 };
 const Runs& runs() {

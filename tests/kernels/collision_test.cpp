@@ -16,6 +16,14 @@ struct Pair {
     CellGrid grid{-1, -1, 1, 1, 0.05, CellOrder::Morton};
     CellList cl;
     void sort() { cl.sort_and_build(grid, s, s.data(RealField::X), s.data(RealField::Y)); }
+    /// Two fluid particles 4 mm apart approaching at 1 m/s each, sorted.
+    void head_on() {
+        s.append(Kind::Fluid, 0.0, 0.0, -1);
+        s.append(Kind::Fluid, 0.004, 0.0, -1);
+        s.data(RealField::U)[0] = 1.0;
+        s.data(RealField::U)[1] = -1.0;
+        sort();
+    }
     long long run(Real dist, Real e, std::vector<Real>& du, std::vector<Real>& dv) {
         du.assign(static_cast<std::size_t>(s.size()), 0);
         dv.assign(du.size(), 0);
@@ -28,11 +36,7 @@ struct Pair {
 
 TEST(Collision, HeadOnPairReversesApproachWithRestitution) {
     Pair p;
-    p.s.append(Kind::Fluid, 0.0, 0.0, -1);
-    p.s.append(Kind::Fluid, 0.004, 0.0, -1);
-    p.s.data(RealField::U)[0] = 1.0;
-    p.s.data(RealField::U)[1] = -1.0;
-    p.sort();
+    p.head_on();
     std::vector<Real> du, dv;
     EXPECT_EQ(p.run(0.005, 0.2, du, dv), 2);
     const Real* u = p.s.data(RealField::U);
@@ -43,6 +47,26 @@ TEST(Collision, HeadOnPairReversesApproachWithRestitution) {
     EXPECT_NEAR(ua + ub, 0.0, 1e-14);        // momentum conserved
     EXPECT_NEAR(ub - ua, 0.2 * 2.0, 1e-14);  // separating at e times the approach speed
     EXPECT_NEAR(dv[0], 0.0, 1e-15);
+}
+
+TEST(Collision, AnEmptyTargetListComputesNothing) {
+    // The head-on pair of the test above, with an empty target list (null data, as an empty
+    // vector gives): no pair is counted and du, dv are not written. With every particle as
+    // target (the default), the same call counts both.
+    Pair p;
+    p.head_on();
+    std::vector<Real> du(2, 7.0), dv(2, 7.0);
+    const std::vector<Index> none;
+    EXPECT_EQ(collision(p.s.size(), p.s.data(RealField::X), p.s.data(RealField::Y),
+                        p.s.data(RealField::U), p.s.data(RealField::V), p.s.data(IntField::Kind),
+                        p.s.data(RealField::WallNx), p.s.data(RealField::WallNy), p.cl.view(),
+                        0.005, 0.2, du.data(), dv.data(), none.data(), 0),
+              0);
+    for (std::size_t i = 0; i < 2; ++i) {
+        EXPECT_EQ(du[i], 7.0);
+        EXPECT_EQ(dv[i], 7.0);
+    }
+    EXPECT_EQ(p.run(0.005, 0.2, du, dv), 2);
 }
 
 TEST(Collision, SeparatingOrDistantPairsAreUntouched) {
