@@ -121,6 +121,7 @@ struct CaseConfig {
     // Pressure-oscillation remedies (method.md §4), independent switches.
     bool pnd_continuity = false;      ///< evolve the fluid PND by the continuity equation
     Real pnd_diffusion = 0.1;         ///< delta of the PND diffusion (continuity mode) [1]
+    bool pnd_kernel_rate = true;      ///< continuity PND advanced by the exact kernel rate
     Real shifting = 0;                ///< Fickian shifting coefficient A (0: off) [1]
     bool corrected_gradient = false;  ///< corrective-matrix pressure gradient
     Real pressure_smoothing = 0;      ///< kappa of the hydrostatic-corrected Shepard smoothing
@@ -128,6 +129,7 @@ struct CaseConfig {
     bool av_compressive_only = true;  ///< acoustic viscosity on approaching pairs only
     Real dpc = 0;                     ///< lambda_c of the dynamic pair-wise collision (0: off) [1]
     Real dpc_distance = 0.85;         ///< reach of the DPC, in l0
+    Real bulk_viscosity = 0;          ///< alpha of the bulk-viscous pressure [1]
 
     Method method = Method::Wcmps;
     // Implicit MPS (method.md §3).

@@ -367,6 +367,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
                        : dp == "none" ? DummyPressure::None
                                       : DummyPressure::Wall;
     c.pnd_continuity = str_at(t, "remedies.pnd") == "continuity";
+    c.pnd_kernel_rate = str_at(t, "remedies.pnd_rate") == "kernel";
     c.pnd_diffusion = real_at(t, "remedies.pnd_diffusion");
     c.shifting = real_at(t, "remedies.shifting");
     c.corrected_gradient = bool_at(t, "remedies.corrected_gradient");
@@ -375,6 +376,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.av_compressive_only = str_at(t, "remedies.artificial_viscosity_pairs") == "approaching";
     c.dpc = real_at(t, "remedies.dpc");
     c.dpc_distance = real_at(t, "remedies.dpc_distance");
+    c.bulk_viscosity = real_at(t, "remedies.bulk_viscosity");
     const std::string method = str_at(t, "solver.method");
     c.method = method == "mps" ? Method::Mps : method == "iisph" ? Method::Iisph : Method::Wcmps;
     const std::string src = str_at(t, "implicit_mps.source");
@@ -415,6 +417,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
                          : c.pressure_smoothing > 0   ? "remedies.pressure_smoothing"
                          : c.artificial_viscosity > 0 ? "remedies.artificial_viscosity"
                          : c.dpc > 0                  ? "remedies.dpc"
+                         : c.bulk_viscosity > 0       ? "remedies.bulk_viscosity"
                                                       : nullptr;
         if (on)
             fail(source, on, "applies to solver.method = \"wcmps\" only (set it to its default)");

@@ -475,6 +475,7 @@ void Simulation::step_wcmps(Real dt) {
                 mo.v = vs;
                 mo.div = store_.data(RealField::DivS);
                 mo.grad_coef = d_.grad_coef;
+                mo.pnd_rate = cfg_.pnd_kernel_rate;
             }
             kernels::number_density_moments(n, xs, ys, kind, cl2, w_, nd, mo);
         } else {
@@ -482,7 +483,10 @@ void Simulation::step_wcmps(Real dt) {
         }
     }
     if (cfg_.pnd_continuity) {
-        // n^{n+1} = n^n + dt [ -n^n div u* + delta l0 c0 (2d/(lambda n0)) sum (n_j - n_i - n^H) w ]
+        // n^{n+1} = n^n + dt [ R + delta l0 c0 (2d/(lambda n0)) sum (n_j - n_i - n^H) w ] with the
+        // rate R = sum w'(r) (r_j - r_i).(u*_j - u*_i) / r, the exact time derivative of the
+        // summation at r* (remedies.pnd_rate = "kernel"), or R = -n^n div u* (method.md §4.2,
+        // "divergence": it drifts from the particles where they are disordered).
         const Real* nc = store_.data(RealField::NC);
         Real* ncs = store_.data(RealField::NCs);
         const Real* dv = store_.data(RealField::DivS);
@@ -493,12 +497,19 @@ void Simulation::step_wcmps(Real dt) {
         // continuity PND is reset to n0, which keeps the cut support from accumulating error.
         const Real* nsum = store_.data(RealField::N);
         const Real n_surf = cfg_.beta * d_.n0, n0 = d_.n0;
+        const bool rate = cfg_.pnd_kernel_rate;  // dv holds dn/dt itself, not div u
 #pragma omp parallel for default(none) \
-    firstprivate(n, kind, nc, ncs, dv, ds, coef, dt, nsum, n_surf, n0) schedule(static)
-        for (Index i = 0; i < n; ++i)
-            ncs[i] = kind[i] != kFluid  ? Real(0)
-                     : nsum[i] < n_surf ? n0
-                                        : nc[i] + dt * (-nc[i] * dv[i] + coef * ds[i]);
+    firstprivate(n, kind, nc, ncs, dv, ds, coef, dt, nsum, n_surf, n0, rate) schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            if (kind[i] != kFluid) {
+                ncs[i] = 0;
+            } else if (nsum[i] < n_surf) {
+                ncs[i] = n0;
+            } else {
+                const Real rate_i = rate ? dv[i] : -nc[i] * dv[i];
+                ncs[i] = nc[i] + dt * (rate_i + coef * ds[i]);
+            }
+        }
     }
     {
         ScopedTimer tm(times_.eos);
@@ -782,6 +793,15 @@ void Simulation::compute_pressure(const Real* ys) {
     kernels::equation_of_state(n, store_.data(RealField::N), store_.data(IntField::Kind), eos_,
                                store_.data(RealField::P), store_.data(IntField::Surface),
                                cfg_.pnd_continuity ? store_.data(RealField::NCs) : nullptr);
+    if (cfg_.bulk_viscosity > 0 && steps_ > 0) {
+        // <div u>_i at r^n from u^n, computed in the predictor's pass (one step of lag).
+        const Real coef = cfg_.rho0 * cfg_.bulk_viscosity * d_.l0 * d_.c0;
+        kernels::bulk_viscous_pressure(
+            n, store_.data(IntField::Kind), store_.data(IntField::Surface),
+            store_.data(RealField::DivU), coef,
+            eos_.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity(),
+            store_.data(RealField::P));
+    }
     if (cfg_.pressure_smoothing > 0 && steps_ > 0) {
         // At r* (xs, ys), with the cell list of the step; the result replaces p.
         Real* p = store_.data(RealField::P);

@@ -60,7 +60,7 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
         }
         const Real xi = x[i], yi = y[i];
         const Real ui = kDiv ? u[i] : Real(0), vi = kDiv ? v[i] : Real(0);
-        detail::Acc nn, gx, gy, sxx, sxy, syy, gux, guy, gvx, gvy;
+        detail::Acc nn, gx, gy, sxx, sxy, syy, gux, guy, gvx, gvy, rate;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
@@ -81,6 +81,7 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
                     guy.v[l] += du * dy;
                     gvx.v[l] += dvv * dx;
                     gvy.v[l] += dvv * dy;
+                    rate.v[l] += g * (dx * (u[j] - ui) + dy * (v[j] - vi));
                 }
             });
         n_out[i] = nn.sum();
@@ -93,6 +94,10 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
         // exact for a linear velocity field also where the support is cut (near the free
         // surface and walls); the plain (d/n0) tr G where M is near singular.
         if constexpr (kDiv) {
+            if (out.pnd_rate) {
+                out.div[i] = rate.sum();
+                continue;
+            }
             const Real a = out.mxx[i], b = out.mxy[i], c = out.myy[i];
             const Real det = a * c - b * b;
             const Real g11 = gux.sum() * out.inv_n0, g12 = guy.sum() * out.inv_n0;

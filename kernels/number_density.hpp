@@ -40,6 +40,12 @@ struct DensityMoments {
     const Real* v = nullptr;
     Real* div = nullptr;
     Real grad_coef = 0;
+    /// With `pnd_rate`, `div` receives instead the exact time derivative of the summation PND
+    /// for the velocities u, v (walls enter with theirs):
+    ///   dn_i/dt = sum_j w'(r_ij) (r_j - r_i).(u_j - u_i) / r_ij                  [1/s]
+    /// A continuity PND advanced with it stays equal to the summation of the particles it
+    /// moves, up to the time error (and whatever else is added), also in a disordered clump.
+    bool pnd_rate = false;
 };
 
 /// Number density of every particle and, for fluid targets, the density gradient (particle

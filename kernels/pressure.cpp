@@ -45,6 +45,17 @@ void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const 
     }
 }
 
+void bulk_viscous_pressure(Index n, const std::int32_t* kind, const std::int32_t* surface,
+                           const Real* div, Real coef, Real p_min, Real* p) {
+#pragma omp parallel for default(none) firstprivate(n, kind, surface, div, coef, p_min, p) \
+    schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kFluid || surface[i]) continue;
+        const Real pi = p[i] - coef * div[i];
+        p[i] = pi > p_min ? pi : p_min;
+    }
+}
+
 void dummy_pressure_from_parent(Index n, const std::int32_t* kind, const std::int32_t* parent,
                                 const Index* index_of_id, const Real* y, Real rho0_g, Real* p) {
     // Reads only wall-layer pressures and writes only dummies: no race.

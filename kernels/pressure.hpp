@@ -37,6 +37,16 @@ Real tait_pressure(Real n_over_n0, const EosParams& eos);
 void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const EosParams& eos,
                        Real* p, std::int32_t* surface, const Real* n_fluid = nullptr);
 
+/// Bulk-viscous pressure (a linear von Neumann-Richtmyer / Landshoff artificial viscosity, added
+/// to the EOS pressure; remedies.bulk_viscosity):
+///   p_i <- max(p_i - rho0 zeta <div u>_i, p_min),   zeta = alpha l0 c0   [Pa]
+/// for fluid particles that are not on the free surface (others keep p). It damps compression
+/// and expansion (the acoustic modes that ring after an impact) but, unlike a pair-wise
+/// Monaghan viscosity, has no shear part: a divergence-free flow (the spreading surge, a
+/// rotation) feels nothing. `coef` = rho0 alpha l0 c0 [Pa s]; p_min = 0 with clipping.
+void bulk_viscous_pressure(Index n, const std::int32_t* kind, const std::int32_t* surface,
+                           const Real* div, Real coef, Real p_min, Real* p);
+
 /// Dummy particles take the pressure of their parent wall-layer particle j, plus the
 /// hydrostatic increment below it where the wall is wetted (method.md §1.7):
 ///   p_i = p_j + rho0 g (y_j - y_i)   if p_j > 0,   else 0                      [Pa]

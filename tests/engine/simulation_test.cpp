@@ -10,8 +10,10 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <string>
 #include <vector>
@@ -222,6 +224,54 @@ TEST(Threads, WholeRunIsIndependentOfTheThreadCount) {
     for (const RealField f : {RealField::X, RealField::Y, RealField::U, RealField::V, RealField::P})
         for (Index i = 0; i < a.size(); ++i)
             ASSERT_EQ(a.data(f)[i], b.data(f)[i]) << info(f).name;
+}
+
+TEST(ContinuityPnd, KernelRateStaysWithTheParticlesWhereTheDivergenceDrifts) {
+    // remedies.pnd = continuity without diffusion on the coarse dam break to 0.5 s (the surge
+    // runs over the dry bed). The continuity PND n_c is advanced from r* with u*, and the
+    // summation n* is taken at the same r*. With the kernel rate (the exact time derivative of
+    // the summation) the two part only where a particle left the surface (reset to n0), by the
+    // collisions and by the time error: the run completes and n_c stays with the particles.
+    // With the corrected MPS divergence n_c drifts where the particles are disordered until a
+    // clump on the bed sits at p = 0 and the run stops (as the Zhou run at l0 = 0.01 m did).
+    auto run = [](Simulation& sim, Real t_end) {
+        while (sim.time() < t_end - 1e-9)
+            sim.step();
+    };
+    auto config = [](const std::string& rate) {
+        return load_case_file(zhou_path(),
+                              {"particles.spacing=0.02", "time.end=0.5", "remedies.pnd=continuity",
+                               "remedies.pnd_diffusion=0", "remedies.pnd_rate=" + rate});
+    };
+    {
+        const CaseConfig c = config("kernel");
+        Simulation sim(c);
+        ASSERT_NO_THROW(run(sim, c.t_end));
+        EXPECT_LT(sim.peak_density_error(), 0.1);
+        const ParticleStore& s = sim.particles();
+        std::vector<Real> d;  // |n_c - n*| / n0 over interior fluid particles
+        for (Index i = 0; i < s.size(); ++i)
+            if (s.data(IntField::Kind)[i] == kFluid && !s.data(IntField::Surface)[i])
+                d.push_back(std::abs(s.data(RealField::NC)[i] - s.data(RealField::N)[i]) /
+                            sim.derived().n0);
+        ASSERT_GT(d.size(), 1000u);
+        std::sort(d.begin(), d.end());
+        // Measured: median 0.0009, 90th percentile 0.0088 (the surface resets, up to
+        // 1 - beta = 0.03, are in the top tenth).
+        EXPECT_LT(d[d.size() / 2], 0.002);
+        EXPECT_LT(d[d.size() * 9 / 10], 0.015);
+    }
+    {
+        const CaseConfig c = config("divergence");
+        Simulation sim(c);
+        try {
+            run(sim, c.t_end);
+            FAIL() << "the divergence rate completed: update this test and the key's help";
+        } catch (const SimulationFailure& e) {
+            EXPECT_EQ(e.failure().kind, "density");
+            EXPECT_LT(e.failure().t, 0.3);  // measured: 0.178 s
+        }
+    }
 }
 
 }  // namespace wcmps

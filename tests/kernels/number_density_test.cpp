@@ -59,4 +59,59 @@ TEST(NumberDensity, OfKindSkipsOtherTargets) {
                   kind[i] == kFluid ? a[static_cast<std::size_t>(i)] : 0.0);
 }
 
+TEST(NumberDensityMoments, KernelRateIsTheTimeDerivativeOfTheSummation) {
+    // A disordered cloud (jitter 0.3 l0), a quarter of it walls at rest, and a random smooth
+    // velocity field: the kernel rate sum w'(r) (r_j - r_i).(u_j - u_i) / r must be
+    // d/dt of the summation n_i(r + t u) at t = 0 (central difference, step 1e-6 s).
+    const Real l0 = 0.01;
+    test::Lattice lat(16, 16, l0, 4.2 * l0, 0.3, 5);
+    std::int32_t* kind = lat.store.data(IntField::Kind);
+    const Index n = lat.size();
+    for (Index i = 0; i < n; ++i)
+        if (lat.y()[i] < 4 * l0) kind[i] = kWall;
+    std::vector<Real> u(static_cast<std::size_t>(n)), v(u.size());
+    for (Index i = 0; i < n; ++i) {
+        const Real x = lat.x()[i], y = lat.y()[i];
+        const bool wall = kind[i] != kFluid;
+        u[static_cast<std::size_t>(i)] = wall ? 0 : std::sin(40 * x) + 3 * y;
+        v[static_cast<std::size_t>(i)] = wall ? 0 : std::cos(30 * y) - 2 * x * x;
+    }
+    const CubicWeight w(4 * l0);
+    const Real n0 = square_lattice_constants(w, l0).n0;
+    std::vector<Real> nd(u.size()), gx(u.size()), gy(u.size()), m1(u.size()), m2(u.size()),
+        m3(u.size()), rate(u.size());
+    DensityMoments mo{gx.data(), gy.data(), m1.data(), m2.data(), m3.data(), 1 / n0};
+    mo.u = u.data();
+    mo.v = v.data();
+    mo.div = rate.data();
+    mo.grad_coef = 2 / n0;
+    mo.pnd_rate = true;
+    number_density_moments(n, lat.x(), lat.y(), kind, lat.cells.view(), w, nd.data(), mo);
+    // Moved copies (the cell list stays valid: displacements of 1e-8 m).
+    const Real h = 1e-6;
+    std::vector<Real> xp(u.size()), yp(u.size()), xm(u.size()), ym(u.size()), np(u.size()),
+        nm(u.size());
+    for (Index i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        xp[k] = lat.x()[i] + h * u[k];
+        yp[k] = lat.y()[i] + h * v[k];
+        xm[k] = lat.x()[i] - h * u[k];
+        ym[k] = lat.y()[i] - h * v[k];
+    }
+    number_density(n, xp.data(), yp.data(), lat.cells.view(), w, np.data());
+    number_density(n, xm.data(), ym.data(), lat.cells.view(), w, nm.data());
+    int checked = 0;
+    Real largest = 0;
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kFluid) continue;
+        const auto k = static_cast<std::size_t>(i);
+        const Real fd = (np[k] - nm[k]) / (2 * h);
+        largest = std::max(largest, std::abs(fd));
+        EXPECT_NEAR(rate[k], fd, 1e-6 * (1 + std::abs(fd))) << "particle " << i;
+        ++checked;
+    }
+    EXPECT_GT(checked, 150);
+    EXPECT_GT(largest, 10.0);  // the field does compress the cloud: the check is not 0 = 0
+}
+
 }  // namespace wcmps::kernels

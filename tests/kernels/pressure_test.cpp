@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace wcmps::kernels {
 
@@ -158,6 +159,27 @@ TEST(PressureGradient, RepulsiveFormsPushApartAPairNextToTheFreeSurface) {
         EXPECT_LT(gx[b], 0) << static_cast<int>(f);
         EXPECT_NEAR(gx[a], -gx[b], 1e-9 * std::abs(gx[a]));
     }
+}
+
+TEST(BulkViscousPressure, SubtractsRho0ZetaDivUFromInteriorFluidOnly) {
+    // p_i - coef div_i for interior fluid, clipped at p_min; surface, wall and dummy keep p.
+    const std::int32_t kind[6] = {kFluid, kFluid, kFluid, kFluid, kWall, kDummy};
+    const std::int32_t surf[6] = {0, 0, 0, 1, 0, 0};
+    const Real div[6] = {-20, 0, 50, -20, -20, -20};   // [1/s]
+    Real p[6] = {1000, 1000, 1000, 1000, 1000, 1000};  // [Pa]
+    const Real coef = 1000 * 1.0 * 0.01 * 35;          // rho0 alpha l0 c0 = 350 Pa s
+    bulk_viscous_pressure(6, kind, surf, div, coef, 0, p);
+    EXPECT_DOUBLE_EQ(p[0], 1000 + 350 * 20);  // compression raises p
+    EXPECT_DOUBLE_EQ(p[1], 1000);             // divergence-free: unchanged
+    EXPECT_DOUBLE_EQ(p[2], 0);                // 1000 - 17500 clipped
+    EXPECT_DOUBLE_EQ(p[3], 1000);             // free surface
+    EXPECT_DOUBLE_EQ(p[4], 1000);
+    EXPECT_DOUBLE_EQ(p[5], 1000);
+    Real q[1] = {1000};
+    const Real d1[1] = {50};
+    const std::int32_t k1[1] = {kFluid}, s1[1] = {0};
+    bulk_viscous_pressure(1, k1, s1, d1, coef, -std::numeric_limits<Real>::infinity(), q);
+    EXPECT_DOUBLE_EQ(q[0], 1000 - 350 * 50);  // without clipping
 }
 
 }  // namespace wcmps::kernels
