@@ -151,7 +151,8 @@ struct CaseConfig {
     Real iisph_warm_start = 0.5;  ///< Jacobi initial guess, fraction of p(t - dt) [1]
     int iisph_min_iterations = 2;
     int iisph_max_iterations = 100;
-    Real iisph_h = 1.0;                ///< smoothing length, in l0
+    int iisph_retries = 4;  ///< halvings of dt for a step whose iteration stalls at the cap
+    Real iisph_h = 1.0;     ///< smoothing length, in l0
     bool iisph_lattice_volume = true;  ///< boundary volume m/rho0 (else Akinci 1/sum W)
     bool sps = true;
     Real cs = 0.15;

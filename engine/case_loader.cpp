@@ -404,6 +404,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.iisph_warm_start = real_at(t, "iisph.warm_start");
     c.iisph_min_iterations = static_cast<int>(int_at(t, "iisph.min_iterations"));
     c.iisph_max_iterations = static_cast<int>(int_at(t, "iisph.max_iterations"));
+    c.iisph_retries = static_cast<int>(int_at(t, "iisph.retries"));
     if (c.iisph_min_iterations > c.iisph_max_iterations)
         fail(source, "iisph.min_iterations", "must not exceed iisph.max_iterations");
     c.iisph_h = real_at(t, "iisph.smoothing_length");

@@ -69,6 +69,7 @@ constexpr std::array kSchema{
     KeySpec{"iisph.warm_start", T::Number, "1", "0.5", 0, 1, false, "", "initial guess of the Jacobi iteration, as a fraction of the previous step's pressure (Ihmsen et al. 2014: 0.5)"},
     KeySpec{"iisph.min_iterations", T::Integer, "1", "2", 1, 100000, false, "", "iterations done at least"},
     KeySpec{"iisph.max_iterations", T::Integer, "1", "100", 1, 100000, false, "", "iteration cap per step; a step that ends there with an average density error above 10 eta stops the run (kind solver)"},
+    KeySpec{"iisph.retries", T::Integer, "1", "4", 0, 10, false, "", "a step whose iteration ends at iisph.max_iterations with an average density error above 10 eta is redone with half the time step, up to this many times (0: stop at once); the following steps grow back to the CFL step by 1.25x each"},
     KeySpec{"iisph.boundary_volume", T::Text, "", "\"lattice\"", -kInf, kInf, false, "lattice|akinci", "volume V_b of the boundary particles (pseudo-mass rho0 V_b): lattice (m/rho0, for the multi-layer lattice walls of this engine) or akinci (1 / sum_b W_bk, Akinci et al. 2012, made for one layer)"},
     KeySpec{"iisph.smoothing_length", T::Number, "l0", "1.0", 0.5, 2, false, "", "smoothing length h of the cubic spline (support 2h), in units of l0"},
 

@@ -240,6 +240,7 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
         {"residual_is", cfg.method == Method::Iisph ? "average density error / rho0"
                                                     : "relative residual ||b - A p|| / ||b||"},
         {"steps_not_converged", ss.not_converged},
+        {"steps_retried_with_half_dt", ss.retries},
         {"solves_with_fallback", ss.fallbacks},
         {"unknowns_last", ss.rows}};
     json probes = json::array();

@@ -173,6 +173,7 @@ std::string Simulation::save_state() const {
         {"dt", dt_},
         {"dt_min", dt_min_},
         {"dt_max_seen", dt_max_seen_},
+        {"dt_scale", dt_scale_},
         {"u_max", u_max_},
         {"nut_max", nut_max_},
         {"density_error", density_error_},
@@ -184,7 +185,8 @@ std::string Simulation::save_state() const {
         {"lost", lost},
         {"solver",
          {solver_.solves, solver_.iterations, solver_.max_iterations, solver_.last_residual,
-          solver_.max_residual, solver_.not_converged, solver_.fallbacks, solver_.rows}},
+          solver_.max_residual, solver_.not_converged, solver_.fallbacks, solver_.rows,
+          solver_.retries}},
         {"fluid", count(Kind::Fluid)},
     };
     return j.dump();
@@ -211,6 +213,7 @@ void Simulation::restore_state(const ParticleStore& particles, const std::string
     dt_ = j.at("dt").get<Real>();
     dt_min_ = j.at("dt_min").get<Real>();
     dt_max_seen_ = j.at("dt_max_seen").get<Real>();
+    dt_scale_ = j.value("dt_scale", Real(1));  // absent in checkpoints before iisph.retries
     u_max_ = j.at("u_max").get<Real>();
     nut_max_ = j.at("nut_max").get<Real>();
     density_error_ = j.at("density_error").get<Real>();
@@ -224,8 +227,9 @@ void Simulation::restore_state(const ParticleStore& particles, const std::string
         lost_.push_back({e[0].get<std::int32_t>(), e[1].get<Real>(), e[2].get<Real>(),
                          e[3].get<Real>(), e[4].get<std::string>()});
     const auto& s = j.at("solver");
-    solver_ = {s[0].get<long>(),   s[1].get<long long>(), s[2].get<int>(),  s[3].get<double>(),
-               s[4].get<double>(), s[5].get<long>(),      s[6].get<long>(), s[7].get<long>()};
+    solver_ = {s[0].get<long>(),   s[1].get<long long>(), s[2].get<int>(),
+               s[3].get<double>(), s[4].get<double>(),    s[5].get<long>(),
+               s[6].get<long>(),   s[7].get<long>(),      s.size() > 8 ? s[8].get<long>() : 0};
     backup_.copy_state_from(store_);
     backup_time_ = t_;
     backup_step_ = steps_;
@@ -244,6 +248,7 @@ Real Simulation::next_dt() const {
     if (u > 0) dt = std::min(dt, cfg_.courant * l0 / u);
     const Real nu = cfg_.nu + nut_max_;
     if (nu > 0) dt = std::min(dt, Real(0.125) * l0 * l0 / nu);
+    dt *= dt_scale_;  // < 1 only for IISPH after a stalled pressure iteration
     const Real left = cfg_.t_end - t_;
     if (left > 0 && left < dt * (1 + 1e-9)) dt = left;  // land exactly on time.end
     const Real to_stop = stop_ - t_;
@@ -280,7 +285,7 @@ void Simulation::step() {
         backup_time_ = t_;
         backup_step_ = steps_;
     }
-    const Real dt = next_dt();
+    Real dt = next_dt();
     if (cfg_.gate.enabled && cfg_.gate.instant && !gate_removed_ && t_ >= cfg_.gate.lift_start) {
         std::vector<Index> gate;
         const std::int32_t* body = store_.data(IntField::Body);
@@ -297,9 +302,20 @@ void Simulation::step() {
         case Method::Mps:
             step_mps(dt);
             break;
-        case Method::Iisph:
-            step_iisph(dt);
+        case Method::Iisph: {
+            // A step whose pressure iteration stalls at the cap is redone from the same state
+            // with half the time step (the density error of the prediction falls as dt^2),
+            // up to iisph.retries times; the next steps grow back to the CFL step.
+            int attempt = 0;
+            while (!step_iisph(dt, attempt)) {
+                ++attempt;
+                ++solver_.retries;
+                dt *= Real(0.5);
+                dt_scale_ *= Real(0.5);
+            }
+            if (attempt == 0) dt_scale_ = std::min(Real(1), dt_scale_ * Real(1.25));
             break;
+        }
     }
 
     t_ += dt;

@@ -93,6 +93,7 @@ struct SolverStats {
     long not_converged = 0;    ///< iisph: steps that stopped at the iteration cap
     long fallbacks = 0;        ///< mps: solves that needed another solver than the first
     long rows = 0;             ///< mps: unknowns of the last system
+    long retries = 0;          ///< iisph: steps redone with half the time step
 };
 
 class Simulation {
@@ -158,7 +159,7 @@ class Simulation {
     void step_mps(Real dt);  // step_mps.cpp
     template <class Weight>
     void step_mps_with(Real dt, const Weight& wd, const Weight& wl);  // step_mps.cpp
-    void step_iisph(Real dt);                                         // step_iisph.cpp
+    bool step_iisph(Real dt, int attempt);                            // step_iisph.cpp
     void init_iisph();                                                // step_iisph.cpp
     void boundary_volumes(Real* vb);                                  // step_iisph.cpp
     void collide(Real dt, Real disp2b, Real shift2);
@@ -206,6 +207,11 @@ class Simulation {
     CellList cells_;
 
     Real t_ = 0, dt_ = 0, dt_min_ = 0, dt_max_seen_ = 0;
+    /// IISPH: factor on the CFL step after a retry (halved per retry, back to 1 by 1.25x per
+    /// step), and the warm-start pressure of the step's first attempt, by particle id.
+    Real dt_scale_ = 1;
+    std::vector<std::int32_t> retry_id_;
+    std::vector<Real> retry_p_;
     long steps_ = 0;
     Real u_max_ = 0, nut_max_ = 0;
     Real density_error_ = 0, peak_density_error_ = 0;

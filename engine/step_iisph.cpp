@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace wcmps {
 
@@ -64,7 +65,7 @@ void Simulation::init_iisph() {
     hydrostatic_guess();
 }
 
-void Simulation::step_iisph(Real dt) {
+bool Simulation::step_iisph(Real dt, int attempt) {
     // ---- §5 steps 2-3: sort at r^n, non-pressure accelerations, v_adv (in Us, Vs) ----
     // Every IISPH pass is at r^n, so the cell list of the sort serves the whole step (the
     // predicted positions of predict() are not used for the fluid).
@@ -94,6 +95,27 @@ void Simulation::step_iisph(Real dt) {
     Real* ayp = store_.data(RealField::AyP);
     const CellListView cl = cells_.view();
     const kernels::iisph::CubicSpline2D& w = im.spline;
+    const std::int32_t* id = store_.data(IntField::Id);
+    if (attempt == 0) {
+        // The warm start of a retry must be that of the first attempt (the solve overwrites p).
+        retry_id_.assign(id, id + n);
+        retry_p_.assign(p, p + n);
+    } else {
+        // The sort of predict() at unchanged positions keeps the order, but do not rely on it.
+        if (!std::equal(id, id + n, retry_id_.begin(), retry_id_.end())) {
+            std::vector<Index> at(
+                retry_id_.empty() ? 0
+                                  : static_cast<std::size_t>(
+                                        *std::max_element(retry_id_.begin(), retry_id_.end()) + 1),
+                -1);
+            for (Index k = 0; k < n; ++k)
+                at[static_cast<std::size_t>(retry_id_[static_cast<std::size_t>(k)])] = k;
+            for (Index i = 0; i < n; ++i)
+                p[i] = retry_p_[static_cast<std::size_t>(at[static_cast<std::size_t>(id[i])])];
+        } else {
+            std::copy(retry_p_.begin(), retry_p_.end(), p);
+        }
+    }
 
     // ---- Steps 1, 4, 5, 7: V_b (every step: the gate moves), rho, d_ii, rho_adv, a_ii ----
     {
@@ -146,12 +168,17 @@ void Simulation::step_iisph(Real dt) {
     solver_.not_converged += st.converged ? 0 : 1;
     if (!st.converged && st.avg_density_error > 10 * cfg_.iisph_eta) {
         // A step that ends at the cap with an error ten times the tolerance is not a slow
-        // convergence but a diverging or stalled iteration (time step too large).
+        // convergence but a diverging or stalled iteration (time step too large): redo it
+        // with half the step (Simulation::step), or stop after iisph.retries halvings.
+        if (attempt < cfg_.iisph_retries) return false;
         std::ostringstream os;
         os << "IISPH pressure iteration stopped at iisph.max_iterations = "
            << cfg_.iisph_max_iterations << " with an average density error of "
            << 100 * st.avg_density_error
            << " % (more than 10 x iisph.eta = " << 100 * cfg_.iisph_eta << " %)";
+        if (cfg_.iisph_retries > 0)
+            os << ", also with the time step halved " << cfg_.iisph_retries << " times (dt = " << dt
+               << " s)";
         raise_failure("solver", -1, os.str(), "lower time.courant or raise iisph.max_iterations");
     }
     // ---- Step 9: pressure acceleration; step 10: symplectic Euler ----
@@ -182,6 +209,7 @@ void Simulation::step_iisph(Real dt) {
     // Diagnostics in the fields every method shares.
     density_to_fields(n, kind, rho, cfg_.rho0, d_.n0, cfg_.beta, store_.data(RealField::N),
                       store_.data(IntField::Surface));
+    return true;
 }
 
 }  // namespace wcmps

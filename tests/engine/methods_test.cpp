@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -132,6 +133,38 @@ TEST(Iisph, IterationEndingFarAboveTheToleranceIsASolverFailure) {
     } catch (const SimulationFailure& f) {
         EXPECT_EQ(f.failure().kind, "solver");
         EXPECT_NE(std::string(f.what()).find("iisph.max_iterations"), std::string::npos);
+    }
+}
+
+TEST(Iisph, StalledStepIsRedoneWithHalfTheTimeStep) {
+    // The still tank with the time-step cap lifted to 5 ms (the stability map's unstable
+    // region): the Jacobi iteration stalls at the cap in the first steps. With iisph.retries the
+    // step is redone with half the step and the run goes on, and the step grows back by 1.25x per
+    // step; without, the run stops there.
+    const std::vector<std::string> base = {"solver.method=iisph", "time.dt_max=0.005",
+                                           "time.courant=0.5"};
+    {
+        Simulation sim(load_case_text(kStill, "still", ".", base));
+        ASSERT_NO_THROW(run_until(sim, 0.2));
+        EXPECT_GE(sim.solver_stats().retries, 1);
+        EXPECT_LT(sim.dt_min(), 0.6 * sim.dt_max_seen());
+        // Bounded, not accurate: at a 5 ms step the tank sloshes (bottom row 0.45 of
+        // hydrostatic at 0.2 s), as the stability map shows for caps above 1 ms.
+        EXPECT_LT(sim.u_max(), 1.0);
+        EXPECT_LT(sim.peak_density_error(), 0.1);
+        std::cout << "retries " << sim.solver_stats().retries << ", dt " << sim.dt_min() << "-"
+                  << sim.dt_max_seen() << " s, u_max " << sim.u_max() << " m/s, peak density error "
+                  << sim.peak_density_error() << "\n";
+    }
+    auto no_retry = base;
+    no_retry.push_back("iisph.retries=0");
+    Simulation sim(load_case_text(kStill, "still", ".", no_retry));
+    try {
+        run_until(sim, 0.2);
+        FAIL() << "no solver failure without retries";
+    } catch (const SimulationFailure& f) {
+        EXPECT_EQ(f.failure().kind, "solver");
+        EXPECT_LT(f.failure().t, 0.05);
     }
 }
 
