@@ -122,6 +122,7 @@ struct CaseConfig {
     bool pnd_continuity = false;      ///< evolve the fluid PND by the continuity equation
     Real pnd_diffusion = 0.1;         ///< delta of the PND diffusion (continuity mode) [1]
     bool pnd_kernel_rate = true;      ///< continuity PND advanced by the exact kernel rate
+    bool pnd_walls = false;           ///< wall-layer particles on the continuity PND too
     Real shifting = 0;                ///< Fickian shifting coefficient A (0: off) [1]
     bool corrected_gradient = false;  ///< corrective-matrix pressure gradient
     Real pressure_smoothing = 0;      ///< kappa of the hydrostatic-corrected Shepard smoothing

@@ -368,6 +368,10 @@ CaseConfig build(const toml::table& t, std::string_view source) {
                                       : DummyPressure::Wall;
     c.pnd_continuity = str_at(t, "remedies.pnd") == "continuity";
     c.pnd_kernel_rate = str_at(t, "remedies.pnd_rate") == "kernel";
+    c.pnd_walls = bool_at(t, "remedies.pnd_walls");
+    if (c.pnd_walls && (!c.pnd_continuity || !c.pnd_kernel_rate))
+        fail(source, "remedies.pnd_walls",
+             "needs remedies.pnd = \"continuity\" and remedies.pnd_rate = \"kernel\"");
     c.pnd_diffusion = real_at(t, "remedies.pnd_diffusion");
     c.shifting = real_at(t, "remedies.shifting");
     c.corrected_gradient = bool_at(t, "remedies.corrected_gradient");

@@ -59,6 +59,7 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
     eos_.beta = cfg_.beta;
     eos_.clip_negative = cfg_.clip_negative;
     eos_.dummy_pressure = cfg_.dummy_pressure == DummyPressure::Eos;
+    eos_.walls_continuity = cfg_.pnd_continuity && cfg_.pnd_walls;
 
     const SceneInfo& s = d_.scene;
     grid_ = CellGrid(s.grid_x0, s.grid_y0, s.grid_x1, s.grid_y1, d_.cell_size, CellOrder::Morton);
@@ -494,6 +495,11 @@ void Simulation::step_wcmps(Real dt) {
                 mo.pnd_rate = cfg_.pnd_kernel_rate;
             }
             kernels::number_density_moments(n, xs, ys, kind, cl2, w_, nd, mo);
+            if (cfg_.pnd_continuity && cfg_.pnd_walls && cfg_.pnd_kernel_rate)
+                kernels::wall_pnd_rate_and_diffusion(
+                    n, xs, ys, us, vs, kind, store_.data(RealField::NC), cl2, w_,
+                    d_.n0 * cfg_.g / (d_.c0 * d_.c0), store_.data(RealField::DivS),
+                    store_.data(RealField::Dsum));
         } else {
             kernels::number_density(n, xs, ys, cl2, w_, nd);
         }
@@ -514,10 +520,13 @@ void Simulation::step_wcmps(Real dt) {
         const Real* nsum = store_.data(RealField::N);
         const Real n_surf = cfg_.beta * d_.n0, n0 = d_.n0;
         const bool rate = cfg_.pnd_kernel_rate;  // dv holds dn/dt itself, not div u
-#pragma omp parallel for default(none) \
-    firstprivate(n, kind, nc, ncs, dv, ds, coef, dt, nsum, n_surf, n0, rate) schedule(static)
+        const bool walls = cfg_.pnd_walls && rate;
+#pragma omp parallel for default(none) firstprivate(n, kind, nc, ncs, dv, ds, coef, dt, nsum, \
+                                                    n_surf, n0, rate, walls) schedule(static)
         for (Index i = 0; i < n; ++i) {
-            if (kind[i] != kFluid) {
+            if (walls && kind[i] == kWall) {
+                ncs[i] = nc[i] + dt * (dv[i] + coef * ds[i]);
+            } else if (kind[i] != kFluid) {
                 ncs[i] = 0;
             } else if (nsum[i] < n_surf) {
                 ncs[i] = n0;
@@ -795,8 +804,9 @@ void Simulation::init_continuity_pnd() {
     const Real* x = store_.data(RealField::X);
     const Real* y = store_.data(RealField::Y);
     const std::int32_t* kind = store_.data(IntField::Kind);
+    const Real* nsum = store_.data(RealField::N);
     for (Index i = 0; i < store_.size(); ++i) {
-        nc[i] = ncs[i] = 0;
+        nc[i] = ncs[i] = (cfg_.pnd_walls && kind[i] == kWall) ? nsum[i] : Real(0);
         if (kind[i] != kFluid) continue;
         const Real top = water_top(x[i], y[i]);
         nc[i] = ncs[i] =

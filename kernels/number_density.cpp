@@ -119,6 +119,40 @@ void number_density_moments(Index n, const Real* x, const Real* y, const std::in
         moments_impl<false>(n, x, y, kind, cells, w, n_out, out);
 }
 
+template <class Weight>
+void wall_pnd_rate_and_diffusion(Index n, const Real* WCMPS_RESTRICT x,
+                                 const Real* WCMPS_RESTRICT y, const Real* WCMPS_RESTRICT u,
+                                 const Real* WCMPS_RESTRICT v,
+                                 const std::int32_t* WCMPS_RESTRICT kind,
+                                 const Real* WCMPS_RESTRICT nc, const CellListView& cells,
+                                 const Weight& w, Real hydro_coef, Real* WCMPS_RESTRICT rate,
+                                 Real* WCMPS_RESTRICT diff) {
+#pragma omp parallel for default(none) \
+    firstprivate(n, x, y, u, v, kind, nc, cells, w, hydro_coef, rate, diff) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kWall) continue;
+        const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i], nci = nc[i];
+        detail::Acc rt, df;
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+                const Real dx = x[j] - xi, dy = y[j] - yi;
+                const Real r2 = dx * dx + dy * dy;
+                const Real g = w.masked_dw_over_r(r2);
+                rt.v[l] += g * (dx * (u[j] - ui) + dy * (v[j] - vi));
+                const Real kj = static_cast<Real>(kind[j]);  // a double mask: see collision.cpp
+                const Real wij = kj != Real(kDummy) ? w.masked(r2) : Real(0);
+                df.v[l] += wij * (nc[j] - nci + hydro_coef * dy);
+            });
+        rate[i] = rt.sum();
+        diff[i] = df.sum();
+    }
+}
+
+template void wall_pnd_rate_and_diffusion<CubicWeight>(Index, const Real*, const Real*, const Real*,
+                                                       const Real*, const std::int32_t*,
+                                                       const Real*, const CellListView&,
+                                                       const CubicWeight&, Real, Real*, Real*);
+
 template void number_density_moments<CubicWeight>(Index, const Real*, const Real*,
                                                   const std::int32_t*, const CellListView&,
                                                   const CubicWeight&, Real*, const DensityMoments&);

@@ -56,4 +56,15 @@ void number_density_moments(Index n, const Real* x, const Real* y, const std::in
                             const CellListView& cells, const Weight& w, Real* n_out,
                             const DensityMoments& out);
 
+/// Continuity PND of the wall-layer particles (remedies.pnd_walls): for targets of kind Wall,
+///   rate_i = sum_j w'(r_ij) (r_j - r_i).(u_j - u_i) / r_ij   (every neighbour)        [1/s]
+///   diff_i = sum_{j fluid or wall} (nc_j - nc_i + hydro_coef (y_j - y_i)) w_ij        [1]
+/// (the exact rate of the summation, and the hydrostatic-corrected diffusion sum of the fluid's
+/// delta-MPS). Other entries are left alone.
+template <class Weight>
+void wall_pnd_rate_and_diffusion(Index n, const Real* x, const Real* y, const Real* u,
+                                 const Real* v, const std::int32_t* kind, const Real* nc,
+                                 const CellListView& cells, const Weight& w, Real hydro_coef,
+                                 Real* rate, Real* diff);
+
 }  // namespace wcmps::kernels

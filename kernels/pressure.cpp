@@ -31,11 +31,14 @@ void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const 
     const Real pmin = eos.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity();
     const bool dummy_p = eos.dummy_pressure;
     const Real gamma = eos.gamma;
-#pragma omp parallel for default(none) firstprivate( \
-    n, nd, kind, p, surface, b, inv_n0, beta, pmin, dummy_p, gamma, n_fluid) schedule(static)
+    const bool walls_c = eos.walls_continuity;
+#pragma omp parallel for default(none)                                                             \
+    firstprivate(n, nd, kind, p, surface, b, inv_n0, beta, pmin, dummy_p, gamma, n_fluid, walls_c) \
+        schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Real rs = nd[i] * inv_n0;
-        const Real r = (n_fluid && kind[i] == kFluid) ? n_fluid[i] * inv_n0 : rs;
+        const bool cont = kind[i] == kFluid || (walls_c && kind[i] == kWall);
+        const Real r = (n_fluid && cont) ? n_fluid[i] * inv_n0 : rs;
         const bool carries = kind[i] != kDummy || dummy_p;
         const bool free_surface = rs < beta;
         Real pi = b * (pow_gamma(r, gamma) - Real(1));

@@ -22,7 +22,8 @@ struct EosParams {
     Real n0 = 1;       ///< lattice number density [1]
     Real beta = 0.97;  ///< free-surface threshold on n*/n0 [1]
     bool clip_negative = true;
-    bool dummy_pressure = true;  ///< dummies get EOS pressure too (else p = 0)
+    bool dummy_pressure = true;     ///< dummies get EOS pressure too (else p = 0)
+    bool walls_continuity = false;  ///< wall-layer particles also take n_fluid (if given)
 
     Real stiffness() const { return rho0 * c0 * c0 / gamma; }  ///< B [Pa]
 };

@@ -136,6 +136,10 @@ TEST(CaseLoader, ImpossibleValuesNameKeyAndProblem) {
         {{"probes.p.kind=depth", "probes.p.x=7"}, "probes.p.x", "outside the tank"},
         {{"probes.p.kind=wall_pressure", "probes.p.y=0.1"}, "probes.p.diameter", "required"},
         {{"particles.spacing=1e-7"}, "tank.length", "200000 particle spacings"},
+        {{"remedies.pnd_walls=true"}, "remedies.pnd_walls", "needs remedies.pnd"},
+        {{"remedies.pnd=continuity", "remedies.pnd_rate=divergence", "remedies.pnd_walls=true"},
+         "remedies.pnd_walls",
+         "needs remedies.pnd"},
     };
     for (const Case& c : cases) {
         const std::string m = error_of(kMinimal, c.sets);

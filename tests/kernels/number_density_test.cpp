@@ -7,6 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 namespace wcmps::kernels {
 
 TEST(NumberDensity, InteriorOfTheLatticeIsN0) {
@@ -112,6 +116,78 @@ TEST(NumberDensityMoments, KernelRateIsTheTimeDerivativeOfTheSummation) {
     }
     EXPECT_GT(checked, 150);
     EXPECT_GT(largest, 10.0);  // the field does compress the cloud: the check is not 0 = 0
+}
+
+TEST(WallPnd, RateIsTheTimeDerivativeAndDiffusionKeepsTheHydrostaticField) {
+    // Walls (a quarter of a jittered cloud, moving with a velocity field of their own, as a
+    // gate does) among fluid and dummies. (a) The wall rate is d/dt of the summation (central
+    // difference). (b) The diffusion sum vanishes for the hydrostatic continuity PND
+    // nc = a - hydro_coef y, whatever the dummies hold (they are excluded), and not for a
+    // disturbed one. Fluid entries are left alone.
+    const Real l0 = 0.01;
+    test::Lattice lat(14, 14, l0, 4.2 * l0, 0.25, 9);
+    std::int32_t* kind = lat.store.data(IntField::Kind);
+    const Index n = lat.size();
+    for (Index i = 0; i < n; ++i) {
+        if (lat.y()[i] < 2 * l0)
+            kind[i] = kDummy;
+        else if (lat.y()[i] < 5 * l0)
+            kind[i] = kWall;
+    }
+    const auto sz = static_cast<std::size_t>(n);
+    std::vector<Real> u(sz), v(sz);
+    for (Index i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        u[k] = std::sin(50 * lat.x()[i]) + 2 * lat.y()[i];
+        v[k] = 0.5 * std::cos(40 * lat.y()[i]);
+    }
+    const CubicWeight w(4 * l0);
+    const Real hc = 0.03;  // [1/m]
+    std::vector<Real> nc(sz), rate(sz, -7), diff(sz, -7);
+    for (Index i = 0; i < n; ++i)
+        nc[static_cast<std::size_t>(i)] = kind[i] == kDummy ? 99 : 4.2 - hc * lat.y()[i];
+    wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind, nc.data(),
+                                lat.cells.view(), w, hc, rate.data(), diff.data());
+    const Real h = 1e-6;
+    std::vector<Real> xp(sz), yp(sz), xm(sz), ym(sz), np(sz), nm(sz);
+    for (Index i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        xp[k] = lat.x()[i] + h * u[k];
+        yp[k] = lat.y()[i] + h * v[k];
+        xm[k] = lat.x()[i] - h * u[k];
+        ym[k] = lat.y()[i] - h * v[k];
+    }
+    number_density(n, xp.data(), yp.data(), lat.cells.view(), w, np.data());
+    number_density(n, xm.data(), ym.data(), lat.cells.view(), w, nm.data());
+    int walls = 0;
+    Real largest = 0;
+    for (Index i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if (kind[i] != kWall) {
+            EXPECT_EQ(rate[k], -7);
+            EXPECT_EQ(diff[k], -7);
+            continue;
+        }
+        const Real fd = (np[k] - nm[k]) / (2 * h);
+        largest = std::max(largest, std::abs(fd));
+        EXPECT_NEAR(rate[k], fd, 1e-6 * (1 + std::abs(fd))) << "wall " << i;
+        EXPECT_NEAR(diff[k], 0, 1e-12) << "wall " << i;
+        ++walls;
+    }
+    EXPECT_GT(walls, 30);
+    EXPECT_GT(largest, 5.0);
+    // A bump in one fluid particle's nc shows in the diffusion sum of the walls near it.
+    Index bump = -1;
+    for (Index i = 0; i < n && bump < 0; ++i)
+        if (kind[i] == kFluid && lat.y()[i] < 6 * l0 && lat.x()[i] > 5 * l0) bump = i;
+    ASSERT_GE(bump, 0);
+    nc[static_cast<std::size_t>(bump)] += 0.1;
+    wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind, nc.data(),
+                                lat.cells.view(), w, hc, rate.data(), diff.data());
+    Real most = 0;
+    for (Index i = 0; i < n; ++i)
+        if (kind[i] == kWall) most = std::max(most, diff[static_cast<std::size_t>(i)]);
+    EXPECT_GT(most, 0.01);
 }
 
 }  // namespace wcmps::kernels
