@@ -31,20 +31,27 @@ void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const 
     const Real pmin = eos.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity();
     const bool dummy_p = eos.dummy_pressure;
     const Real gamma = eos.gamma;
-    const bool walls_c = eos.walls_continuity;
-#pragma omp parallel for default(none)                                                             \
-    firstprivate(n, nd, kind, p, surface, b, inv_n0, beta, pmin, dummy_p, gamma, n_fluid, walls_c) \
-        schedule(static)
+#pragma omp parallel for default(none) firstprivate( \
+    n, nd, kind, p, surface, b, inv_n0, beta, pmin, dummy_p, gamma, n_fluid) schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Real rs = nd[i] * inv_n0;
-        const bool cont = kind[i] == kFluid || (walls_c && kind[i] == kWall);
-        const Real r = (n_fluid && cont) ? n_fluid[i] * inv_n0 : rs;
+        const Real r = (n_fluid && kind[i] == kFluid) ? n_fluid[i] * inv_n0 : rs;
         const bool carries = kind[i] != kDummy || dummy_p;
         const bool free_surface = rs < beta;
         Real pi = b * (pow_gamma(r, gamma) - Real(1));
         pi = pi > pmin ? pi : pmin;
         p[i] = (carries && !free_surface) ? pi : Real(0);
         surface[i] = (kind[i] == kFluid && free_surface) ? 1 : 0;
+    }
+    // Wall-layer particles on the continuity PND (remedies.pnd_walls). A separate loop, so that
+    // the one above compiles (and rounds) as it does without the switch.
+    if (!eos.walls_continuity || !n_fluid) return;
+#pragma omp parallel for default(none) \
+    firstprivate(n, nd, kind, p, b, inv_n0, beta, pmin, gamma, n_fluid) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kWall || nd[i] * inv_n0 < beta) continue;
+        Real pi = b * (pow_gamma(n_fluid[i] * inv_n0, gamma) - Real(1));
+        p[i] = pi > pmin ? pi : pmin;
     }
 }
 
