@@ -59,7 +59,7 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
     eos_.beta = cfg_.beta;
     eos_.clip_negative = cfg_.clip_negative;
     eos_.dummy_pressure = cfg_.dummy_pressure == DummyPressure::Eos;
-    eos_.walls_continuity = cfg_.pnd_continuity && cfg_.pnd_walls;
+    eos_.walls_continuity = cfg_.pnd_walls;  // the loader requires continuity + kernel rate
 
     const SceneInfo& s = d_.scene;
     grid_ = CellGrid(s.grid_x0, s.grid_y0, s.grid_x1, s.grid_y1, d_.cell_size, CellOrder::Morton);
@@ -495,7 +495,7 @@ void Simulation::step_wcmps(Real dt) {
                 mo.pnd_rate = cfg_.pnd_kernel_rate;
             }
             kernels::number_density_moments(n, xs, ys, kind, cl2, w_, nd, mo);
-            if (cfg_.pnd_continuity && cfg_.pnd_walls && cfg_.pnd_kernel_rate)
+            if (cfg_.pnd_walls)
                 kernels::wall_pnd_rate_and_diffusion(
                     n, xs, ys, us, vs, kind, store_.data(RealField::NC), cl2, w_,
                     d_.n0 * cfg_.g / (d_.c0 * d_.c0), store_.data(RealField::DivS),
@@ -520,7 +520,7 @@ void Simulation::step_wcmps(Real dt) {
         const Real* nsum = store_.data(RealField::N);
         const Real n_surf = cfg_.beta * d_.n0, n0 = d_.n0;
         const bool rate = cfg_.pnd_kernel_rate;  // dv holds dn/dt itself, not div u
-        const bool walls = cfg_.pnd_walls && rate;
+        const bool walls = cfg_.pnd_walls;
 #pragma omp parallel for default(none) firstprivate(n, kind, nc, ncs, dv, ds, coef, dt, nsum, \
                                                     n_surf, n0, rate, walls) schedule(static)
         for (Index i = 0; i < n; ++i) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 namespace wcmps {
@@ -101,20 +102,11 @@ bool Simulation::step_iisph(Real dt, int attempt) {
         retry_id_.assign(id, id + n);
         retry_p_.assign(p, p + n);
     } else {
-        // The sort of predict() at unchanged positions keeps the order, but do not rely on it.
-        if (!std::equal(id, id + n, retry_id_.begin(), retry_id_.end())) {
-            std::vector<Index> at(
-                retry_id_.empty() ? 0
-                                  : static_cast<std::size_t>(
-                                        *std::max_element(retry_id_.begin(), retry_id_.end()) + 1),
-                -1);
-            for (Index k = 0; k < n; ++k)
-                at[static_cast<std::size_t>(retry_id_[static_cast<std::size_t>(k)])] = k;
-            for (Index i = 0; i < n; ++i)
-                p[i] = retry_p_[static_cast<std::size_t>(at[static_cast<std::size_t>(id[i])])];
-        } else {
-            std::copy(retry_p_.begin(), retry_p_.end(), p);
-        }
+        // The failed attempt moved no particle, and the sort of predict() is a stable counting
+        // sort by cell, so the order is that of the first attempt.
+        if (!std::equal(id, id + n, retry_id_.begin(), retry_id_.end()))
+            throw std::logic_error("IISPH retry: the particle order changed between attempts");
+        std::copy(retry_p_.begin(), retry_p_.end(), p);
     }
 
     // ---- Steps 1, 4, 5, 7: V_b (every step: the gate moves), rho, d_ii, rho_adv, a_ii ----

@@ -63,6 +63,30 @@ TEST(NumberDensity, OfKindSkipsOtherTargets) {
                   kind[i] == kFluid ? a[static_cast<std::size_t>(i)] : 0.0);
 }
 
+namespace {
+/// d/dt of the summation n_i(r + t u) at t = 0 by a central difference with step 1e-6 s (the
+/// cell list stays valid: displacements of about 1e-6 m).
+std::vector<Real> central_difference_rate(const test::Lattice& lat, const std::vector<Real>& u,
+                                          const std::vector<Real>& v, const CubicWeight& w) {
+    const Real h = 1e-6;
+    const Index n = lat.size();
+    const auto sz = static_cast<std::size_t>(n);
+    std::vector<Real> xp(sz), yp(sz), xm(sz), ym(sz), np(sz), nm(sz), rate(sz);
+    for (Index i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        xp[k] = lat.x()[i] + h * u[k];
+        yp[k] = lat.y()[i] + h * v[k];
+        xm[k] = lat.x()[i] - h * u[k];
+        ym[k] = lat.y()[i] - h * v[k];
+    }
+    number_density(n, xp.data(), yp.data(), lat.cells.view(), w, np.data());
+    number_density(n, xm.data(), ym.data(), lat.cells.view(), w, nm.data());
+    for (std::size_t k = 0; k < sz; ++k)
+        rate[k] = (np[k] - nm[k]) / (2 * h);
+    return rate;
+}
+}  // namespace
+
 TEST(NumberDensityMoments, KernelRateIsTheTimeDerivativeOfTheSummation) {
     // A disordered cloud (jitter 0.3 l0), a quarter of it walls at rest, and a random smooth
     // velocity field: the kernel rate sum w'(r) (r_j - r_i).(u_j - u_i) / r must be
@@ -91,25 +115,13 @@ TEST(NumberDensityMoments, KernelRateIsTheTimeDerivativeOfTheSummation) {
     mo.grad_coef = 2 / n0;
     mo.pnd_rate = true;
     number_density_moments(n, lat.x(), lat.y(), kind, lat.cells.view(), w, nd.data(), mo);
-    // Moved copies (the cell list stays valid: displacements of 1e-8 m).
-    const Real h = 1e-6;
-    std::vector<Real> xp(u.size()), yp(u.size()), xm(u.size()), ym(u.size()), np(u.size()),
-        nm(u.size());
-    for (Index i = 0; i < n; ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        xp[k] = lat.x()[i] + h * u[k];
-        yp[k] = lat.y()[i] + h * v[k];
-        xm[k] = lat.x()[i] - h * u[k];
-        ym[k] = lat.y()[i] - h * v[k];
-    }
-    number_density(n, xp.data(), yp.data(), lat.cells.view(), w, np.data());
-    number_density(n, xm.data(), ym.data(), lat.cells.view(), w, nm.data());
+    const std::vector<Real> fd_rate = central_difference_rate(lat, u, v, w);
     int checked = 0;
     Real largest = 0;
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) continue;
         const auto k = static_cast<std::size_t>(i);
-        const Real fd = (np[k] - nm[k]) / (2 * h);
+        const Real fd = fd_rate[k];
         largest = std::max(largest, std::abs(fd));
         EXPECT_NEAR(rate[k], fd, 1e-6 * (1 + std::abs(fd))) << "particle " << i;
         ++checked;
@@ -148,17 +160,7 @@ TEST(WallPnd, RateIsTheTimeDerivativeAndDiffusionKeepsTheHydrostaticField) {
         nc[static_cast<std::size_t>(i)] = kind[i] == kDummy ? 99 : 4.2 - hc * lat.y()[i];
     wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind, nc.data(),
                                 lat.cells.view(), w, hc, rate.data(), diff.data());
-    const Real h = 1e-6;
-    std::vector<Real> xp(sz), yp(sz), xm(sz), ym(sz), np(sz), nm(sz);
-    for (Index i = 0; i < n; ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        xp[k] = lat.x()[i] + h * u[k];
-        yp[k] = lat.y()[i] + h * v[k];
-        xm[k] = lat.x()[i] - h * u[k];
-        ym[k] = lat.y()[i] - h * v[k];
-    }
-    number_density(n, xp.data(), yp.data(), lat.cells.view(), w, np.data());
-    number_density(n, xm.data(), ym.data(), lat.cells.view(), w, nm.data());
+    const std::vector<Real> fd_rate = central_difference_rate(lat, u, v, w);
     int walls = 0;
     Real largest = 0;
     for (Index i = 0; i < n; ++i) {
@@ -168,7 +170,7 @@ TEST(WallPnd, RateIsTheTimeDerivativeAndDiffusionKeepsTheHydrostaticField) {
             EXPECT_EQ(diff[k], -7);
             continue;
         }
-        const Real fd = (np[k] - nm[k]) / (2 * h);
+        const Real fd = fd_rate[k];
         largest = std::max(largest, std::abs(fd));
         EXPECT_NEAR(rate[k], fd, 1e-6 * (1 + std::abs(fd))) << "wall " << i;
         EXPECT_NEAR(diff[k], 0, 1e-12) << "wall " << i;
