@@ -14,7 +14,16 @@ function(wcmps_add_test unit label)
   add_executable(${target} ${unit}_test.cpp)
   target_link_libraries(${target} PRIVATE wcmps::engine wcmps_test_support GTest::gtest_main
                                           wcmps_warnings hdf5::hdf5 nlohmann_json::nlohmann_json)
-  gtest_discover_tests(${target} PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=2
+  # One OpenMP thread per test and ctest -j2: two tests fill the two cores. Two 2-thread tests
+  # at once put four spinning OpenMP threads on two cores, and libgomp's busy-wait barriers then
+  # make each run about 10x slower (measured: the coarse dam break 4.7 s alone, 50 s as one of
+  # two). Results do not depend on the thread count (the *Thread* tests check it); those tests
+  # set 1 and 2 threads themselves and take both cores (PROCESSORS 2) so nothing runs beside them.
+  gtest_discover_tests(${target} TEST_FILTER "-*Thread*"
+                       PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=1
+                       DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${target} TEST_FILTER "*Thread*"
+                       PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=2 PROCESSORS 2
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
