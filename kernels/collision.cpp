@@ -8,6 +8,12 @@
 
 namespace wcmps::kernels {
 
+namespace {
+static_assert(kFluid == 0 && kWall == 1 && kDummy == 2, "collision() reads the kinds as numbers");
+/// Below any squared pair distance that counts (r2 = 0 is the particle itself, masked).
+constexpr Real kTiny = 1e-300;
+}  // namespace
+
 long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                     const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
                     const std::int32_t* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT wall_nx,
@@ -39,8 +45,10 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
             }
             const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
             // All accumulators are Real: mixing int and double reductions defeats the vectoriser.
-            detail::Acc sx, sy, wx, wy, wv, cnt, nw;
+            detail::Acc sx, sy, wx, wy, wv, cnt, nw, near;
             // Two block loops, pairs then wall faces: GCC 12 does not if-convert the two in one.
+            // The first also sums a measure of the wall-layer particles within the wall-face
+            // reach, so that the second runs only next to a wall (it finds no face elsewhere).
             detail::for_each_candidate(
                 cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                     // Every load and operation is unconditional, then selected: no control flow.
@@ -52,28 +60,35 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
                     const Real r2 = dx * dx + dy * dy;
                     const Real approach = (uj - ui) * dx + (vj - vi) * dy;  // v_n r_ij
                     const bool hit = (r2 > Real(0)) & (r2 < dc2) & (approach < Real(0));
-                    const Real c = kj == Real(kFluid) ? c_fluid : c_wall;
-                    const Real q = c * approach / (hit ? r2 : Real(1));
-                    const Real s = hit ? q : Real(0);
-                    sx.v[l] += s * dx;
-                    sy.v[l] += s * dy;
-                    cnt.v[l] += hit ? Real(1) : Real(0);
+                    // The kinds as numbers, not selects (GCC 12 if-converts no more of them in
+                    // this loop): (1 - kj)(2 - kj)/2 is 1 for fluid, 0 for wall and dummy, and
+                    // kj (2 - kj) is 1 for a wall-layer particle, 0 for fluid and dummy.
+                    const Real fluid = Real(0.5) * (Real(1) - kj) * (Real(2) - kj);
+                    const Real c = c_wall + (c_fluid - c_wall) * fluid;
+                    const Real hitf = hit ? Real(1) : Real(0);
+                    const Real q = hitf * c * approach / std::max(r2, kTiny);
+                    sx.v[l] += q * dx;
+                    sy.v[l] += q * dy;
+                    cnt.v[l] += hitf;
+                    // Wall-layer neighbours within the wall-face reach.
+                    near.v[l] += kj * (Real(2) - kj) * std::max(Real(0), reach2 - r2);
                 });
-            detail::for_each_candidate(
-                cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                    // Wall-face test: signed distance of i beyond the wall-layer line of j.
-                    const Real nxj = wall_nx[j], nyj = wall_ny[j], uj = u[j], vj = v[j];
-                    const Real kj = static_cast<Real>(kind[j]);
-                    const Real dx = x[j] - xi, dy = y[j] - yi;
-                    const Real r2 = dx * dx + dy * dy;
-                    const Real sn = -(dx * nxj + dy * nyj);
-                    const bool face = (kj == Real(kWall)) & (r2 < reach2) & (sn > -distance);
-                    const Real fm = face ? Real(1) : Real(0);
-                    wx.v[l] += fm * nxj;
-                    wy.v[l] += fm * nyj;
-                    wv.v[l] += fm * (uj * nxj + vj * nyj);
-                    nw.v[l] += fm;
-                });
+            if (near.sum() > 0)
+                detail::for_each_candidate(
+                    cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+                        // Wall-face test: signed distance of i beyond the wall-layer line of j.
+                        const Real nxj = wall_nx[j], nyj = wall_ny[j], uj = u[j], vj = v[j];
+                        const Real kj = static_cast<Real>(kind[j]);
+                        const Real dx = x[j] - xi, dy = y[j] - yi;
+                        const Real r2 = dx * dx + dy * dy;
+                        const Real sn = -(dx * nxj + dy * nyj);
+                        const bool face = (kj == Real(kWall)) & (r2 < reach2) & (sn > -distance);
+                        const Real fm = face ? Real(1) : Real(0);
+                        wx.v[l] += fm * nxj;
+                        wy.v[l] += fm * nyj;
+                        wv.v[l] += fm * (uj * nxj + vj * nyj);
+                        nw.v[l] += fm;
+                    });
             Real ax = sx.sum(), ay = sy.sum(), count = cnt.sum();
             const Real wnx = wx.sum(), wny = wy.sum(), wvn = wv.sum(), nwall = nw.sum();
             if (nwall > 0) {
