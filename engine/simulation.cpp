@@ -250,10 +250,23 @@ Real Simulation::next_dt() const {
     const Real nu = cfg_.nu + nut_max_;
     if (nu > 0) dt = std::min(dt, Real(0.125) * l0 * l0 / nu);
     dt *= dt_scale_;  // < 1 only for IISPH after a stalled pressure iteration
+    // Land exactly on time.end and on the output times. The implicit methods take the last
+    // stretch in two equal steps when it is shorter than two steps, so that no step is
+    // shorter than half the CFL step: their pressure removes the whole density error within
+    // one step, so it grows as 1/dt^2 and the velocity it gives as 1/dt. A 2.5 us step that
+    // landed on an output time threw the Martin & Moyce front (IISPH, a/20) from 0.7 to
+    // 4.6 m/s with 15.7 MPa, where the 1 ms steps before had 0.4 kPa. WC-MPS keeps the plain
+    // landing (its pressure is the equation of state's, independent of dt).
+    const bool split = cfg_.method != Method::Wcmps;
+    const auto land = [&](Real gap) {
+        if (gap < dt * (1 + 1e-9)) return gap;
+        if (split && gap < 2 * dt) return Real(0.5) * gap;
+        return dt;
+    };
     const Real left = cfg_.t_end - t_;
-    if (left > 0 && left < dt * (1 + 1e-9)) dt = left;  // land exactly on time.end
+    if (left > 0) dt = land(left);
     const Real to_stop = stop_ - t_;
-    if (to_stop > 1e-12 && to_stop < dt * (1 + 1e-9)) dt = to_stop;  // land on an output time
+    if (to_stop > 1e-12) dt = land(to_stop);
     return dt;
 }
 

@@ -168,6 +168,25 @@ TEST(Iisph, StalledStepIsRedoneWithHalfTheTimeStep) {
     }
 }
 
+TEST(Iisph, MartinMoyceFrontIsNotThrownAheadWhenAStepLandsOnAnOutputTime) {
+    // Martin & Moyce at a/20 with IISPH, stepping onto an output time every 5 ms as the runner
+    // does. When the landing step was whatever remained (2.5 us before t = 0.04 s), the
+    // pressure that removes the density error within that step reached 15.7 MPa and threw the
+    // front particles from 0.7 to 4.6 m/s, and the run was lost by 0.26 s. The surge front of
+    // the dam break moves at most at Ritter's 2 sqrt(g a) = 1.50 m/s: bound 2 m/s to 0.1 s.
+    const std::string mm = std::string(WCMPS_SOURCE_DIR) + "/cases/martin_moyce_1952/case.toml";
+    Simulation sim(
+        load_case_file(mm, {"solver.method=iisph", "particles.spacing=0.0028575", "time.end=0.1"}));
+    Real u_max = 0;
+    for (int k = 1; k <= 20; ++k) {
+        sim.set_stop(0.005 * k);
+        run_until(sim, 0.005 * k);
+        u_max = std::max(u_max, sim.u_max());
+    }
+    EXPECT_LT(u_max, 2.0);
+    EXPECT_EQ(sim.solver_stats().retries, 0);
+}
+
 /// Extremes over 0.1 s <= t <= t_end of a still-tank run: the bottom-row pressure over the
 /// hydrostatic one, and the fastest particle [m/s].
 struct TankExtremes {

@@ -58,6 +58,22 @@ TEST(TimeStep, MinimumOfAcousticAdvectiveViscousAndBodyLimits) {
     EXPECT_DOUBLE_EQ(sh.time(), 0.00015);
 }
 
+TEST(TimeStep, ImplicitMethodsTakeTheLastStretchBeforeAnOutputInTwoEqualSteps) {
+    // WC-MPS lands on an output time with whatever is left, however short. The implicit
+    // methods split a stretch between one and two steps long in two halves: their pressure
+    // grows as 1/dt^2, so no step may be much shorter than the CFL step.
+    for (const std::string method : {"wcmps", "mps", "iisph"}) {
+        Simulation sim(load_case_text(kStill, "still", ".", {"solver.method=" + method}));
+        const Real dt = sim.next_dt();
+        sim.set_stop(0.4 * dt);
+        EXPECT_DOUBLE_EQ(sim.next_dt(), 0.4 * dt) << method;
+        sim.set_stop(1.2 * dt);
+        EXPECT_DOUBLE_EQ(sim.next_dt(), method == "wcmps" ? dt : 0.6 * dt) << method;
+        sim.set_stop(2.5 * dt);
+        EXPECT_DOUBLE_EQ(sim.next_dt(), dt) << method;
+    }
+}
+
 TEST(Derived, SoundSpeedFromTheWaterHeightWhenAbsent) {
     const std::string text = kStill.substr(0, kStill.find("[eos]")) + "[time]\nend = 1.0\n";
     const Simulation sim(load_case_text(text, "still", "."));
