@@ -408,6 +408,7 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
             out.nc = store_.data(RealField::NC);
             out.diffusion = store_.data(RealField::Dsum);
             out.hydro_coef = d_.n0 * cfg_.g / (d_.c0 * d_.c0);
+            out.diffusion_walls = cfg_.pnd_walls;
         }
         if (cfg_.artificial_viscosity > 0) {
             out.av_x = store_.data(RealField::AvX);

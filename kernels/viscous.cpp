@@ -21,9 +21,11 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
     const Real* WCMPS_RESTRICT nc = out.nc;
     const Real hc = out.hydro_coef;
     const bool ca = out.av_compressive_only;
-#pragma omp parallel for default(none)                                                          \
-    firstprivate(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, re2, nut, nc, hc, ca) \
-        schedule(static)
+    // Largest kind that takes part in the diffusion (fluid 0, wall layer 1, dummy 2).
+    const Real kdiff = out.diffusion_walls ? Real(kWall) : Real(kFluid);
+#pragma omp parallel for default(none) firstprivate(n, x, y, u, v, kind, cells, w, lap_coef,     \
+                                                    grad_coef, out, re2, nut, nc, hc, ca, kdiff) \
+    schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             out.lap_u[i] = out.lap_v[i] = 0;
@@ -66,8 +68,9 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                     ay.v[l] += q * dy;
                 }
                 if constexpr (kWithDiff) {
-                    // Fluid neighbours only (the kind as a double: see collision.cpp).
-                    const Real fm = static_cast<Real>(kind[j]) == Real(kFluid) ? Real(1) : Real(0);
+                    // Fluid neighbours (and wall-layer ones with diffusion_walls; the kind as a
+                    // double: see collision.cpp).
+                    const Real fm = static_cast<Real>(kind[j]) <= kdiff ? Real(1) : Real(0);
                     df.v[l] += fm * (nc[j] - nci + hc * dy) * wij;
                 }
             });

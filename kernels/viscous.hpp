@@ -31,6 +31,10 @@ struct VelocityDerivatives {
     const Real* nc = nullptr;
     Real* diffusion = nullptr;
     Real hydro_coef = 0;
+    /// The diffusion sum also over wall-layer neighbours (their continuity PND evolves too,
+    /// remedies.pnd_walls): the pair term is then the same, with opposite signs, in the fluid's
+    /// and the wall's sum (wall_pnd_rate_and_diffusion), so the exchange conserves n.
+    bool diffusion_walls = false;
     /// Optional: the pair-normal velocity Laplacian of an artificial (acoustic) viscosity,
     ///   sum_j ((u_j - u_i).(r_j - r_i) / r_ij^2) (r_j - r_i) w_ij        [m/s]
     /// over fluid neighbours (Monaghan-type: damps compression, not rotation; walls excluded so

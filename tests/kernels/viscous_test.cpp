@@ -2,12 +2,15 @@
 #include "kernels/viscous.hpp"
 
 #include "kernels/lattice.hpp"
+#include "kernels/number_density.hpp"
 #include "kernels/weight.hpp"
 #include "tests/support/lattice.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 namespace wcmps::kernels {
 
@@ -95,6 +98,52 @@ TEST(VelocityDerivatives, GradientAndLaplacianOfAKnownField) {
         EXPECT_NEAR(d[k], -2 * s.lat.y()[i], 1e-10);
         EXPECT_NEAR(gx[k], 3.0, 1e-10);
         EXPECT_NEAR(gy[k], 1.0, 1e-10);
+    }
+}
+
+TEST(VelocityDerivatives, DiffusionOverWallNeighboursConservesTheContinuityPnd) {
+    // remedies.pnd_walls: the wall layer carries a continuity PND and diffuses with the fluid
+    // (wall_pnd_rate_and_diffusion). With diffusion_walls the fluid's sum takes the same pair
+    // terms with the opposite sign, so over all fluid and wall particles the diffusion sums
+    // to zero for any nc: the exchange moves number density, it does not make or destroy it.
+    // Without it (fluid neighbours only) the wall-fluid pairs count once, and it does not.
+    const Real l0 = 0.01;
+    test::Lattice lat(16, 16, l0, 4.2 * l0, 0.2, 5);
+    std::int32_t* kind = lat.store.data(IntField::Kind);
+    const Index n = lat.size();
+    for (Index i = 0; i < n; ++i)
+        kind[i] = lat.y()[i] < 2 * l0 ? kDummy : (lat.y()[i] < 4 * l0 ? kWall : kFluid);
+    const auto sz = static_cast<std::size_t>(n);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<Real> r(-0.2, 0.2);
+    std::vector<Real> nc(sz), u(sz, 0), v(sz, 0);
+    for (auto& e : nc)
+        e = 5 + r(rng);
+    const CubicWeight w(4 * l0);
+    const Real hc = 0.03;
+    std::vector<Real> lu(sz), lv(sz), a(sz), b(sz), d(sz), fd(sz), rate(sz), wd(sz, 0);
+    wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind, nc.data(),
+                                lat.cells.view(), w, hc, rate.data(), wd.data());
+    for (const bool walls : {true, false}) {
+        VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
+        out.nc = nc.data();
+        out.diffusion = fd.data();
+        out.hydro_coef = hc;
+        out.diffusion_walls = walls;
+        velocity_derivatives(n, lat.x(), lat.y(), u.data(), v.data(), kind, lat.cells.view(), w,
+                             1.0, 1.0, out);
+        Real total = 0, scale = 0;
+        for (Index i = 0; i < n; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            const Real e = kind[i] == kFluid ? fd[k] : (kind[i] == kWall ? wd[k] : 0);
+            total += e;
+            scale += std::abs(e);
+        }
+        ASSERT_GT(scale, 1.0);
+        if (walls)
+            EXPECT_NEAR(total, 0, 1e-12 * scale);
+        else
+            EXPECT_GT(std::abs(total), 1e-3 * scale);
     }
 }
 
