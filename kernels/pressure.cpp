@@ -140,7 +140,7 @@ void neighbour_min(Index n, const Real* x, const Real* y, const Real* p, const C
 
 namespace {
 template <GradientForm F>
-inline Real pair_term(Real pi, Real pj, Real hi, Real hj, Real ni, Real nj) {
+inline Real pair_term(Real pi, Real pj, Real hi, Real hj) {
     if constexpr (F == GradientForm::Plain) {
         return pj - pi;
     } else if constexpr (F == GradientForm::MinI) {
@@ -149,10 +149,9 @@ inline Real pair_term(Real pi, Real pj, Real hi, Real hj, Real ni, Real nj) {
         return pi + pj;
     } else if constexpr (F == GradientForm::Cmps) {
         return pi + pj - hi - hj;
-    } else if constexpr (F == GradientForm::CmpsI) {
-        return pi + pj - 2 * hi;
     } else {
-        return ni * pj / nj + nj * pi / ni;
+        static_assert(F == GradientForm::CmpsI, "PndWeighted is formed in gradient_impl");
+        return pi + pj - 2 * hi;
     }
 }
 
@@ -190,6 +189,7 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
         const Real xi = x[i], yi = y[i], pi = p[i];
         const Real hi = (F == GradientForm::Cmps) ? h_in[i] : Real(0);
         const Real ni = (F == GradientForm::PndWeighted) ? nd[i] : Real(1);
+        const Real qi = pi / ni;
         detail::Acc sx, sy, tx, ty, cl;
         Real mn[detail::kLanes];
         for (int l = 0; l < detail::kLanes; ++l)
@@ -207,10 +207,13 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
                     pair = pj;
                 } else if constexpr (F == GradientForm::CmpsI) {
                     pair = pi + pj;
+                } else if constexpr (F == GradientForm::PndWeighted) {
+                    // n_i p_j / n_j + n_j p_i / n_i with one division per pair (q_i = p_i / n_i).
+                    const Real nj = nd[j];
+                    pair = ni * (pj / nj) + nj * qi;
                 } else {
                     const Real hj = (F == GradientForm::Cmps) ? h_in[j] : Real(0);
-                    const Real nj = (F == GradientForm::PndWeighted) ? nd[j] : Real(1);
-                    pair = pair_term<F>(pi, pj, hi, hj, ni, nj);
+                    pair = pair_term<F>(pi, pj, hi, hj);
                 }
                 sx.v[l] += pair * e * dx;
                 sy.v[l] += pair * e * dy;
