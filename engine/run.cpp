@@ -866,8 +866,13 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         std::cerr << "wcmps: done in " << fmt("%.1f", wall) << " s, "
                   << fmt("%.2f", wall > 0 ? static_cast<double>(particle_steps) / wall / 1e6 : 0.0)
                   << " M particle-steps/s, peak density error "
-                  << fmt("%.3g", sim.peak_density_error()) << "; results in " << final_dir.string()
-                  << "\n";
+                  << fmt("%.3g", sim.peak_density_error())
+                  << (sim.lost().empty()
+                          ? std::string()
+                          : "; " + std::to_string(sim.lost().size()) +
+                                " particle(s) left the tank and were removed (summary.json: "
+                                "run.lost)")
+                  << "; results in " << final_dir.string() << "\n";
     return result;
 }
 
