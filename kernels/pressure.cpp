@@ -189,7 +189,7 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
         const Real xi = x[i], yi = y[i], pi = p[i];
         const Real hi = (F == GradientForm::Cmps) ? h_in[i] : Real(0);
         const Real ni = (F == GradientForm::PndWeighted) ? nd[i] : Real(1);
-        const Real qi = pi / ni;
+        const Real qi = (F == GradientForm::PndWeighted) ? pi / ni : Real(0);
         detail::Acc sx, sy, tx, ty, cl;
         Real mn[detail::kLanes];
         for (int l = 0; l < detail::kLanes; ++l)

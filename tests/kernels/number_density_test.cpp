@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace wcmps::kernels {
@@ -93,10 +94,9 @@ TEST(NumberDensityMoments, KernelRateIsTheTimeDerivativeOfTheSummation) {
     // d/dt of the summation n_i(r + t u) at t = 0 (central difference, step 1e-6 s).
     const Real l0 = 0.01;
     test::Lattice lat(16, 16, l0, 4.2 * l0, 0.3, 5);
-    std::int32_t* kind = lat.store.data(IntField::Kind);
+    lat.set_bottom_layers(-std::numeric_limits<Real>::infinity(), 4 * l0);
+    const std::int32_t* kind = lat.store.data(IntField::Kind);
     const Index n = lat.size();
-    for (Index i = 0; i < n; ++i)
-        if (lat.y()[i] < 4 * l0) kind[i] = kWall;
     std::vector<Real> u(static_cast<std::size_t>(n)), v(u.size());
     for (Index i = 0; i < n; ++i) {
         const Real x = lat.x()[i], y = lat.y()[i];
@@ -138,14 +138,9 @@ TEST(WallPnd, RateIsTheTimeDerivativeAndDiffusionKeepsTheHydrostaticField) {
     // disturbed one. Fluid entries are left alone.
     const Real l0 = 0.01;
     test::Lattice lat(14, 14, l0, 4.2 * l0, 0.25, 9);
-    std::int32_t* kind = lat.store.data(IntField::Kind);
+    lat.set_bottom_layers(2 * l0, 5 * l0);
+    const std::int32_t* kind = lat.store.data(IntField::Kind);
     const Index n = lat.size();
-    for (Index i = 0; i < n; ++i) {
-        if (lat.y()[i] < 2 * l0)
-            kind[i] = kDummy;
-        else if (lat.y()[i] < 5 * l0)
-            kind[i] = kWall;
-    }
     const auto sz = static_cast<std::size_t>(n);
     std::vector<Real> u(sz), v(sz);
     for (Index i = 0; i < n; ++i) {

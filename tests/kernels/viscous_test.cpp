@@ -109,10 +109,9 @@ TEST(VelocityDerivatives, DiffusionOverWallNeighboursConservesTheContinuityPnd) 
     // Without it (fluid neighbours only) the wall-fluid pairs count once, and it does not.
     const Real l0 = 0.01;
     test::Lattice lat(16, 16, l0, 4.2 * l0, 0.2, 5);
-    std::int32_t* kind = lat.store.data(IntField::Kind);
+    lat.set_bottom_layers(2 * l0, 4 * l0);
+    const std::int32_t* kind = lat.store.data(IntField::Kind);
     const Index n = lat.size();
-    for (Index i = 0; i < n; ++i)
-        kind[i] = lat.y()[i] < 2 * l0 ? kDummy : (lat.y()[i] < 4 * l0 ? kWall : kFluid);
     const auto sz = static_cast<std::size_t>(n);
     std::mt19937 rng(3);
     std::uniform_real_distribution<Real> r(-0.2, 0.2);

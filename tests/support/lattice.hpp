@@ -40,6 +40,13 @@ struct Lattice {
     Index size() const { return store.size(); }
     const Real* x() const { return store.data(RealField::X); }
     const Real* y() const { return store.data(RealField::Y); }
+    /// Bottom layers as walls: particles below y = dummy_below become dummies, those below
+    /// y = wall_below wall-layer particles, the rest stay fluid.
+    void set_bottom_layers(Real dummy_below, Real wall_below) {
+        std::int32_t* kind = store.data(IntField::Kind);
+        for (Index i = 0; i < size(); ++i)
+            kind[i] = y()[i] < dummy_below ? kDummy : (y()[i] < wall_below ? kWall : kFluid);
+    }
     /// Particles at least `margin` from every edge of the lattice.
     std::vector<Index> interior(Real margin) const {
         std::vector<Index> out;
