@@ -43,10 +43,17 @@ void number_density_of_kind(Index n, const Real* x, const Real* y, const std::in
 }
 
 namespace {
-template <bool kDiv, class Weight>
+/// What the moments pass computes besides n, grad n and M: nothing, the corrected divergence
+/// of u, or the kernel rate of the continuity PND. Each is a template argument so that the
+/// block loop carries only its own accumulators (the pass is bound by its operation count).
+enum class MomentsExtra { None, Divergence, Rate };
+
+template <MomentsExtra kExtra, class Weight>
 void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                   const std::int32_t* WCMPS_RESTRICT kind, const CellListView& cells,
                   const Weight& w, Real* WCMPS_RESTRICT n_out, const DensityMoments& out) {
+    constexpr bool kDiv = kExtra == MomentsExtra::Divergence;
+    constexpr bool kRate = kExtra == MomentsExtra::Rate;
     const Real* WCMPS_RESTRICT u = out.u;
     const Real* WCMPS_RESTRICT v = out.v;
 #pragma omp parallel for default(none) firstprivate(n, x, y, kind, cells, w, n_out, out, u, v) \
@@ -55,34 +62,33 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
         if (kind[i] != kFluid) {
             n_out[i] = density_sum(i, x, y, cells, w);
             out.gnx[i] = out.gny[i] = out.mxx[i] = out.mxy[i] = out.myy[i] = 0;
-            if constexpr (kDiv) out.div[i] = 0;
+            if constexpr (kExtra != MomentsExtra::None) out.div[i] = 0;
             continue;
         }
         const Real xi = x[i], yi = y[i];
-        const Real ui = kDiv ? u[i] : Real(0), vi = kDiv ? v[i] : Real(0);
+        const Real ui = kExtra != MomentsExtra::None ? u[i] : Real(0);
+        const Real vi = kExtra != MomentsExtra::None ? v[i] : Real(0);
         detail::Acc nn, gx, gy, sxx, sxy, syy, gux, guy, gvx, gvy, rate;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
-                const Real r2 = dx * dx + dy * dy;
-                const bool in = (r2 > Real(0)) & (r2 < w.re2);
-                const Real wij = w.masked(r2);
-                const Real g = w.masked_dw_over_r(r2);  // grad_i w = -g (r_j - r_i)
-                nn.v[l] += wij;
+                const auto t = w.masked_terms(dx * dx + dy * dy);
+                const Real g = t.dw_over_r;  // grad_i w = -g (r_j - r_i)
+                nn.v[l] += t.w;
                 gx.v[l] -= g * dx;
                 gy.v[l] -= g * dy;
-                const Real s = wij / (in ? r2 : w.re2);
-                sxx.v[l] += s * dx * dx;
-                sxy.v[l] += s * dx * dy;
-                syy.v[l] += s * dy * dy;
+                const Real sx = t.w_over_r2 * dx, sy = t.w_over_r2 * dy;
+                sxx.v[l] += sx * dx;
+                sxy.v[l] += sx * dy;
+                syy.v[l] += sy * dy;
                 if constexpr (kDiv) {
-                    const Real du = (u[j] - ui) * s, dvv = (v[j] - vi) * s;
-                    gux.v[l] += du * dx;
-                    guy.v[l] += du * dy;
-                    gvx.v[l] += dvv * dx;
-                    gvy.v[l] += dvv * dy;
-                    rate.v[l] += g * (dx * (u[j] - ui) + dy * (v[j] - vi));
+                    const Real du = u[j] - ui, dvv = v[j] - vi;
+                    gux.v[l] += du * sx;
+                    guy.v[l] += du * sy;
+                    gvx.v[l] += dvv * sx;
+                    gvy.v[l] += dvv * sy;
                 }
+                if constexpr (kRate) rate.v[l] += g * (dx * (u[j] - ui) + dy * (v[j] - vi));
             });
         n_out[i] = nn.sum();
         out.gnx[i] = gx.sum();
@@ -90,14 +96,11 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
         out.mxx[i] = sxx.sum() * out.inv_n0;
         out.mxy[i] = sxy.sum() * out.inv_n0;
         out.myy[i] = syy.sum() * out.inv_n0;
+        if constexpr (kRate) out.div[i] = rate.sum();
         // Corrected divergence: tr(G M^-1) with G = (1/n0) sum (u_j - u_i) (r_j - r_i)^T w / r^2,
         // exact for a linear velocity field also where the support is cut (near the free
         // surface and walls); the plain (d/n0) tr G where M is near singular.
         if constexpr (kDiv) {
-            if (out.pnd_rate) {
-                out.div[i] = rate.sum();
-                continue;
-            }
             const Real a = out.mxx[i], b = out.mxy[i], c = out.myy[i];
             const Real det = a * c - b * b;
             const Real g11 = gux.sum() * out.inv_n0, g12 = guy.sum() * out.inv_n0;
@@ -113,10 +116,12 @@ template <class Weight>
 void number_density_moments(Index n, const Real* x, const Real* y, const std::int32_t* kind,
                             const CellListView& cells, const Weight& w, Real* n_out,
                             const DensityMoments& out) {
-    if (out.div)
-        moments_impl<true>(n, x, y, kind, cells, w, n_out, out);
+    if (!out.div)
+        moments_impl<MomentsExtra::None>(n, x, y, kind, cells, w, n_out, out);
+    else if (out.pnd_rate)
+        moments_impl<MomentsExtra::Rate>(n, x, y, kind, cells, w, n_out, out);
     else
-        moments_impl<false>(n, x, y, kind, cells, w, n_out, out);
+        moments_impl<MomentsExtra::Divergence>(n, x, y, kind, cells, w, n_out, out);
 }
 
 template <class Weight>

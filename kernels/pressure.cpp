@@ -168,15 +168,15 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
                    const CellListView& cells, const Weight& w, Real coef, const GradientExtras& ex,
                    Real* WCMPS_RESTRICT gx, Real* WCMPS_RESTRICT gy) {
     constexpr bool kFusedMin = (F == GradientForm::MinI || F == GradientForm::CmpsI);
-    const Real re2 = w.re2;
-    const Real min_re2 = re2 * (1 - 1e-9);  // as neighbour_min: r = re within round-off excluded
+    const Real tiny = w.tiny_r2();
+    const Real min_re2 = w.re2 * (1 - 1e-9);  // as neighbour_min: r = re within round-off excluded
     const Real kInf = std::numeric_limits<Real>::infinity();
     constexpr bool flag = kFlag;  // compile-time: no conditional loads in the simd loop
     const Real near2 = ex.near * ex.near;
     Real* WCMPS_RESTRICT h_out = ex.p_min_out;
     std::int32_t* WCMPS_RESTRICT near_flag = ex.near_flag;
-#pragma omp parallel for default(none)                                                          \
-    firstprivate(n, x, y, p, h_in, nd, kind, cells, w, coef, gx, gy, re2, min_re2, kInf, near2, \
+#pragma omp parallel for default(none)                                                           \
+    firstprivate(n, x, y, p, h_in, nd, kind, cells, w, coef, gx, gy, tiny, min_re2, kInf, near2, \
                  h_out, near_flag) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
@@ -194,14 +194,14 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
         Real mn[detail::kLanes];
         for (int l = 0; l < detail::kLanes; ++l)
             mn[l] = pi;
-        // loads: 2-5 Real per candidate; out-of-range and self pairs get w = 0, and their r2 is
-        // replaced by re2 so that 1/r2 stays finite.
+        // loads: 2-5 Real per candidate; out-of-range pairs get w = 0. The self pair is kept
+        // (weight.hpp, masked_with_self): e is finite there and every sum multiplies it by dx or
+        // dy, which are 0; the collision flag and the minimum test r2 themselves.
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi, pj = p[j];
                 const Real r2 = dx * dx + dy * dy;
-                const bool in = (r2 > Real(0)) & (r2 < re2);
-                const Real e = w.masked(r2) / (in ? r2 : re2);
+                const Real e = w.masked_with_self(r2) / (r2 + tiny);
                 Real pair;
                 if constexpr (F == GradientForm::MinI) {
                     pair = pj;

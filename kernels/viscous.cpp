@@ -16,15 +16,15 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                                const std::int32_t* WCMPS_RESTRICT kind, const CellListView& cells,
                                const Weight& w, Real lap_coef, Real grad_coef,
                                const VelocityDerivatives& out) {
-    const Real re2 = w.re2;
+    const Real tiny = w.tiny_r2();
     const Real* WCMPS_RESTRICT nut = out.nut;
     const Real* WCMPS_RESTRICT nc = out.nc;
     const Real hc = out.hydro_coef;
     const bool ca = out.av_compressive_only;
     // Largest kind that takes part in the diffusion (fluid 0, wall layer 1, dummy 2).
     const Real kdiff = out.diffusion_walls ? Real(kWall) : Real(kFluid);
-#pragma omp parallel for default(none) firstprivate(n, x, y, u, v, kind, cells, w, lap_coef,     \
-                                                    grad_coef, out, re2, nut, nc, hc, ca, kdiff) \
+#pragma omp parallel for default(none) firstprivate(n, x, y, u, v, kind, cells, w, lap_coef,      \
+                                                    grad_coef, out, tiny, nut, nc, hc, ca, kdiff) \
     schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
@@ -44,17 +44,20 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real r2 = dx * dx + dy * dy;
-                const bool in = (r2 > Real(0)) & (r2 < re2);
-                const Real wij = w.masked(r2);
+                // The self pair is not masked out: every term below carries du, dv, dn or
+                // (dx, dy), which are exactly 0 for j = i, and s stays finite (weight.hpp).
+                // A coincident neighbour (r = 0, du != 0) also adds exactly 0: s is finite
+                // and every product with it also has dx or dy.
+                const Real wij = w.masked_with_self(r2);
                 const Real du = u[j] - ui, dv = v[j] - vi;
                 lu.v[l] += du * wij;
                 lv.v[l] += dv * wij;
-                const Real s = wij / (in ? r2 : re2);
+                const Real s = wij / (r2 + tiny);
                 gxx.v[l] += du * dx * s;
                 gsh.v[l] += (du * dy + dv * dx) * s;
                 gyy.v[l] += dv * dy * s;
                 if constexpr (kWithNut) {
-                    const Real dn = (nut[j] - nui) * s;
+                    const Real dn = (nut[j] - nui) * s;  // finite: |s| <= 1e30 / re^2
                     nx.v[l] += dn * dx;
                     ny.v[l] += dn * dy;
                 }
@@ -146,9 +149,9 @@ template <class Weight>
 void scalar_gradient(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                      const Real* WCMPS_RESTRICT phi, const std::int32_t* kind,
                      const CellListView& cells, const Weight& w, Real coef, Real* gx, Real* gy) {
-    const Real re2 = w.re2;
+    const Real tiny = w.tiny_r2();
 #pragma omp parallel for default(none) \
-    firstprivate(n, x, y, phi, kind, cells, w, coef, gx, gy, re2) schedule(static)
+    firstprivate(n, x, y, phi, kind, cells, w, coef, gx, gy, tiny) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind && kind[i] != kFluid) {
             gx[i] = gy[i] = 0;
@@ -160,8 +163,8 @@ void scalar_gradient(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RE
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real r2 = dx * dx + dy * dy;
-                const bool in = (r2 > Real(0)) & (r2 < re2);
-                const Real s = (phi[j] - pi) * w.masked(r2) / (in ? r2 : re2);
+                // self pair kept: phi_j - phi_i = 0 there (weight.hpp, masked_with_self)
+                const Real s = (phi[j] - pi) * w.masked_with_self(r2) / (r2 + tiny);
                 ax.v[l] += s * dx;
                 ay.v[l] += s * dy;
             });
@@ -186,7 +189,7 @@ void scalar_laplacian(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_R
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
-                acc.v[l] += (phi[j] - pi) * w.masked(dx * dx + dy * dy);
+                acc.v[l] += (phi[j] - pi) * w.masked_with_self(dx * dx + dy * dy);
             });
         lap[i] = coef * acc.sum();
     }
@@ -197,9 +200,9 @@ void divergence(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRIC
                 const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
                 const std::int32_t* kind, const CellListView& cells, const Weight& w, Real coef,
                 Real* div) {
-    const Real re2 = w.re2;
-#pragma omp parallel for default(none) firstprivate(n, x, y, u, v, kind, cells, w, coef, div, re2) \
-    schedule(static)
+    const Real tiny = w.tiny_r2();
+#pragma omp parallel for default(none) \
+    firstprivate(n, x, y, u, v, kind, cells, w, coef, div, tiny) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind && kind[i] != kFluid) {
             div[i] = 0;
@@ -211,8 +214,9 @@ void divergence(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRIC
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real r2 = dx * dx + dy * dy;
-                const bool in = (r2 > Real(0)) & (r2 < re2);
-                acc.v[l] += ((u[j] - ui) * dx + (v[j] - vi) * dy) * w.masked(r2) / (in ? r2 : re2);
+                // self pair kept: dx = dy = 0 there (weight.hpp, masked_with_self)
+                acc.v[l] +=
+                    ((u[j] - ui) * dx + (v[j] - vi) * dy) * w.masked_with_self(r2) / (r2 + tiny);
             });
         div[i] = coef * acc.sum();
     }

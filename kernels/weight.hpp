@@ -32,12 +32,42 @@ struct CubicWeight {
         const Real t = Real(1) - std::sqrt(in ? r2 : re2) * inv_re;
         return in ? t * t * t : Real(0);
     }
+    /// w(r) for 0 <= r < re, 0 beyond: the particle itself (r2 = 0) is *not* excluded and
+    /// gets w(0) = 1. One compare and one select instead of two compares, a mask and two
+    /// selects. Only for sums whose every term also carries a factor that is exactly zero for
+    /// j = i (u_j - u_i, r_j - r_i): there the self pair adds +0 and the sums are bit-identical
+    /// to those with masked().
+    Real masked_with_self(Real r2) const {
+        const Real t = Real(1) - std::sqrt(r2) * inv_re;
+        return r2 < re2 ? t * t * t : Real(0);
+    }
+    /// Added to r^2 where a sum divides by it and takes the self pair: keeps w / r^2 finite
+    /// (at most 1e30 / re^2) at r = 0, and r^2 + tiny == r^2 in double for every r > 1e-7 re,
+    /// so the sums are bit-identical to those that mask the self pair. [m^2]
+    Real tiny_r2() const { return Real(1e-30) * re2; }
     /// w'(r) / r = -3 (1 - r/re)^2 / (re r), 0 outside (0, re)   [1/m^2]
     Real masked_dw_over_r(Real r2) const {
         const bool in = (r2 > Real(0)) & (r2 < re2);
         const Real r = std::sqrt(in ? r2 : re2);
         const Real t = Real(1) - r * inv_re;
         return in ? Real(-3) * t * t * inv_re / r : Real(0);
+    }
+    /// w, w'/r and w/r^2 together from one sqrt and one division, for the passes that need
+    /// all three (the density moments): a division costs as much as the rest of a candidate.
+    struct Terms {
+        Real w;          ///< w(r)           [1]
+        Real dw_over_r;  ///< w'(r) / r      [1/m^2]
+        Real w_over_r2;  ///< w(r) / r^2     [1/m^2]
+    };
+    Terms masked_terms(Real r2) const {
+        const bool in = (r2 > Real(0)) & (r2 < re2);
+        const Real r = std::sqrt(in ? r2 : re2);
+        const Real inv_r = Real(1) / r;
+        const Real t = Real(1) - r * inv_re;
+        const Real t2 = t * t;
+        const Real wr = t2 * t;
+        return {in ? wr : Real(0), in ? Real(-3) * t2 * inv_re * inv_r : Real(0),
+                in ? wr * inv_r * inv_r : Real(0)};
     }
 };
 
@@ -56,6 +86,9 @@ struct KoshizukaWeight {
         const Real w = re / std::sqrt(in ? r2 : re2) - Real(1);
         return in ? w : Real(0);
     }
+    /// This kernel is singular at r = 0, so the self pair must stay masked: the same as masked().
+    Real masked_with_self(Real r2) const { return masked(r2); }
+    Real tiny_r2() const { return Real(1e-30) * re2; }
     /// w'(r) / r = -re / r^3, 0 outside (0, re)   [1/m^2]
     Real masked_dw_over_r(Real r2) const {
         const bool in = (r2 > Real(0)) & (r2 < re2);
