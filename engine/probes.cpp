@@ -142,8 +142,22 @@ Profile probe_velocity_profile(const ParticleStore& s, Real xg, Real width, Real
     return p;
 }
 
+MechanicalEnergy fluid_energy(const ParticleStore& s, Real particle_mass, Real g) {
+    const Real* y = s.data(RealField::Y);
+    const Real* u = s.data(RealField::U);
+    const Real* v = s.data(RealField::V);
+    const std::int32_t* kind = s.data(IntField::Kind);
+    Real k = 0, h = 0;
+    for (Index i = 0; i < s.size(); ++i)
+        if (kind[i] == kFluid) {
+            k += u[i] * u[i] + v[i] * v[i];
+            h += y[i];
+        }
+    return {Real(0.5) * particle_mass * k, particle_mass * g * h};
+}
+
 ProbeSet::ProbeSet(const CaseConfig& c, const SceneInfo& scene)
-    : l0_(c.spacing), length_(scene.length) {
+    : l0_(c.spacing), length_(scene.length), mass_(c.rho0 * c.spacing * c.spacing), g_(c.g) {
     for (ProbeConfig p : c.probes) {
         if (p.width <= 0) p.width = 4 * l0_;
         if (p.kind == ProbeKind::SurfaceProfile && p.x_max < 0) p.x_max = length_;
@@ -173,6 +187,8 @@ std::vector<std::string> ProbeSet::columns() const {
                 break;  // not time series
         }
     }
+    cols.emplace_back("E_kin_J_per_m");
+    cols.emplace_back("E_pot_J_per_m");
     return cols;
 }
 
@@ -205,6 +221,9 @@ std::vector<Real> ProbeSet::evaluate(const ParticleStore& s) const {
                 break;
         }
     }
+    const MechanicalEnergy e = fluid_energy(s, mass_, g_);
+    out.push_back(e.kinetic);
+    out.push_back(e.potential);
     return out;
 }
 

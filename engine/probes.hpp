@@ -46,13 +46,23 @@ Profile probe_surface_profile(const ParticleStore& s, Real x_min, Real x_max, Re
 /// the floor up (layers without water are left out).
 Profile probe_velocity_profile(const ParticleStore& s, Real x, Real width, Real l0);
 
+/// Mechanical energy of the fluid per metre of depth [J/m]: each fluid particle carries the
+/// mass rho0 l0^2 [kg/m]; potential energy from the floor y = 0.
+struct MechanicalEnergy {
+    Real kinetic = 0;    ///< sum m |u|^2 / 2 [J/m]
+    Real potential = 0;  ///< sum m g y [J/m]
+};
+MechanicalEnergy fluid_energy(const ParticleStore& s, Real particle_mass, Real g);
+
 class ProbeSet {
   public:
     ProbeSet(const CaseConfig& c, const SceneInfo& scene);
 
-    /// CSV header names of the time-series probes: t_s, then <probe>_<quantity>_<unit>.
+    /// CSV header names of the time-series probes: t_s, then <probe>_<quantity>_<unit>, then
+    /// always E_kin_J_per_m and E_pot_J_per_m (fluid_energy: what the remedies dissipate).
     std::vector<std::string> columns() const;
-    /// Values of every time-series probe for the current particles (SI units).
+    /// Values of every time-series probe for the current particles (SI units), then the two
+    /// energies.
     std::vector<Real> evaluate(const ParticleStore& s) const;
     /// Time-series probes (columns of probes.csv) and profile probes.
     const std::vector<ProbeConfig>& series() const { return series_; }
@@ -65,6 +75,7 @@ class ProbeSet {
   private:
     std::vector<ProbeConfig> series_, profiles_;
     Real l0_, length_;
+    Real mass_, g_;  ///< fluid particle mass [kg/m] and gravity [m/s^2]
 };
 
 }  // namespace wcmps

@@ -91,7 +91,6 @@ class ProbeRecorder {
         next_ = 1;
     }
     void after_step(const ParticleStore& s, Real t) {
-        if (probes_.series().empty()) return;
         std::vector<Real> cur = probes_.evaluate(s);
         while (static_cast<Real>(next_) * interval_ <= t * (1 + 1e-12)) {
             const Real ts = static_cast<Real>(next_) * interval_;
@@ -112,6 +111,12 @@ class ProbeRecorder {
     }
     void restore(const nlohmann::json& j) {
         prev_ = j.at("prev").get<std::vector<Real>>();
+        if (prev_.size() + 1 != probes_.columns().size())
+            throw std::runtime_error(
+                "the checkpoint's probe rows have " + std::to_string(prev_.size()) +
+                " values, this case's probes.csv has " +
+                std::to_string(probes_.columns().size() - 1) +
+                " columns after t_s (a checkpoint of another case or of an older engine)");
         prev_t_ = j.at("prev_t").get<Real>();
         next_ = j.at("next").get<long>();
         for (const auto& r : j.at("rows")) {
@@ -399,6 +404,24 @@ nlohmann::json oscillation_json(const CaseConfig& cfg, const Derived& d, const P
 /// Errors of every probe with a reference (issue 3): series against measured CSV files, fronts
 /// and profiles against the shallow-water solution of the scene. Normalised by the reservoir
 /// depth H (pressure by rho0 g H).
+/// Mechanical energy of the fluid (the last two probe columns, fluid_energy): initial, final
+/// and the fraction lost. Without moving walls nothing puts energy in, so the loss is what
+/// viscosity, impacts and the numerical dissipation of the scheme took (a remedy that damps the
+/// flow, not only the noise, shows here).
+nlohmann::json energy_json(const std::vector<std::vector<Real>>& rows) {
+    if (rows.empty()) return nullptr;
+    const auto total = [](const std::vector<Real>& r) { return r[r.size() - 2] + r.back(); };
+    const double e0 = total(rows.front()), e1 = total(rows.back());
+    double k_max = 0;
+    for (const auto& r : rows)
+        k_max = std::max(k_max, static_cast<double>(r[r.size() - 2]));
+    return {{"initial_J_per_m", e0},
+            {"final_J_per_m", e1},
+            {"kinetic_max_J_per_m", k_max},
+            {"lost_fraction", e0 > 0 ? (e0 - e1) / e0 : 0.0},
+            {"t_final_s", rows.back()[0]}};
+}
+
 nlohmann::json errors_json(const CaseConfig& cfg, const Derived& d, const ProbeSet& probes,
                            const std::vector<std::vector<Real>>& rows,
                            const ProfileSeries& profiles, Real t_reached) {
@@ -831,6 +854,7 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         errors_json(cfg, sim.derived(), probes, recorder.rows(), profiles, sim.time());
     summary["oscillation"] = oscillation_json(cfg, sim.derived(), probes, recorder.rows(),
                                               sim.time(), field_t, spatial, hydro);
+    summary["energy"] = energy_json(recorder.rows());
     write_text_atomic(staging / "summary.json", summary.dump(2) + "\n");
 
     if (failure) {

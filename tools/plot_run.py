@@ -47,8 +47,21 @@ def plot_probes(out, summary, quiet):
         return None
     case_dir = summary["case"]["case_dir"]
     origin = summary.get("reference_time_origin_s", 0.0)
-    fig, axes = plt.subplots(len(probes), 1, figsize=(9, 2.8 * len(probes)), sharex=True,
-                             squeeze=False)
+    energy = "E_kin_J_per_m" in header and "E_pot_J_per_m" in header
+    panels = len(probes) + (1 if energy else 0)
+    fig, axes = plt.subplots(panels, 1, figsize=(9, 2.8 * panels), sharex=True, squeeze=False)
+    if energy:
+        # Mechanical energy of the fluid: what the scheme (and the impact) dissipates.
+        ax = axes[-1, 0]
+        ek = data[:, header.index("E_kin_J_per_m")]
+        ep = data[:, header.index("E_pot_J_per_m")]
+        ep0 = ep[0]
+        ax.plot(t, ek, lw=1.0, label="kinetic")
+        ax.plot(t, ep - ep0, lw=1.0, label=f"potential - {ep0:.4g}")
+        ax.plot(t, ek + ep - ep0, "k-", lw=1.2, label="total - initial")
+        ax.set_ylabel("fluid energy [J/m]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower left", ncol=3)
     for ax, p in zip(axes[:, 0], probes):
         col = header.index(p["column"])
         name, unit = quantity(p["column"])

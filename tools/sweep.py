@@ -56,6 +56,7 @@ METRICS = {
     "hf10": ("oscillation.signals.P.stats[fc_hz=10].hf_fraction", "energy above 10 Hz [1]"),
     "tv10": ("oscillation.signals.P.stats[fc_hz=10].tv_ratio", "TV ratio (10 Hz)"),
     "spatial": ("oscillation.spatial_noise.mean", "spatial noise / (rho0 g H)"),
+    "energy_lost": ("energy.lost_fraction", "mechanical energy lost by the fluid [1]"),
     "front": ("errors.front.rmse", "front RMSE [m]"),
     "height": ("errors.height.rmse", "residual height RMSE [m]"),
     "particles": ("particles.total", "particles"),

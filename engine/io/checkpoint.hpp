@@ -16,7 +16,7 @@
 namespace wcmps::io {
 
 /// Layout version of the file: a checkpoint of another version is refused.
-inline constexpr int kCheckpointVersion = 1;
+inline constexpr int kCheckpointVersion = 2;  // 2: probe rows end with the fluid energies
 
 /// A checkpoint that cannot be used (unreadable, another version or field layout).
 struct CheckpointError : std::runtime_error {

@@ -87,7 +87,8 @@ TEST(DambreakDry, ShortRunWritesEveryOutput) {
     std::ifstream csv(out / "probes.csv");
     std::string header;
     std::getline(csv, header);
-    EXPECT_EQ(header, "t_s,H1_depth_m,H2_depth_m,P_pressure_Pa,front_x_m");
+    EXPECT_EQ(header,
+              "t_s,H1_depth_m,H2_depth_m,P_pressure_Pa,front_x_m,E_kin_J_per_m,E_pot_J_per_m");
     const auto j = nlohmann::json::parse(read(out / "summary.json"));
     EXPECT_EQ(j["status"], "completed");
     EXPECT_NEAR(j["run"]["simulated_time_s"].get<double>(), 0.1, 1e-12);

@@ -75,6 +75,9 @@ std::map<std::string, double> stats(const nlohmann::json& s, const std::string& 
         m["tv_ratio_" + f] = stat(s, probe, fc, "tv_ratio");
     }
     m["spatial_noise"] = s["oscillation"]["spatial_noise"]["mean"].get<double>();
+    // Mechanical energy lost by the fluid over the run (summary "energy"): the noise remedies
+    // must damp the noise, not the flow.
+    m["energy_lost"] = s["energy"]["lost_fraction"].get<double>();
     if (s["oscillation"].contains("hydrostatic_departure"))
         m["hydrostatic_departure"] =
             s["oscillation"]["hydrostatic_departure"]["mean"].get<double>();
@@ -145,6 +148,18 @@ TEST(OscillationRegression, OrderingBaselinesAndFirstPeak) {
     const auto& e = runs().zhou35["errors"]["P"];
     EXPECT_LT(std::abs(e["first_peak_error_rel"].get<double>()), 0.5);
     EXPECT_LT(std::abs(e["arrival_error_s"].get<double>()), 0.15);
+
+    // (d) Energy. Nothing does work on the fluid, so it can only lose mechanical energy. The
+    // still tank (H = 0.3 m, c0 = 20 m/s) may lose at most what a column released from an
+    // uncompressed lattice gives up as it settles: its particles sink by (g/c0^2)(H y - y^2/2),
+    // on average (g/c0^2) H^2/3 against a mean height H/2, a fraction (2/3) g H / c0^2 = 0.0049
+    // (measured 0.00105: it starts near the hydrostatic state). The dam break must lose some
+    // (impact, breaking, viscosity): measured 0.118 of 2113 J/m to t = 1.2 s at c0 = 35 m/s.
+    const double g = 9.81, H = 0.3, c0 = 20;
+    EXPECT_GT(v.at("still_tank").at("energy_lost"), -1e-4);
+    EXPECT_LT(v.at("still_tank").at("energy_lost"), 2.0 / 3.0 * g * H / (c0 * c0));
+    for (const char* z : {"zhou_c0_20", "zhou_c0_35"})
+        EXPECT_GT(v.at(z).at("energy_lost"), 0.0) << z;
 }
 
 }  // namespace wcmps

@@ -97,8 +97,41 @@ TEST(Probes, SetColumnsNameProbeQuantityAndUnit) {
     SceneInfo scene;
     scene.length = 1;
     const ProbeSet set(c, scene);
-    const std::vector<std::string> expect{"t_s", "H1_depth_m", "P_pressure_Pa", "front_x_m"};
+    const std::vector<std::string> expect{"t_s",       "H1_depth_m",    "P_pressure_Pa",
+                                          "front_x_m", "E_kin_J_per_m", "E_pot_J_per_m"};
     EXPECT_EQ(set.columns(), expect);
+}
+
+TEST(Probes, FluidEnergyOfAColumnIsRhoGLHSquaredOverTwo) {
+    // A lattice column L x H = 0.2 m x 0.3 m at spacing l0, particles at the cell centres: the
+    // potential energy sum m g y_j with m = rho0 l0^2 is the integral rho0 g L H^2 / 2 exactly
+    // (the midpoint rule is exact for a linear integrand). Wall particles do not count.
+    const Real l0 = 0.01, rho0 = 1000, g = 9.81, L = 0.2, H = 0.3;
+    ParticleStore s = column(0.0, 20, 30, l0);
+    s.append(Kind::Wall, 0.05, -0.005, -1);
+    const Real m = rho0 * l0 * l0;
+    MechanicalEnergy e = fluid_energy(s, m, g);
+    EXPECT_NEAR(e.potential, rho0 * g * L * H * H / 2, 1e-9);  // 88.29 J/m
+    EXPECT_EQ(e.kinetic, 0.0);
+    // A uniform velocity (3, 4) m/s: E_kin = (rho0 L H) * 25 / 2.
+    Real* u = s.data(RealField::U);
+    Real* v = s.data(RealField::V);
+    for (Index i = 0; i < s.size(); ++i) {
+        u[i] = 3;
+        v[i] = 4;
+    }
+    e = fluid_energy(s, m, g);
+    EXPECT_NEAR(e.kinetic, rho0 * L * H * 12.5, 1e-9);  // 750 J/m
+    // The probe set appends both, after the probes.
+    CaseConfig c;
+    c.spacing = l0;
+    c.rho0 = rho0;
+    c.g = g;
+    const ProbeSet set(c, SceneInfo{});
+    const std::vector<Real> row = set.evaluate(s);
+    ASSERT_EQ(row.size(), 2u);
+    EXPECT_NEAR(row[0], rho0 * L * H * 12.5, 1e-9);
+    EXPECT_NEAR(row[1], rho0 * g * L * H * H / 2, 1e-9);
 }
 
 }  // namespace wcmps
