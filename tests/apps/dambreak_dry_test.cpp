@@ -2,6 +2,7 @@
 // apps/dambreak_dry as a user runs it: exit status, messages and outputs.
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/snapshot_writer.hpp"
+#include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -35,7 +36,7 @@ Result run(const std::string& args) {
 }
 
 fs::path scratch(const std::string& name) {
-    const fs::path p = fs::temp_directory_path() / ("wcmps_app_" + std::to_string(getpid())) / name;
+    const fs::path p = wcmps::test::scratch_root("wcmps_app") / name;
     fs::create_directories(p.parent_path());
     return p;
 }

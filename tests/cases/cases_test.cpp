@@ -5,6 +5,7 @@
 // tools/run_validation.sh (ctest label `validation`).
 #include "engine/case_loader.hpp"
 #include "engine/run.hpp"
+#include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -29,8 +30,7 @@ std::string case_file(const std::string& rel) {
 nlohmann::json run(const std::string& file, const std::vector<std::string>& sets,
                    const std::string& tag) {
     const CaseConfig c = load_case_file(file, sets);
-    const fs::path out =
-        fs::temp_directory_path() / ("wcmps_cases_" + std::to_string(getpid())) / tag;
+    const fs::path out = wcmps::test::scratch_root("wcmps_cases") / tag;
     RunOptions o;
     o.out_dir = out.string();
     o.quiet = true;
@@ -123,8 +123,7 @@ TEST(Janosi2004, CoarseBoreAgainstStokerAndTheGateDelay) {
     EXPECT_LT(i["errors"]["bore"]["rmse"].get<double>(), 0.046);
     EXPECT_LT(g["errors"]["surface"]["times"][0]["rmse"].get<double>(), 0.0134);
     EXPECT_LT(g["errors"]["surface"]["times"][1]["rmse"].get<double>(), 0.0086);
-    const std::string root =
-        (fs::temp_directory_path() / ("wcmps_cases_" + std::to_string(getpid()))).string();
+    const std::string root = wcmps::test::scratch_root("wcmps_cases").string();
     EXPECT_LT(last_value(root + "/janosi_gate", "bore_x_m"),
               last_value(root + "/janosi_instant", "bore_x_m") + 1e-9);
     EXPECT_GT(g["particles"]["gate"].get<int>(), 0);

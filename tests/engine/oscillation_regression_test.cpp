@@ -9,6 +9,7 @@
 #include "engine/case_loader.hpp"
 #include "engine/run.hpp"
 #include "tests/support/cases.hpp"
+#include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -46,8 +47,7 @@ diameter = 0.04
 )";
 
 nlohmann::json run(const CaseConfig& c, const std::string& tag) {
-    const fs::path out =
-        fs::temp_directory_path() / ("wcmps_osc_" + std::to_string(getpid())) / tag;
+    const fs::path out = wcmps::test::scratch_root("wcmps_osc") / tag;
     RunOptions o;
     o.out_dir = out.string();
     o.quiet = true;

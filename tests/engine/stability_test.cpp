@@ -7,6 +7,7 @@
 #include "engine/run.hpp"
 #include "engine/simulation.hpp"
 #include "tests/support/cases.hpp"
+#include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -47,8 +48,7 @@ std::string outcome(const CaseConfig& c, Real* t_fail = nullptr) {
 }
 
 nlohmann::json summary_of(const CaseConfig& c, const std::string& tag) {
-    const fs::path out =
-        fs::temp_directory_path() / ("wcmps_stab_" + std::to_string(getpid())) / tag;
+    const fs::path out = wcmps::test::scratch_root("wcmps_stab") / tag;
     RunOptions o;
     o.out_dir = out.string();
     o.quiet = true;

@@ -9,6 +9,7 @@
 #include "engine/run.hpp"
 #include "engine/simulation.hpp"
 #include "tests/support/cases.hpp"
+#include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -28,8 +29,7 @@ namespace wcmps {
 
 namespace {
 fs::path scratch(const std::string& name) {
-    const fs::path p =
-        fs::temp_directory_path() / ("wcmps_ckpt_" + std::to_string(getpid())) / name;
+    const fs::path p = wcmps::test::scratch_root("wcmps_ckpt") / name;
     fs::create_directories(p.parent_path());
     return p;
 }
