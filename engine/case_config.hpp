@@ -119,18 +119,19 @@ struct CaseConfig {
     int wall_layers = 0;  ///< 0: derived from re
 
     // Pressure-oscillation remedies (method.md §4), independent switches.
-    bool pnd_continuity = false;      ///< evolve the fluid PND by the continuity equation
-    Real pnd_diffusion = 0.1;         ///< delta of the PND diffusion (continuity mode) [1]
-    bool pnd_kernel_rate = true;      ///< continuity PND advanced by the exact kernel rate
-    bool pnd_walls = false;           ///< wall-layer particles on the continuity PND too
-    Real shifting = 0;                ///< Fickian shifting coefficient A (0: off) [1]
-    bool corrected_gradient = false;  ///< corrective-matrix pressure gradient
-    Real pressure_smoothing = 0;      ///< kappa of the hydrostatic-corrected Shepard smoothing
-    Real artificial_viscosity = 0;    ///< alpha of the acoustic viscosity alpha l0 c0 [1]
-    bool av_compressive_only = true;  ///< acoustic viscosity on approaching pairs only
-    Real dpc = 0;                     ///< lambda_c of the dynamic pair-wise collision (0: off) [1]
-    Real dpc_distance = 0.85;         ///< reach of the DPC, in l0
-    Real bulk_viscosity = 0;          ///< alpha of the bulk-viscous pressure [1]
+    bool pnd_continuity = false;       ///< evolve the fluid PND by the continuity equation
+    Real pnd_diffusion = 0.1;          ///< delta of the PND diffusion (continuity mode) [1]
+    bool pnd_kernel_rate = true;       ///< continuity PND advanced by the exact kernel rate
+    bool pnd_walls = false;            ///< wall-layer particles on the continuity PND too
+    bool wall_pressure_fluid = false;  ///< wall-layer pressure from the fluid (Adami et al. 2012)
+    Real shifting = 0;                 ///< Fickian shifting coefficient A (0: off) [1]
+    bool corrected_gradient = false;   ///< corrective-matrix pressure gradient
+    Real pressure_smoothing = 0;       ///< kappa of the hydrostatic-corrected Shepard smoothing
+    Real artificial_viscosity = 0;     ///< alpha of the acoustic viscosity alpha l0 c0 [1]
+    bool av_compressive_only = true;   ///< acoustic viscosity on approaching pairs only
+    Real dpc = 0;                      ///< lambda_c of the dynamic pair-wise collision (0: off) [1]
+    Real dpc_distance = 0.85;          ///< reach of the DPC, in l0
+    Real bulk_viscosity = 0;           ///< alpha of the bulk-viscous pressure [1]
 
     Method method = Method::Wcmps;
     // Implicit MPS (method.md §3).

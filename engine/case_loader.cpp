@@ -372,6 +372,11 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     if (c.pnd_walls && (!c.pnd_continuity || !c.pnd_kernel_rate))
         fail(source, "remedies.pnd_walls",
              "needs remedies.pnd = \"continuity\" and remedies.pnd_rate = \"kernel\"");
+    c.wall_pressure_fluid = str_at(t, "remedies.wall_pressure") == "fluid";
+    if (c.wall_pressure_fluid && c.pnd_walls)
+        fail(source, "remedies.wall_pressure",
+             "\"fluid\" replaces the wall-layer pressure that remedies.pnd_walls = true gives; "
+             "choose one");
     c.pnd_diffusion = real_at(t, "remedies.pnd_diffusion");
     c.shifting = real_at(t, "remedies.shifting");
     c.corrected_gradient = bool_at(t, "remedies.corrected_gradient");
@@ -423,6 +428,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
                          : c.artificial_viscosity > 0 ? "remedies.artificial_viscosity"
                          : c.dpc > 0                  ? "remedies.dpc"
                          : c.bulk_viscosity > 0       ? "remedies.bulk_viscosity"
+                         : c.wall_pressure_fluid      ? "remedies.wall_pressure"
                                                       : nullptr;
         if (on)
             fail(source, on, "applies to solver.method = \"wcmps\" only (set it to its default)");

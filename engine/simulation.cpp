@@ -70,7 +70,7 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
         kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
                                 cells_.view(), w_, store_.data(RealField::N));
         if (cfg_.pnd_continuity) init_continuity_pnd();
-        compute_pressure(store_.data(RealField::Y));
+        compute_pressure(store_.data(RealField::X), store_.data(RealField::Y));
     } else if (cfg_.method == Method::Mps) {
         // p = 0 at rest on the uncompressed lattice: the first solve builds the pressure.
         if (cfg_.mps_cubic_weight)
@@ -552,7 +552,7 @@ void Simulation::step_wcmps(Real dt) {
     }
     {
         ScopedTimer tm(times_.eos);
-        compute_pressure(ys);
+        compute_pressure(xs, ys);
     }
     Real disp2b = 0, shift2 = 0;
     gradient_and_corrector(dt, w_, cfg_.theta, disp2b, shift2);
@@ -828,7 +828,7 @@ void Simulation::init_continuity_pnd() {
     }
 }
 
-void Simulation::compute_pressure(const Real* ys) {
+void Simulation::compute_pressure(const Real* xs, const Real* ys) {
     const Index n = store_.size();
     kernels::equation_of_state(n, store_.data(RealField::N), store_.data(IntField::Kind), eos_,
                                store_.data(RealField::P), store_.data(IntField::Surface),
@@ -846,10 +846,19 @@ void Simulation::compute_pressure(const Real* ys) {
         // At r* (xs, ys), with the cell list of the step; the result replaces p.
         Real* p = store_.data(RealField::P);
         Real* tmp = store_.data(RealField::PMin);  // scratch until the gradient pass
-        kernels::pressure_smoothing(n, store_.data(RealField::Xs), ys, p,
-                                    store_.data(IntField::Kind), store_.data(IntField::Surface),
-                                    cells_.view(), w_, cfg_.pressure_smoothing, cfg_.rho0 * cfg_.g,
-                                    tmp);
+        kernels::pressure_smoothing(n, xs, ys, p, store_.data(IntField::Kind),
+                                    store_.data(IntField::Surface), cells_.view(), w_,
+                                    cfg_.pressure_smoothing, cfg_.rho0 * cfg_.g, tmp);
+        std::copy(tmp, tmp + n, p);
+    }
+    if (cfg_.wall_pressure_fluid) {
+        // The wall layer takes the fluid's pressure (remedies.wall_pressure = "fluid"), before
+        // the dummies copy it. At r*, with the cell list of the step.
+        Real* p = store_.data(RealField::P);
+        Real* tmp = store_.data(RealField::PMin);  // scratch until the gradient pass
+        kernels::wall_pressure_from_fluid(
+            n, xs, ys, p, store_.data(IntField::Kind), cells_.view(), w_, cfg_.rho0 * cfg_.g,
+            eos_.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity(), tmp);
         std::copy(tmp, tmp + n, p);
     }
     if (cfg_.dummy_pressure == DummyPressure::Wall) dummy_pressure_from_walls(ys);

@@ -183,7 +183,7 @@ class Simulation {
     void remove_particles(const std::vector<Index>& idx, const std::vector<std::string>& why,
                           bool outflow);
     Real gate_velocity(Real t) const;
-    void compute_pressure(const Real* ys);
+    void compute_pressure(const Real* xs, const Real* ys);
     void init_continuity_pnd();
     void hydrostatic_guess();
     Real water_top(Real x, Real y) const;

@@ -112,6 +112,38 @@ template void pressure_smoothing<CubicWeight>(Index, const Real*, const Real*, c
                                               const CellListView&, const CubicWeight&, Real, Real,
                                               Real*);
 
+template <class Weight>
+void wall_pressure_from_fluid(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
+                              const Real* WCMPS_RESTRICT p, const std::int32_t* WCMPS_RESTRICT kind,
+                              const CellListView& cells, const Weight& w, Real rho0_g, Real p_min,
+                              Real* WCMPS_RESTRICT p_out) {
+#pragma omp parallel for default(none) \
+    firstprivate(n, x, y, p, kind, cells, w, rho0_g, p_min, p_out) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kWall) {
+            p_out[i] = p[i];
+            continue;
+        }
+        const Real xi = x[i], yi = y[i];
+        detail::Acc num, den;
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+                const Real dx = x[j] - xi, dy = y[j] - yi;
+                const Real kj = static_cast<Real>(kind[j]);  // a double mask: see collision.cpp
+                const Real wij = kj == Real(kFluid) ? w.masked(dx * dx + dy * dy) : Real(0);
+                num.v[l] += wij * (p[j] + rho0_g * dy);
+                den.v[l] += wij;
+            });
+        const Real d = den.sum();
+        const Real pw = d > 0 ? num.sum() / d : Real(0);
+        p_out[i] = pw > p_min ? pw : p_min;
+    }
+}
+
+template void wall_pressure_from_fluid<CubicWeight>(Index, const Real*, const Real*, const Real*,
+                                                    const std::int32_t*, const CellListView&,
+                                                    const CubicWeight&, Real, Real, Real*);
+
 void neighbour_min(Index n, const Real* x, const Real* y, const Real* p, const CellListView& cells,
                    Real re, Real* p_min) {
     // Neighbours at r = re within round-off (lattice points) have w = 0: exclude them so that

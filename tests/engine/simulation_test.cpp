@@ -131,6 +131,46 @@ TEST(StillTank, SettlesToHydrostaticPressure) {
     EXPECT_EQ(sim.count(Kind::Fluid), 1200);
 }
 
+// remedies.wall_pressure = "fluid": the wall layer reads the fluid's pressure (Shepard mean,
+// hydrostatically corrected) instead of its own number density. The walls must still hold the
+// water (no particle lost, surface within half a spacing of H), and the side-wall particles,
+// averaged over the last 0.5 s as in SettlesToHydrostaticPressure, must read rho0 g (H - y)
+// within 3 % of rho0 g H over 0.02-0.25 m (measured: 0.73 % at worst). With their own EOS
+// (remedies.wall_pressure = "eos", the default) the worst is 14.9 %: the fixed wall lattice's
+// number density does not follow the compressed fluid beside it.
+TEST(StillTank, WallPressureFromTheFluidHoldsTheWaterAndReadsHydrostatic) {
+    Simulation sim(
+        load_case_text(kStill, "still", ".", {"time.end=1.5", "remedies.wall_pressure=fluid"}));
+    const Real H = 0.3, rho_g = 1000 * 9.81;
+    std::map<std::int32_t, std::array<Real, 3>> mean;  // wall id -> sum of y, p, samples
+    while (sim.time() < 1.5 - 1e-9) {
+        sim.step();
+        if (sim.time() < 1.0 || sim.steps() % 20 != 0) continue;
+        const ParticleStore& s = sim.particles();
+        for (Index i = 0; i < s.size(); ++i) {
+            const Real y = s.data(RealField::Y)[i];
+            if (s.data(IntField::Kind)[i] != kWall || s.data(RealField::X)[i] > 0 || y < 0.02 ||
+                y > 0.25)
+                continue;
+            auto& m = mean[s.data(IntField::Id)[i]];
+            m[0] += y;
+            m[1] += s.data(RealField::P)[i];
+            m[2] += 1;
+        }
+    }
+    ASSERT_GE(mean.size(), 20u);
+    Real worst = 0;
+    for (const auto& [id, m] : mean)
+        worst = std::max(worst, std::abs(m[1] / m[2] - rho_g * (H - m[0] / m[2])) / (rho_g * H));
+    EXPECT_LT(worst, 0.03) << "largest departure of a side-wall particle from hydrostatic";
+    EXPECT_EQ(sim.count(Kind::Fluid), 1200);
+    Real top = 0;
+    const ParticleStore& s = sim.particles();
+    for (Index i = 0; i < s.size(); ++i)
+        if (s.data(IntField::Kind)[i] == kFluid) top = std::max(top, s.data(RealField::Y)[i]);
+    EXPECT_NEAR(top + 0.005, H, 0.005) << "free surface drifted";
+}
+
 // A coarse dam break (Zhou, l0 = 0.02 m) keeps every particle and its mass, stays bounded and
 // dissipates energy: kinetic + potential energy may not grow (the scheme has no energy source;
 // 0.5 % allows for the weak compressibility's elastic energy).

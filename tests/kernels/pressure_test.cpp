@@ -161,6 +161,41 @@ TEST(PressureGradient, RepulsiveFormsPushApartAPairNextToTheFreeSurface) {
     }
 }
 
+// remedies.wall_pressure = "fluid": the hydrostatic correction makes the Shepard mean exact
+// for a hydrostatic fluid, wherever the wall particle sits under it (the mean of
+// rho0 g (H - y_f) + rho0 g (y_f - y_w) is rho0 g (H - y_w) term by term); a wall particle
+// with no fluid neighbour reads 0, the fluid and the dummies keep their pressure.
+TEST(WallPressureFromFluid, ExactUnderAHydrostaticFluidZeroWhereDry) {
+    const Real l0 = 0.01, re = 3.1 * l0, rho0_g = 9810, H = 0.25;
+    test::Lattice lat(30, 26, l0, 1.05 * re, 0.1);  // jittered: any pair geometry
+    lat.set_bottom_layers(2.5 * l0, 3.5 * l0);      // 3 dummy rows, 1 wall row
+    std::int32_t* kind = lat.store.data(IntField::Kind);
+    // The right third of the bottom stays dry: no fluid within re of its wall particles.
+    for (Index i = 0; i < lat.size(); ++i)
+        if (kind[i] == kFluid && lat.x()[i] > 0.2) kind[i] = kDummy;
+    std::vector<Real> p = lat.sample([&](Real, Real y) { return rho0_g * (H - y); });
+    for (Index i = 0; i < lat.size(); ++i)
+        if (kind[i] == kWall) p[static_cast<std::size_t>(i)] = -123;  // must be overwritten
+    std::vector<Real> out(p.size());
+    wall_pressure_from_fluid(lat.size(), lat.x(), lat.y(), p.data(), kind, lat.cells.view(),
+                             CubicWeight(re), rho0_g, Real(0), out.data());
+    int wet = 0, dry = 0;
+    for (Index i = 0; i < lat.size(); ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if (kind[i] != kWall) {
+            EXPECT_EQ(out[k], p[k]);
+        } else if (lat.x()[i] < 0.2 - re) {
+            EXPECT_NEAR(out[k], rho0_g * (H - lat.y()[i]), 1e-9) << i;
+            ++wet;
+        } else if (lat.x()[i] > 0.2 + l0 + re) {
+            EXPECT_EQ(out[k], 0.0) << i;
+            ++dry;
+        }
+    }
+    EXPECT_GT(wet, 10);
+    EXPECT_GT(dry, 3);
+}
+
 TEST(BulkViscousPressure, SubtractsRho0ZetaDivUFromInteriorFluidOnly) {
     // p_i - coef div_i for interior fluid, clipped at p_min; surface, wall and dummy keep p.
     const std::int32_t kind[6] = {kFluid, kFluid, kFluid, kFluid, kWall, kDummy};
