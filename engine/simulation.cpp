@@ -136,6 +136,7 @@ void Simulation::derive() {
         d_.c0_derived = true;
     }
     d_.stiffness = cfg_.rho0 * d_.c0 * d_.c0 / cfg_.gamma;
+    d_.hydro_pnd = d_.n0 * cfg_.g / (d_.c0 * d_.c0);
     d_.kappa = kernels::lattice_compression_exponent(w_, d_.l0);
     // The implicit methods are incompressible: their lattice starts uncompressed.
     CaseConfig scene_cfg = cfg_;
@@ -407,7 +408,7 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
             // delta-MPS diffusion of the continuity PND, in the same pass (method.md §4.2 (a)).
             out.nc = store_.data(RealField::NC);
             out.diffusion = store_.data(RealField::Dsum);
-            out.hydro_coef = d_.n0 * cfg_.g / (d_.c0 * d_.c0);
+            out.hydro_coef = d_.hydro_pnd;
             out.diffusion_walls = cfg_.pnd_walls;
         }
         if (cfg_.artificial_viscosity > 0) {
@@ -511,9 +512,8 @@ void Simulation::step_wcmps(Real dt) {
             kernels::number_density_moments(n, xs, ys, kind, cl2, w_, nd, mo);
             if (cfg_.pnd_walls)
                 kernels::wall_pnd_rate_and_diffusion(
-                    n, xs, ys, us, vs, kind, store_.data(RealField::NC), cl2, w_,
-                    d_.n0 * cfg_.g / (d_.c0 * d_.c0), store_.data(RealField::DivS),
-                    store_.data(RealField::Dsum));
+                    n, xs, ys, us, vs, kind, store_.data(RealField::NC), cl2, w_, d_.hydro_pnd,
+                    store_.data(RealField::DivS), store_.data(RealField::Dsum));
         } else {
             kernels::number_density(n, xs, ys, cl2, w_, nd);
         }

@@ -33,7 +33,10 @@ struct Derived {
     Real kappa = 1;  ///< lattice compression exponent, n ~ s^-kappa [1]
     Real c0 = 0;     ///< sound speed [m/s]
     bool c0_derived = false;
-    Real stiffness = 0;    ///< Tait B = rho0 c0^2 / gamma [Pa]
+    Real stiffness = 0;  ///< Tait B = rho0 c0^2 / gamma [Pa]
+    /// Hydrostatic PND gradient n0 g / c0^2 [1/m]: the n^H of the hydrostatic-corrected PND
+    /// diffusion (method.md §4.2), n_j - n_i = -n0 g (y_j - y_i) / c0^2 at rest.
+    Real hydro_pnd = 0;
     Real grad_coef = 0;    ///< d / n0 [1]
     Real lap_coef = 0;     ///< 2d / (lambda n0) [1/m^2]
     Real cell_size = 0;    ///< background cell size = re + skin [m]
