@@ -30,6 +30,7 @@ table of every metric, and one PNG per y metric of y against x (log-log) with th
 list element selected by [key=value], e.g. oscillation.signals.P.stats[fc_hz=10].noise_rms.
 """
 import argparse
+import csv
 import json
 import math
 import os
@@ -233,11 +234,12 @@ def main():
         md += [f"![{k}]({name})", ""]
     with open(os.path.join(a.out, "sweep.md"), "w") as fh:
         fh.write("\n".join(md))
-    with open(os.path.join(a.out, "sweep.csv"), "w") as fh:
-        fh.write("run,family,status," + ",".join(cols) + "\n")
+    # csv quotes the labels that hold commas ("continuity 1, walls too").
+    with open(os.path.join(a.out, "sweep.csv"), "w", newline="") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(["run", "family", "status"] + cols)
         for (r, s), v in zip(rows, values):
-            fh.write(f"{r['label']},{r.get('family', '')},{s['status']}," +
-                     ",".join(f"{x:.6g}" for x in v) + "\n")
+            w.writerow([r["label"], r.get("family", ""), s["status"]] + [f"{x:.6g}" for x in v])
     print("report: " + os.path.join(a.out, "sweep.md"))
     return 1 if failed else 0
 
