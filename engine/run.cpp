@@ -401,9 +401,6 @@ nlohmann::json oscillation_json(const CaseConfig& cfg, const Derived& d, const P
     return out;
 }
 
-/// Errors of every probe with a reference (issue 3): series against measured CSV files, fronts
-/// and profiles against the shallow-water solution of the scene. Normalised by the reservoir
-/// depth H (pressure by rho0 g H).
 /// Mechanical energy of the fluid (the last two probe columns, fluid_energy): initial, final
 /// and the fraction lost. Without moving walls nothing puts energy in, so the loss is what
 /// viscosity, impacts and the numerical dissipation of the scheme took (a remedy that damps the
@@ -422,6 +419,9 @@ nlohmann::json energy_json(const std::vector<std::vector<Real>>& rows) {
             {"t_final_s", rows.back()[0]}};
 }
 
+/// Errors of every probe with a reference (issue 3): series against measured CSV files, fronts
+/// and profiles against the shallow-water solution of the scene. Normalised by the reservoir
+/// depth H (pressure by rho0 g H).
 nlohmann::json errors_json(const CaseConfig& cfg, const Derived& d, const ProbeSet& probes,
                            const std::vector<std::vector<Real>>& rows,
                            const ProfileSeries& profiles, Real t_reached) {

@@ -858,7 +858,7 @@ void Simulation::compute_pressure(const Real* xs, const Real* ys) {
         Real* tmp = store_.data(RealField::PMin);  // scratch until the gradient pass
         kernels::wall_pressure_from_fluid(
             n, xs, ys, p, store_.data(IntField::Kind), cells_.view(), w_, cfg_.rho0 * cfg_.g,
-            eos_.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity(), tmp);
+            eos_.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity(), false, tmp);
         std::copy(tmp, tmp + n, p);
     }
     if (cfg_.dummy_pressure == DummyPressure::Wall) dummy_pressure_from_walls(ys);

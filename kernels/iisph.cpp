@@ -2,6 +2,7 @@
 #include "kernels/iisph.hpp"
 
 #include "kernels/detail/neighbor_blocks.hpp"
+#include "kernels/pressure.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -420,27 +421,8 @@ void boundary_pressure(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_
                        const CubicSpline2D& w, const Params& prm, Real g,
                        const Real* WCMPS_RESTRICT p, Real* WCMPS_RESTRICT p_out) {
     validate(w, prm, 0);
-    const Real rg = prm.rho0 * g;
-#pragma omp parallel for default(none) firstprivate(n, x, y, kind, cells, w, rg, p, p_out) \
-    schedule(static)
-    for (Index i = 0; i < n; ++i) {
-        if (kind[i] == kFluid) {
-            p_out[i] = p[i];
-            continue;
-        }
-        const Real xi = x[i], yi = y[i];
-        detail::Acc sw, sp;
-        detail::for_each_candidate(
-            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                const Real kj = static_cast<Real>(kind[j]);
-                const Real dx = x[j] - xi, dy = y[j] - yi;
-                const Real wij = kj == Real(kFluid) ? w.masked(dx * dx + dy * dy) : Real(0);
-                sw.v[l] += wij;
-                sp.v[l] += wij * (p[j] + rg * dy);  // dy = y_f - y_b
-            });
-        const Real s = sw.sum();
-        p_out[i] = s > Real(0) ? std::max(Real(0), sp.sum() / s) : Real(0);
-    }
+    // Every boundary particle, wall layer and dummies alike, clipped at 0.
+    wall_pressure_from_fluid(n, x, y, p, kind, cells, w, prm.rho0 * g, Real(0), true, p_out);
 }
 
 }  // namespace wcmps::kernels::iisph

@@ -2,6 +2,7 @@
 #include "kernels/pressure.hpp"
 
 #include "kernels/detail/neighbor_blocks.hpp"
+#include "kernels/iisph.hpp"
 #include "kernels/weight.hpp"
 
 #include <cmath>
@@ -116,11 +117,12 @@ template <class Weight>
 void wall_pressure_from_fluid(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                               const Real* WCMPS_RESTRICT p, const std::int32_t* WCMPS_RESTRICT kind,
                               const CellListView& cells, const Weight& w, Real rho0_g, Real p_min,
-                              Real* WCMPS_RESTRICT p_out) {
+                              bool with_dummies, Real* WCMPS_RESTRICT p_out) {
+    const std::int32_t last = with_dummies ? kDummy : kWall;  // kinds kWall..last are targets
 #pragma omp parallel for default(none) \
-    firstprivate(n, x, y, p, kind, cells, w, rho0_g, p_min, p_out) schedule(static)
+    firstprivate(n, x, y, p, kind, cells, w, rho0_g, p_min, last, p_out) schedule(static)
     for (Index i = 0; i < n; ++i) {
-        if (kind[i] != kWall) {
+        if (kind[i] < kWall || kind[i] > last) {
             p_out[i] = p[i];
             continue;
         }
@@ -142,7 +144,12 @@ void wall_pressure_from_fluid(Index n, const Real* WCMPS_RESTRICT x, const Real*
 
 template void wall_pressure_from_fluid<CubicWeight>(Index, const Real*, const Real*, const Real*,
                                                     const std::int32_t*, const CellListView&,
-                                                    const CubicWeight&, Real, Real, Real*);
+                                                    const CubicWeight&, Real, Real, bool, Real*);
+template void wall_pressure_from_fluid<iisph::CubicSpline2D>(Index, const Real*, const Real*,
+                                                             const Real*, const std::int32_t*,
+                                                             const CellListView&,
+                                                             const iisph::CubicSpline2D&, Real,
+                                                             Real, bool, Real*);
 
 void neighbour_min(Index n, const Real* x, const Real* y, const Real* p, const CellListView& cells,
                    Real re, Real* p_min) {

@@ -67,16 +67,18 @@ void pressure_smoothing(Index n, const Real* x, const Real* y, const Real* p,
                         const CellListView& cells, const Weight& w, Real kappa, Real rho0_g,
                         Real* p_out);
 
-/// Wall-layer pressure from the fluid (remedies.wall_pressure = "fluid"; Adami, Hu & Adams
-/// 2012, eq. 27, for a wall at rest): for every particle of kind Wall,
+/// Wall pressure from the fluid (Adami, Hu & Adams 2012, eq. 27, for a wall at rest): for every
+/// wall-layer particle (and every dummy too with `with_dummies`),
 ///   p_w = sum_f w_wf (p_f + rho0 g (y_f - y_w)) / sum_f w_wf   over its fluid neighbours f,
 /// at least p_min, and 0 where it has none. Exact for a hydrostatic field. Other particles keep
-/// p. rho0_g = rho0 g [Pa/m]. The wall acceleration term of Adami et al. is left out: the
-/// moving gate of Janosi 2004 lifts at a constant speed.
+/// p (p and p_out distinct). rho0_g = rho0 g [Pa/m]. The wall acceleration term of Adami et al.
+/// is left out: the moving gate of Janosi 2004 lifts at a constant speed. Used by WC-MPS
+/// (remedies.wall_pressure = "fluid", wall layer only: the dummies then take their parent's)
+/// and by IISPH for its boundary particles (iisph::boundary_pressure).
 template <class Weight>
 void wall_pressure_from_fluid(Index n, const Real* x, const Real* y, const Real* p,
                               const std::int32_t* kind, const CellListView& cells, const Weight& w,
-                              Real rho0_g, Real p_min, Real* p_out);
+                              Real rho0_g, Real p_min, bool with_dummies, Real* p_out);
 
 /// p-hat_i = min(p_i, min_{j: r_ij < re} p_j)  [Pa] (Koshizuka et al. 1998).
 void neighbour_min(Index n, const Real* x, const Real* y, const Real* p, const CellListView& cells,

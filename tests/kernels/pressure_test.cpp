@@ -178,7 +178,7 @@ TEST(WallPressureFromFluid, ExactUnderAHydrostaticFluidZeroWhereDry) {
         if (kind[i] == kWall) p[static_cast<std::size_t>(i)] = -123;  // must be overwritten
     std::vector<Real> out(p.size());
     wall_pressure_from_fluid(lat.size(), lat.x(), lat.y(), p.data(), kind, lat.cells.view(),
-                             CubicWeight(re), rho0_g, Real(0), out.data());
+                             CubicWeight(re), rho0_g, Real(0), false, out.data());
     int wet = 0, dry = 0;
     for (Index i = 0; i < lat.size(); ++i) {
         const auto k = static_cast<std::size_t>(i);
