@@ -135,7 +135,8 @@ TEST(StillTank, SettlesToHydrostaticPressure) {
 // hydrostatically corrected) instead of its own number density. The walls must still hold the
 // water (no particle lost, surface within half a spacing of H), and the side-wall particles,
 // averaged over the last 0.5 s as in SettlesToHydrostaticPressure, must read rho0 g (H - y)
-// within 3 % of rho0 g H over 0.02-0.25 m (measured: 0.73 % at worst). With their own EOS
+// within 1.5 % of rho0 g H over 0.02-0.25 m (measured: 0.73 % at worst; a change that doubles
+// it fails). With their own EOS
 // (remedies.wall_pressure = "eos", the default) the worst is 14.9 %: the fixed wall lattice's
 // number density does not follow the compressed fluid beside it.
 TEST(StillTank, WallPressureFromTheFluidHoldsTheWaterAndReadsHydrostatic) {
@@ -162,7 +163,7 @@ TEST(StillTank, WallPressureFromTheFluidHoldsTheWaterAndReadsHydrostatic) {
     Real worst = 0;
     for (const auto& [id, m] : mean)
         worst = std::max(worst, std::abs(m[1] / m[2] - rho_g * (H - m[0] / m[2])) / (rho_g * H));
-    EXPECT_LT(worst, 0.03) << "largest departure of a side-wall particle from hydrostatic";
+    EXPECT_LT(worst, 0.015) << "largest departure of a side-wall particle from hydrostatic";
     EXPECT_EQ(sim.count(Kind::Fluid), 1200);
     Real top = 0;
     const ParticleStore& s = sim.particles();
