@@ -158,6 +158,7 @@ struct CaseConfig {
     bool iisph_lattice_volume = true;  ///< boundary volume m/rho0 (else Akinci 1/sum W)
     bool sps = true;
     Real cs = 0.15;
+    bool sps_nut_gradient_all = false;  ///< grad nu_t over all neighbours (walls' nu_t = 0)
 
     Real t_end = 1;
     Real courant = 0.2;

@@ -435,6 +435,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     }
     c.sps = bool_at(t, "sps.enabled");
     c.cs = real_at(t, "sps.cs");
+    c.sps_nut_gradient_all = str_at(t, "sps.nut_gradient") == "all";
     c.t_end = real_at(t, "time.end");
     c.courant = real_at(t, "time.courant");
     c.dt_max = real_at(t, "time.dt_max");

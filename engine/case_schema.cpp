@@ -91,6 +91,7 @@ constexpr std::array kSchema{
     KeySpec{"remedies.bulk_viscosity", T::Number, "1", "0.0", 0, 2, false, "", "alpha of a bulk-viscous pressure p -= alpha rho0 l0 c0 div(u) for interior fluid particles (linear von Neumann-Richtmyer artificial viscosity): damps the acoustic ringing after an impact without a shear viscosity (0 off)"},
     KeySpec{"sps.enabled", T::Boolean, "", "true", -kInf, kInf, false, "", "sub-particle-scale (Smagorinsky) turbulence, method.md §2"},
     KeySpec{"sps.cs", T::Number, "1", "0.15", 0, 0.5, false, "", "Smagorinsky constant Cs (nu_t = (Cs l0)^2 |S|)"},
+    KeySpec{"sps.nut_gradient", T::Text, "", "\"fluid\"", -kInf, kInf, false, "fluid|all", "neighbours of the MPS gradient of nu_t in 2 S.grad(nu_t): fluid (nu_t is defined in the fluid only; the wall shear comes from the Laplacian) or all (also the walls' nu_t = 0: the form before 2026-12-13, which pushes a film sliding closer than l0/2 to a wall forward and blew up IISPH on LaRocque)"},
 
     KeySpec{"time.end", T::Number, "s", "", 0, kInf, true, "", "simulated end time"},
     KeySpec{"time.courant", T::Number, "1", "0.2", 0, 2, true, "", "Courant number C: dt <= C l0 / u_max, and for WC-MPS also dt <= C l0 / c0 (stability limits of each method: README, stability maps)"},

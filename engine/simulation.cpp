@@ -400,7 +400,15 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
         // second pass): the SPS term 2 S.grad(nu_t) lags by one step of dt ~ 1e-4 s.
         kernels::VelocityDerivatives out{lapu, lapv, dudx, shear, dvdy};
         if (cfg_.sps) {
+            // The mask of the nu_t gradient (kernels/viscous.hpp, VelocityDerivatives::fluid):
+            // fluid neighbours only, or every neighbour (sps.nut_gradient = "all").
+            Real* fw = store_.data(RealField::FluidW);
+            const bool all = cfg_.sps_nut_gradient_all;
+#pragma omp parallel for default(none) shared(n, kind, fw, all) schedule(static)
+            for (Index i = 0; i < n; ++i)
+                fw[i] = all || kind[i] == kFluid ? Real(1) : Real(0);
             out.nut = nut;
+            out.fluid = fw;
             out.gx_nut = gxn;
             out.gy_nut = gyn;
         }

@@ -88,10 +88,14 @@ TEST(Zhou1999, CoarseGaugesAndWallPressure) {
     EXPECT_EQ(s["run"]["particles_lost"], 0);
 }
 
-// l0 = 0.02 m to t = 1 s, against Ritter where it holds. Measured: surface 0.0165 m and
-// 0.0123 m at 0.5 and 1 s; velocity 0.122 and 0.057 m/s (a 0.25 m column of 13 layers: the
+// l0 = 0.02 m to t = 1 s, against Ritter where it holds. Measured: surface 0.0162 m and
+// 0.0129 m at 0.5 and 1 s; velocity 0.125 and 0.088 m/s (a 0.25 m column of 13 layers: the
 // first 0.5 s are far from shallow-water, the profile has 3-5 layers). Ceiling for the surface:
-// 0.1 H.
+// 0.1 H. The velocity at 1 s is the scatter of those few layers: with c0 changed by 1e-4 m/s
+// (other rounding) it is 0.041-0.088 m/s over four runs (mean 0.070), and 0.037-0.060 (mean
+// 0.052) with sps.nut_gradient = "all", the form before 2026-12-13 (more bed friction now:
+// kernels/viscous.hpp). Its ceiling, 0.12 m/s, fails a doubling of that mean; the other three
+// are steady to 3 % and keep their 1.5x ceilings.
 TEST(LaRocque2013, CoarseSurfaceAndVelocityAgainstRitter) {
     const auto s = run(case_file("larocque_2013/case.toml"),
                        {"particles.spacing=0.02", "time.end=1.0", "probes.surface.times=[0.5, 1.0]",
@@ -104,7 +108,7 @@ TEST(LaRocque2013, CoarseSurfaceAndVelocityAgainstRitter) {
     EXPECT_LT(sf[0]["rmse"].get<double>(), 0.025);
     EXPECT_LT(sf[1]["rmse"].get<double>(), 0.019);
     EXPECT_LT(vl[0]["rmse"].get<double>(), 0.18);
-    EXPECT_LT(vl[1]["rmse"].get<double>(), 0.085);
+    EXPECT_LT(vl[1]["rmse"].get<double>(), 0.12);
     EXPECT_TRUE(s["derived"]["tank_truncated"].get<bool>());
 }
 

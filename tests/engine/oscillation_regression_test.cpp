@@ -86,15 +86,17 @@ std::map<std::string, double> stats(const nlohmann::json& s, const std::string& 
 
 struct Runs {
     std::map<std::string, std::map<std::string, double>> values;
-    nlohmann::json zhou35;
+    /// The c0 = 35 m/s run and four more with c0 = 35 +- 1e-4, +- 2e-4 m/s: the same physics
+    /// with other rounding, for the first-peak check (c), whose single-run value scatters.
+    std::vector<nlohmann::json> zhou35;
     Runs() {
         const std::string zhou = std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
-        for (const std::string c0 : {"20", "35"}) {
+        for (const std::string c0 : {"20", "35", "35.0001", "34.9999", "35.0002", "34.9998"}) {
             const auto s = run(load_case_file(zhou, {"particles.spacing=0.02", "time.end=1.2",
                                                      "eos.sound_speed=" + c0}),
                                "zhou_c0_" + c0);
-            values["zhou_c0_" + c0] = stats(s, "P");
-            if (c0 == "35") zhou35 = s;
+            if (c0 == "20" || c0 == "35") values["zhou_c0_" + c0] = stats(s, "P");
+            if (c0 != "20") zhou35.push_back(s);
         }
         values["still_tank"] =
             stats(run(load_case_text(kStill, "still", ".", {"time.end=1.5"}), "still"), "bottom");
@@ -142,12 +144,25 @@ TEST(OscillationRegression, OrderingBaselinesAndFirstPeak) {
         }
 
     // (c) Noise is not cured by killing the signal: the 20 Hz low-passed wall pressure meets
-    // the experiment's first impact peak (4.0 kPa) within 50 % at this coarse l0 = 0.02 m (the
-    // 90 mm sensor spans 4.5 spacings; measured -41 %), and its rise to 30 % of the peak comes
-    // within 0.15 s of the experiment's (measured +0.10 s: the coarse front is slower).
-    const auto& e = runs().zhou35["errors"]["P"];
-    EXPECT_LT(std::abs(e["first_peak_error_rel"].get<double>()), 0.5);
-    EXPECT_LT(std::abs(e["arrival_error_s"].get<double>()), 0.15);
+    // the experiment's first impact peak (4.0 kPa), and its rise to 30 % of the peak comes
+    // within 0.15 s of the experiment's, on the mean of the five c0 = 35 m/s runs. A single
+    // coarse run is no measure of it: at l0 = 0.02 m (the 90 mm sensor spans 4.5 spacings) the
+    // peak is a few particle impacts, and the five runs give -0.35 to -0.62 (the same run with
+    // snapshots off -0.41 or -0.68, by the code before and after the nu_t-gradient change of
+    // 2026-12-13). Measured: mean -0.477 (standard error 0.059; -0.467 with
+    // sps.nut_gradient = "all"), arrival +0.078 s (the coarse front is slower). A signal damped
+    // to a third of the noise (remedies.artificial_viscosity = 0.2, pressure_smoothing = 0.5)
+    // gives -0.695 +- 0.003 on the same five runs. The bound, 0.62, is 2.4 standard errors
+    // above plain and 0.075 below that damped signal.
+    double peak = 0, arrival = 0;
+    for (const auto& s : runs().zhou35) {
+        peak += s["errors"]["P"]["first_peak_error_rel"].get<double>();
+        arrival += s["errors"]["P"]["arrival_error_s"].get<double>();
+    }
+    peak /= static_cast<double>(runs().zhou35.size());
+    arrival /= static_cast<double>(runs().zhou35.size());
+    EXPECT_LT(std::abs(peak), 0.62);
+    EXPECT_LT(std::abs(arrival), 0.15);
 
     // (d) Energy. Nothing does work on the fluid, so it can only lose mechanical energy. The
     // still tank (H = 0.3 m, c0 = 20 m/s) may lose at most what a column released from an

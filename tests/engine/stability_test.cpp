@@ -107,20 +107,25 @@ TEST(StabilityMps, IterationCapBelowTheFirstSolveIsASolverFailureAndAboveItRuns)
               "");
 }
 
-TEST(StabilityMps, LongStepsBlowUpAtTheImpactAndTwoMillisecondsAreSafe) {
-    // Map "implicit MPS, time-step cap": at C = 0.5 a cap of 8 ms stops at the impact
-    // (t = 0.66 s, density error); 2 ms is stable to 1.5 s at every C up to 1.
-    const std::vector<std::string> base{"solver.method=mps", "time.courant=0.5", "time.end=0.75"};
-    auto with = [&](const char* c) {
+TEST(StabilityMps, LongStepsBlowUpInThePlungingJetAndTwoMillisecondsAreSafe) {
+    // Map "implicit MPS, time-step cap" at C = 0.5: a cap of 8 ms passes the first impact and
+    // stops at t = 1.41 s with a density error in the plunging jet; 8.5 ms and more stop at the
+    // start (t < 0.1 s); 2 ms is stable to 1.5 s at every C up to 1. Before the gradient of
+    // nu_t took fluid neighbours only (sps.nut_gradient, 2026-12-13), 8 ms stopped at the
+    // first impact (t = 0.66 s): a bed particle in the corner at the wall, pushed along its
+    // shear by 2 S.grad(nu_t) (kernels/viscous.hpp).
+    const std::vector<std::string> base{"solver.method=mps", "time.courant=0.5"};
+    auto with = [&](const char* dt, const char* end) {
         auto s = base;
-        s.push_back(c);
+        s.push_back(dt);
+        s.push_back(end);
         return load_case_file(zhou_path(), coarse(s));
     };
     Real t = 0;
-    const std::string k = outcome(with("time.dt_max=0.008"), &t);
+    const std::string k = outcome(with("time.dt_max=0.008", "time.end=1.5"), &t);
     EXPECT_TRUE(k == "density" || k == "velocity") << k;
-    EXPECT_GT(t, 0.5);
-    EXPECT_EQ(outcome(with("time.dt_max=0.002")), "");
+    EXPECT_GT(t, 1.0);  // after the first impact (0.66 s)
+    EXPECT_EQ(outcome(with("time.dt_max=0.002", "time.end=0.75")), "");
 }
 
 }  // namespace wcmps

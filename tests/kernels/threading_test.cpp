@@ -90,7 +90,11 @@ TEST(Threading, VelocityDerivativesAndSps) {
         Real* q = o.data();
         const std::size_t n = s.n();
         VelocityDerivatives out{q, q + n, q + 2 * n, q + 3 * n, q + 4 * n};
+        std::vector<Real> fluid(n);
+        for (std::size_t i = 0; i < n; ++i)
+            fluid[i] = s.lat.store.data(IntField::Kind)[i] == kFluid ? Real(1) : Real(0);
         out.nut = s.p.data();
+        out.fluid = fluid.data();
         out.gx_nut = q + 5 * n;
         out.gy_nut = q + 6 * n;
         velocity_derivatives(s.lat.size(), s.lat.x(), s.lat.y(), s.u.data(), s.v.data(),

@@ -83,7 +83,9 @@ TEST(VelocityDerivatives, GradientAndLaplacianOfAKnownField) {
     const auto nu = s.lat.sample([](Real x, Real y) { return 3 * x + y; });
     std::vector<Real> lu(s.n()), lv(s.n()), a(s.n()), b(s.n()), d(s.n()), gx(s.n()), gy(s.n());
     VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
+    const std::vector<Real> fluid(s.n(), 1.0);  // all fluid
     out.nut = nu.data();
+    out.fluid = fluid.data();
     out.gx_nut = gx.data();
     out.gy_nut = gy.data();
     velocity_derivatives(s.lat.size(), s.lat.x(), s.lat.y(), u.data(), v.data(),
@@ -159,6 +161,68 @@ TEST(Sps, EddyViscosityOfSimpleShear) {
     sps_acceleration(n, kind, &dudx, &shear, &dvdy, &gx, &gy, &ax, &ay);
     EXPECT_NEAR(ax, 2 * (G / 2) * gy, 1e-14);  // 2 S_xy d nu_t / dy
     EXPECT_NEAR(ay, 0.0, 1e-14);
+}
+
+// A film one particle thick slides at U over a no-slip wall (wall layer + 3 dummy layers at
+// rest). The viscous and SPS terms together, (nu + nu_t) lap u + 2 S.grad(nu_t), can only slow
+// it down: they pass momentum to the wall, they cannot make energy. The film's nu_t is large,
+// (Cs l0)^2 |S| with |S| ~ U / h. With the walls' nu_t = 0 in its gradient, grad nu_t points
+// away from the wall, and 2 S_xy d nu_t/dy (S_xy > 0 too) pushes the film forward. Measured
+// here (U = 1 m/s, l0 = 0.01 m), push against drag: 0.17 / 0.51 m/s^2 at h = l0 above the wall
+// layer, 2.1 / 1.9 at 0.5 l0, 4.2 / 2.6 at 0.4 l0, 9.8 / 3.8 at 0.3 l0. The push grows as
+// u nu_t ~ u^2 and as 1/h^2. That is how an IISPH run of LaRocque (l0 = 0.02 m) blew up: a
+// particle on the bed at 0.47-0.73 l0 above the wall layer went from 3.6 to 39 m/s with
+// nu_t = 0.047 m^2/s. With fluid neighbours only (the engine's mask) the SPS term of a film
+// vanishes and the drag remains, at every height.
+TEST(Sps, AFilmSlidingOverAWallIsSlowedDownNotPushed) {
+    const Real l0 = 0.01, U = 1.0, nu = 1e-6, cs = 0.15;
+    test::Lattice lat(24, 5, l0, 4.2 * l0);
+    lat.set_bottom_layers(2.5 * l0, 3.5 * l0);  // rows 0-2 dummy, row 3 wall, row 4 fluid
+    const std::int32_t* kind = lat.store.data(IntField::Kind);
+    const Index n = lat.size();
+    const auto sz = static_cast<std::size_t>(n);
+    std::vector<Real> u(sz), v(sz, 0), mask(sz), all(sz, 1.0);
+    Real* y = lat.store.data(RealField::Y);
+    const Real h = 0.4;  // film height above the wall layer, in l0 (compressed toward it)
+    for (std::size_t k = 0; k < sz; ++k) {
+        u[k] = kind[k] == kFluid ? U : 0;
+        mask[k] = kind[k] == kFluid ? 1 : 0;
+        if (kind[k] == kFluid) y[k] = 3 * l0 + h * l0;  // stays in its cell: the list holds
+    }
+    const CubicWeight w(4 * l0);
+    const LatticeConstants c = square_lattice_constants(w, l0);
+    const Real grad = kDim / c.n0, lap = 2 * kDim / (c.lambda * c.n0);
+    std::vector<Real> lu(sz), lv(sz), a(sz), b(sz), d(sz), nut(sz, 0), gx(sz), gy(sz), ax(sz),
+        ay(sz);
+    // nu_t from the film's shear (the engine's previous step: the same state here).
+    VelocityDerivatives first{lu.data(), lv.data(), a.data(), b.data(), d.data()};
+    velocity_derivatives(n, lat.x(), lat.y(), u.data(), v.data(), kind, lat.cells.view(), w, lap,
+                         grad, first);
+    sps_eddy_viscosity(n, kind, a.data(), b.data(), d.data(), cs, l0, nut.data());
+    for (const bool fluid_only : {true, false}) {
+        VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
+        out.nut = nut.data();
+        out.fluid = fluid_only ? mask.data() : all.data();
+        out.gx_nut = gx.data();
+        out.gy_nut = gy.data();
+        velocity_derivatives(n, lat.x(), lat.y(), u.data(), v.data(), kind, lat.cells.view(), w,
+                             lap, grad, out);
+        sps_acceleration(n, kind, a.data(), b.data(), d.data(), gx.data(), gy.data(), ax.data(),
+                         ay.data());
+        int checked = 0;
+        for (Index i = 0; i < n; ++i) {
+            if (kind[i] != kFluid || lat.x()[i] < 5 * l0 || lat.x()[i] > 18 * l0) continue;
+            const auto k = static_cast<std::size_t>(i);
+            ASSERT_GT(nut[k], 50 * nu);  // the SPS term dominates the laminar one
+            const Real total = (nu + nut[k]) * lu[k] + ax[k];
+            if (fluid_only)
+                EXPECT_LT(total, 0) << "x = " << lat.x()[i];
+            else
+                EXPECT_GT(total, 0) << "x = " << lat.x()[i];  // the old, energy-making form
+            ++checked;
+        }
+        EXPECT_EQ(checked, 14);
+    }
 }
 
 TEST(Sps, WallsGetNoEddyViscosity) {
