@@ -61,7 +61,7 @@ target_compile_definitions(test_apps_dambreak_dry PRIVATE
 # The validation cases at coarse resolution (seconds each) with error bounds.
 wcmps_add_test(cases/cases physics)
 
-# The full validation (all resolutions, the report and its plots): about 35 minutes.
+# The full validation (all resolutions, the report and its plots): 32 minutes on 2 cores (2026-12-13).
 add_test(NAME validation.full_suite
          COMMAND ${PROJECT_SOURCE_DIR}/tools/run_validation.sh ${PROJECT_BINARY_DIR}/validation)
 set_tests_properties(validation.full_suite PROPERTIES LABELS validation TIMEOUT 5400

@@ -6,9 +6,9 @@
 #   tools/run_validation.sh [OUT_DIR]        (default: out/validation)
 # WCMPS_VALIDATION_METHODS (default "mps") names the comparator methods (issue 6) that also run
 # every case, at the two coarser resolutions of each: their runs are named <case>__<method>_...
-# IISPH is not in the default list: it stops in 2 of its 10 runs (LaRocque at l0 = 0.02 m, spray
-# on the bed; README, comparators), which would fail the target. WCMPS_VALIDATION_METHODS="mps
-# iisph" made docs/validation.
+# IISPH is not in the default list: it adds about 10 minutes. Until 2026-12-13 it stopped in 2
+# of its 10 runs (LaRocque at l0 = 0.02 m: the SPS push on a film at the bed, README); since
+# then all complete. WCMPS_VALIDATION_METHODS="mps iisph" made docs/validation.
 # Set WCMPS_VALIDATION_METHODS="" for WC-MPS alone.
 # Runs that fail are reported in validation.md and make the script exit non-zero.
 set -uo pipefail
