@@ -54,6 +54,7 @@ enum class RealField : int {
     NCs,     ///< continuity number density at the end of the step [1]
     AvX,     ///< acoustic viscosity sum x [m/s]
     AvY,     ///< acoustic viscosity sum y [m/s]
+    KindR,   ///< the kind as a Real (0 fluid, 1 wall, 2 dummy) for the collision kernel [1]
     FluidW,  ///< 1 for fluid particles, 0 for wall and dummy ones: the kind as a Real mask [1]
     // IISPH (kernels/iisph.hpp, method.md §5)
     Vb,      ///< Akinci boundary volume [m^2]
@@ -134,6 +135,7 @@ inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
     {"n_continuity_star", "1", FieldRole::Scratch},
     {"av_x", "m/s", FieldRole::Scratch},
     {"av_y", "m/s", FieldRole::Scratch},
+    {"kind_real", "1", FieldRole::Scratch},
     {"fluid_mask", "1", FieldRole::Scratch},
     {"boundary_volume", "m^2", FieldRole::Scratch},
     {"d_ii_x", "m/Pa", FieldRole::Scratch},

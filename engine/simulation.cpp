@@ -726,7 +726,9 @@ void Simulation::collide(Real dt, Real disp2b, Real shift2) {
         if (kind[i] == kFluid && (!flags_valid || near[i])) targets_.push_back(i);
     Real* du = store_.data(RealField::DU);
     Real* dv = store_.data(RealField::DV);
-    collisions_ += kernels::collision(n, x, y, u, v, kind, store_.data(RealField::WallNx),
+    Real* kind_real = store_.data(RealField::KindR);  // after the resort above
+    kernels::kinds_as_real(n, kind, kind_real);
+    collisions_ += kernels::collision(n, x, y, u, v, kind_real, store_.data(RealField::WallNx),
                                       store_.data(RealField::WallNy), cells_.view(), dc,
                                       cfg_.collision_restitution, du, dv, targets_.data(),
                                       static_cast<Index>(targets_.size()));

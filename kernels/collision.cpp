@@ -14,9 +14,15 @@ static_assert(kFluid == 0 && kWall == 1 && kDummy == 2, "collision() reads the k
 constexpr Real kTiny = 1e-300;
 }  // namespace
 
+void kinds_as_real(Index n, const std::int32_t* kind, Real* kind_real) {
+#pragma omp parallel for default(none) firstprivate(n, kind, kind_real) schedule(static)
+    for (Index i = 0; i < n; ++i)
+        kind_real[i] = static_cast<Real>(kind[i]);
+}
+
 long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                     const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
-                    const std::int32_t* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT wall_nx,
+                    const Real* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT wall_nx,
                     const Real* WCMPS_RESTRICT wall_ny, const CellListView& cells, Real distance,
                     Real restitution, Real* WCMPS_RESTRICT du, Real* WCMPS_RESTRICT dv,
                     const Index* targets, Index n_targets) {
@@ -39,7 +45,7 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
 #pragma omp for schedule(static)
         for (Index k = 0; k < count_i; ++k) {
             const Index i = listed ? targets[k] : k;
-            if (kind[i] != kFluid) {
+            if (kind[i] != Real(kFluid)) {
                 du[i] = dv[i] = 0;
                 continue;
             }
@@ -54,8 +60,8 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
                     // Every load and operation is unconditional, then selected: no control flow.
                     const Real xj = x[j], yj = y[j], uj = u[j], vj = v[j];
                     // The kind as a double: int32 and double masks mixed in one block defeat the
-                    // vectoriser's if-conversion.
-                    const Real kj = static_cast<Real>(kind[j]);
+                    // vectoriser's if-conversion (and an int32 load halves its vector width).
+                    const Real kj = kind[j];
                     const Real dx = xj - xi, dy = yj - yi;
                     const Real r2 = dx * dx + dy * dy;
                     const Real approach = (uj - ui) * dx + (vj - vi) * dy;  // v_n r_ij
@@ -78,7 +84,7 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
                     cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                         // Wall-face test: signed distance of i beyond the wall-layer line of j.
                         const Real nxj = wall_nx[j], nyj = wall_ny[j], uj = u[j], vj = v[j];
-                        const Real kj = static_cast<Real>(kind[j]);
+                        const Real kj = kind[j];
                         const Real dx = x[j] - xi, dy = y[j] - yi;
                         const Real r2 = dx * dx + dy * dy;
                         const Real sn = -(dx * nxj + dy * nyj);

@@ -197,9 +197,11 @@ static void BM_Collision(benchmark::State& state) {
     // all particles (a step visits only the few flagged by the gradient pass)
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
+    Real* kind_real = b.store.data(RealField::KindR);  // as the engine fills it every step
+    kernels::kinds_as_real(b.size(), b.kind(), kind_real);
     for (auto _ : state) {
         kernels::collision(b.size(), b.x(), b.y(), b.store.data(RealField::U),
-                           b.store.data(RealField::V), b.kind(), b.store.data(RealField::WallNx),
+                           b.store.data(RealField::V), kind_real, b.store.data(RealField::WallNx),
                            b.store.data(RealField::WallNy), b.cells.view(), 0.5 * b.l0, 0.2,
                            b.out_a.data(), b.out_b.data());
         benchmark::ClobberMemory();

@@ -27,8 +27,9 @@ struct Pair {
     long long run(Real dist, Real e, std::vector<Real>& du, std::vector<Real>& dv) {
         du.assign(static_cast<std::size_t>(s.size()), 0);
         dv.assign(du.size(), 0);
+        kinds_as_real(s.size(), s.data(IntField::Kind), s.data(RealField::KindR));
         return collision(s.size(), s.data(RealField::X), s.data(RealField::Y), s.data(RealField::U),
-                         s.data(RealField::V), s.data(IntField::Kind), s.data(RealField::WallNx),
+                         s.data(RealField::V), s.data(RealField::KindR), s.data(RealField::WallNx),
                          s.data(RealField::WallNy), cl.view(), dist, e, du.data(), dv.data());
     }
 };
@@ -57,8 +58,9 @@ TEST(Collision, AnEmptyTargetListComputesNothing) {
     p.head_on();
     std::vector<Real> du(2, 7.0), dv(2, 7.0);
     const std::vector<Index> none;
+    kinds_as_real(p.s.size(), p.s.data(IntField::Kind), p.s.data(RealField::KindR));
     EXPECT_EQ(collision(p.s.size(), p.s.data(RealField::X), p.s.data(RealField::Y),
-                        p.s.data(RealField::U), p.s.data(RealField::V), p.s.data(IntField::Kind),
+                        p.s.data(RealField::U), p.s.data(RealField::V), p.s.data(RealField::KindR),
                         p.s.data(RealField::WallNx), p.s.data(RealField::WallNy), p.cl.view(),
                         0.005, 0.2, du.data(), dv.data(), none.data(), 0),
               0);

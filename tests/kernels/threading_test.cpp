@@ -116,11 +116,11 @@ TEST(Threading, VelocityDerivativesAndSps) {
 TEST(Threading, Collision) {
     Scene s;
     auto [a, b] = both([&] {
-        std::vector<Real> du(s.n()), dv(s.n());
-        collision(s.lat.size(), s.lat.x(), s.lat.y(), s.u.data(), s.v.data(),
-                  s.lat.store.data(IntField::Kind), s.lat.store.data(RealField::WallNx),
-                  s.lat.store.data(RealField::WallNy), s.lat.cells.view(), 0.008, 0.2, du.data(),
-                  dv.data());
+        std::vector<Real> du(s.n()), dv(s.n()), kr(s.n());
+        kinds_as_real(s.lat.size(), s.lat.store.data(IntField::Kind), kr.data());
+        collision(s.lat.size(), s.lat.x(), s.lat.y(), s.u.data(), s.v.data(), kr.data(),
+                  s.lat.store.data(RealField::WallNx), s.lat.store.data(RealField::WallNy),
+                  s.lat.cells.view(), 0.008, 0.2, du.data(), dv.data());
         du.insert(du.end(), dv.begin(), dv.end());
         return du;
     });
