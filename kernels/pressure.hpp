@@ -61,11 +61,13 @@ void dummy_pressure_from_parent(Index n, const std::int32_t* kind, const std::in
 ///   p_i <- p_i + kappa sum_j w_ij (p_j - p_i + rho0 g (y_j - y_i)) / sum_j w_ij
 /// The hydrostatic term leaves p = rho0 g (H - y) unchanged; kappa = 1 replaces p by the
 /// Shepard mean of the hydrostatically corrected neighbour pressures. Other particles keep p.
+/// kind_real: the same kinds as Real (kinds_as_real, kernels/collision.hpp), read for the
+/// neighbours; an int32 read there halves GCC 12's vector width.
 template <class Weight>
 void pressure_smoothing(Index n, const Real* x, const Real* y, const Real* p,
-                        const std::int32_t* kind, const std::int32_t* surface,
-                        const CellListView& cells, const Weight& w, Real kappa, Real rho0_g,
-                        Real* p_out);
+                        const std::int32_t* kind, const Real* kind_real,
+                        const std::int32_t* surface, const CellListView& cells, const Weight& w,
+                        Real kappa, Real rho0_g, Real* p_out);
 
 /// Wall pressure from the fluid (Adami, Hu & Adams 2012, eq. 27, for a wall at rest): for every
 /// wall-layer particle (and every dummy too with `with_dummies`),

@@ -185,9 +185,12 @@ static void BM_PressureSmoothing(benchmark::State& state) {
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
     std::vector<std::int32_t> surf(static_cast<std::size_t>(b.size()), 0);
+    Real* kind_real = b.store.data(RealField::KindR);  // as the engine fills it every step
+    kernels::kinds_as_real(b.size(), b.kind(), kind_real);
     for (auto _ : state) {
         kernels::pressure_smoothing(b.size(), b.x(), b.y(), b.store.data(RealField::P), b.kind(),
-                                    surf.data(), b.cells.view(), b.w, 0.5, 9810, b.out_a.data());
+                                    kind_real, surf.data(), b.cells.view(), b.w, 0.5, 9810,
+                                    b.out_a.data());
         benchmark::ClobberMemory();
     }
     set_rates(state, b.size(), b.pairs());
