@@ -424,6 +424,11 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
             out.av_y = store_.data(RealField::AvY);
             out.av_compressive_only = cfg_.av_compressive_only;
         }
+        if (out.diffusion || out.av_x) {
+            Real* kind_real = store_.data(RealField::KindR);
+            kernels::kinds_as_real(n, kind, kind_real);
+            out.kind_real = kind_real;
+        }
         kernels::velocity_derivatives(n, x, y, u, v, kind, cl, w, d_.lap_coef, d_.grad_coef, out);
     }
     {

@@ -20,13 +20,14 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
     const Real tiny = w.tiny_r2();
     const Real* WCMPS_RESTRICT nut = out.nut;
     const Real* WCMPS_RESTRICT fl = out.fluid;
+    const Real* WCMPS_RESTRICT kr = out.kind_real;
     const Real* WCMPS_RESTRICT nc = out.nc;
     const Real hc = out.hydro_coef;
     const bool ca = out.av_compressive_only;
     // Largest kind that takes part in the diffusion (fluid 0, wall layer 1, dummy 2).
     const Real kdiff = out.diffusion_walls ? Real(kWall) : Real(kFluid);
-#pragma omp parallel for default(none) firstprivate(                                           \
-    n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, tiny, nut, fl, nc, hc, ca, kdiff) \
+#pragma omp parallel for default(none) firstprivate(                                               \
+    n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, tiny, nut, fl, kr, nc, hc, ca, kdiff) \
     schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
@@ -68,7 +69,7 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                 if constexpr (kWithAv) {
                     // Fluid pairs only: against a wall the pressure must stop the water, not a
                     // viscosity that would keep the wall pressure from building up.
-                    const Real fa = static_cast<Real>(kind[j]) == Real(kFluid) ? Real(1) : Real(0);
+                    const Real fa = kr[j] == Real(kFluid) ? Real(1) : Real(0);
                     const Real un = du * dx + dv * dy;
                     const Real q = fa * (ca ? std::min(un, Real(0)) : un) * s;  // (u.r) w / r^2
                     ax.v[l] += q * dx;
@@ -76,8 +77,8 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                 }
                 if constexpr (kWithDiff) {
                     // Fluid neighbours (and wall-layer ones with diffusion_walls; the kind as a
-                    // double: see collision.cpp).
-                    const Real fm = static_cast<Real>(kind[j]) <= kdiff ? Real(1) : Real(0);
+                    // Real: VelocityDerivatives::kind_real).
+                    const Real fm = kr[j] <= kdiff ? Real(1) : Real(0);
                     df.v[l] += fm * (nc[j] - nci + hc * dy) * wij;
                 }
             });
@@ -106,6 +107,9 @@ void velocity_derivatives(Index n, const Real* x, const Real* y, const Real* u, 
     const bool t = out.nut != nullptr, d = out.diffusion != nullptr, v2 = out.av_x != nullptr;
     if (t && out.fluid == nullptr)
         throw std::invalid_argument("velocity_derivatives: the nu_t gradient needs the fluid mask");
+    if ((d || v2) && out.kind_real == nullptr)
+        throw std::invalid_argument(
+            "velocity_derivatives: the diffusion and the acoustic viscosity need kind_real");
     // Compile-time flags: no conditional loads in the block loop.
     const int key = (t ? 4 : 0) | (d ? 2 : 0) | (v2 ? 1 : 0);
     switch (key) {

@@ -50,6 +50,10 @@ struct VelocityDerivatives {
     Real* av_x = nullptr;
     Real* av_y = nullptr;
     bool av_compressive_only = true;
+    /// The kinds as Real (kinds_as_real, kernels/collision.hpp), required with the diffusion
+    /// and the acoustic viscosity, which read the neighbours' kind: an int32 read in the block
+    /// loop halves GCC 12's vector width.
+    const Real* kind_real = nullptr;
 };
 
 /// One neighbour pass computing the Laplacian and the gradient of velocity for fluid targets

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/viscous.hpp"
 
+#include "kernels/collision.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/number_density.hpp"
 #include "kernels/weight.hpp"
@@ -123,6 +124,8 @@ TEST(VelocityDerivatives, DiffusionOverWallNeighboursConservesTheContinuityPnd) 
     const CubicWeight w(4 * l0);
     const Real hc = 0.03;
     std::vector<Real> lu(sz), lv(sz), a(sz), b(sz), d(sz), fd(sz), rate(sz), wd(sz, 0);
+    std::vector<Real> kind_real(sz);
+    kinds_as_real(n, kind, kind_real.data());
     wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind, nc.data(),
                                 lat.cells.view(), w, hc, rate.data(), wd.data());
     for (const bool walls : {true, false}) {
@@ -131,6 +134,7 @@ TEST(VelocityDerivatives, DiffusionOverWallNeighboursConservesTheContinuityPnd) 
         out.diffusion = fd.data();
         out.hydro_coef = hc;
         out.diffusion_walls = walls;
+        out.kind_real = kind_real.data();
         velocity_derivatives(n, lat.x(), lat.y(), u.data(), v.data(), kind, lat.cells.view(), w,
                              1.0, 1.0, out);
         Real total = 0, scale = 0;
