@@ -30,32 +30,31 @@ enum class RealField : int {
     DivU,    ///< velocity divergence at t^n (diagnostic) [1/s]
     Rho,     ///< SPH density of IISPH (method.md §5 step 1) [kg/m^3]; 0 for the MPS methods
     // ---- scratch: valid only inside one step, never permuted, never checkpointed ----
-    Xs,      ///< predicted position x* [m]
-    Ys,      ///< predicted position y* [m]
-    Us,      ///< predicted velocity u* [m/s]
-    Vs,      ///< predicted velocity v* [m/s]
-    PMin,    ///< neighbourhood minimum pressure p-hat [Pa]
-    LapU,    ///< Laplacian of u [1/(m s)]
-    LapV,    ///< Laplacian of v [1/(m s)]
-    Dudx,    ///< velocity gradient du/dx [1/s]
-    Shear,   ///< du/dy + dv/dx [1/s]
-    Dvdy,    ///< dv/dy [1/s]
-    AxS,     ///< SPS acceleration 2 S.grad(nu_t), x [m/s^2]
-    AyS,     ///< SPS acceleration, y [m/s^2]
-    DU,      ///< collision velocity change x [m/s]
-    DV,      ///< collision velocity change y [m/s]
-    GnX,     ///< number-density gradient x at r* [1/m]
-    GnY,     ///< number-density gradient y at r* [1/m]
-    Mxx,     ///< moment matrix of the corrected gradient [1]
-    Mxy,     ///< (off-diagonal)
-    Myy,     ///< (yy)
-    DivS,    ///< divergence of u* at r* [1/s]
-    Dsum,    ///< PND diffusion sum [1]
-    NCs,     ///< continuity number density at the end of the step [1]
-    AvX,     ///< acoustic viscosity sum x [m/s]
-    AvY,     ///< acoustic viscosity sum y [m/s]
-    KindR,   ///< the kind as a Real (0 fluid, 1 wall, 2 dummy) for the collision kernel [1]
-    FluidW,  ///< 1 for fluid particles, 0 for wall and dummy ones: the kind as a Real mask [1]
+    Xs,     ///< predicted position x* [m]
+    Ys,     ///< predicted position y* [m]
+    Us,     ///< predicted velocity u* [m/s]
+    Vs,     ///< predicted velocity v* [m/s]
+    PMin,   ///< neighbourhood minimum pressure p-hat [Pa]
+    LapU,   ///< Laplacian of u [1/(m s)]
+    LapV,   ///< Laplacian of v [1/(m s)]
+    Dudx,   ///< velocity gradient du/dx [1/s]
+    Shear,  ///< du/dy + dv/dx [1/s]
+    Dvdy,   ///< dv/dy [1/s]
+    AxS,    ///< SPS acceleration 2 S.grad(nu_t), x [m/s^2]
+    AyS,    ///< SPS acceleration, y [m/s^2]
+    DU,     ///< collision velocity change x [m/s]
+    DV,     ///< collision velocity change y [m/s]
+    GnX,    ///< number-density gradient x at r* [1/m]
+    GnY,    ///< number-density gradient y at r* [1/m]
+    Mxx,    ///< moment matrix of the corrected gradient [1]
+    Mxy,    ///< (off-diagonal)
+    Myy,    ///< (yy)
+    DivS,   ///< divergence of u* at r* [1/s]
+    Dsum,   ///< PND diffusion sum [1]
+    NCs,    ///< continuity number density at the end of the step [1]
+    AvX,    ///< acoustic viscosity sum x [m/s]
+    AvY,    ///< acoustic viscosity sum y [m/s]
+    KindR,  ///< the kind as a Real (0 fluid, 1 wall, 2 dummy; kernels/kinds.hpp): every sort [1]
     // IISPH (kernels/iisph.hpp, method.md §5)
     Vb,      ///< Akinci boundary volume [m^2]
     DiiX,    ///< d_ii x (d_ii p is a displacement) [m/Pa]
@@ -136,7 +135,6 @@ inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
     {"av_x", "m/s", FieldRole::Scratch},
     {"av_y", "m/s", FieldRole::Scratch},
     {"kind_real", "1", FieldRole::Scratch},
-    {"fluid_mask", "1", FieldRole::Scratch},
     {"boundary_volume", "m^2", FieldRole::Scratch},
     {"d_ii_x", "m/Pa", FieldRole::Scratch},
     {"d_ii_y", "m/Pa", FieldRole::Scratch},

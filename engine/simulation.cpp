@@ -3,6 +3,7 @@
 
 #include "engine/step_internal.hpp"
 #include "kernels/collision.hpp"
+#include "kernels/kinds.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/number_density.hpp"
 #include "kernels/viscous.hpp"
@@ -290,6 +291,9 @@ void Simulation::sort_cells(const Real* x, const Real* y, bool all_fields) {
         f.message = os.str();
         throw SimulationFailure(f);
     }
+    // The kinds as Real for the neighbour kernels, in the new order (kernels/kinds.hpp).
+    kernels::kinds_as_real(store_.size(), store_.data(IntField::Kind),
+                           store_.data(RealField::KindR));
 }
 
 void Simulation::step() {
@@ -400,15 +404,8 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
         // second pass): the SPS term 2 S.grad(nu_t) lags by one step of dt ~ 1e-4 s.
         kernels::VelocityDerivatives out{lapu, lapv, dudx, shear, dvdy};
         if (cfg_.sps) {
-            // The mask of the nu_t gradient (kernels/viscous.hpp, VelocityDerivatives::fluid):
-            // fluid neighbours only, or every neighbour (sps.nut_gradient = "all").
-            Real* fw = store_.data(RealField::FluidW);
-            const bool all = cfg_.sps_nut_gradient_all;
-#pragma omp parallel for default(none) shared(n, kind, fw, all) schedule(static)
-            for (Index i = 0; i < n; ++i)
-                fw[i] = all || kind[i] == kFluid ? Real(1) : Real(0);
             out.nut = nut;
-            out.fluid = fw;
+            out.nut_fluid_only = !cfg_.sps_nut_gradient_all;  // sps.nut_gradient
             out.gx_nut = gxn;
             out.gy_nut = gyn;
         }
@@ -424,11 +421,7 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
             out.av_y = store_.data(RealField::AvY);
             out.av_compressive_only = cfg_.av_compressive_only;
         }
-        if (out.diffusion || out.av_x) {
-            Real* kind_real = store_.data(RealField::KindR);
-            kernels::kinds_as_real(n, kind, kind_real);
-            out.kind_real = kind_real;
-        }
+        out.kind_real = store_.data(RealField::KindR);
         kernels::velocity_derivatives(n, x, y, u, v, kind, cl, w, d_.lap_coef, d_.grad_coef, out);
     }
     {
@@ -731,12 +724,10 @@ void Simulation::collide(Real dt, Real disp2b, Real shift2) {
         if (kind[i] == kFluid && (!flags_valid || near[i])) targets_.push_back(i);
     Real* du = store_.data(RealField::DU);
     Real* dv = store_.data(RealField::DV);
-    Real* kind_real = store_.data(RealField::KindR);  // after the resort above
-    kernels::kinds_as_real(n, kind, kind_real);
-    collisions_ += kernels::collision(n, x, y, u, v, kind_real, store_.data(RealField::WallNx),
-                                      store_.data(RealField::WallNy), cells_.view(), dc,
-                                      cfg_.collision_restitution, du, dv, targets_.data(),
-                                      static_cast<Index>(targets_.size()));
+    collisions_ += kernels::collision(
+        n, x, y, u, v, store_.data(RealField::KindR), store_.data(RealField::WallNx),
+        store_.data(RealField::WallNy), cells_.view(), dc, cfg_.collision_restitution, du, dv,
+        targets_.data(), static_cast<Index>(targets_.size()));
     const Index nt = static_cast<Index>(targets_.size());
     const Index* tg = targets_.data();
 #pragma omp parallel for default(none) shared(nt, tg, x, y, u, v, du, dv, dt) schedule(static)
@@ -861,11 +852,10 @@ void Simulation::compute_pressure(const Real* xs, const Real* ys) {
         // At r* (xs, ys), with the cell list of the step; the result replaces p.
         Real* p = store_.data(RealField::P);
         Real* tmp = store_.data(RealField::PMin);  // scratch until the gradient pass
-        Real* kind_real = store_.data(RealField::KindR);
-        kernels::kinds_as_real(n, store_.data(IntField::Kind), kind_real);
-        kernels::pressure_smoothing(n, xs, ys, p, store_.data(IntField::Kind), kind_real,
-                                    store_.data(IntField::Surface), cells_.view(), w_,
-                                    cfg_.pressure_smoothing, cfg_.rho0 * cfg_.g, tmp);
+        kernels::pressure_smoothing(n, xs, ys, p, store_.data(IntField::Kind),
+                                    store_.data(RealField::KindR), store_.data(IntField::Surface),
+                                    cells_.view(), w_, cfg_.pressure_smoothing, cfg_.rho0 * cfg_.g,
+                                    tmp);
         std::copy(tmp, tmp + n, p);
     }
     if (cfg_.wall_pressure_fluid) {

@@ -14,12 +14,6 @@ static_assert(kFluid == 0 && kWall == 1 && kDummy == 2, "collision() reads the k
 constexpr Real kTiny = 1e-300;
 }  // namespace
 
-void kinds_as_real(Index n, const std::int32_t* kind, Real* kind_real) {
-#pragma omp parallel for default(none) firstprivate(n, kind, kind_real) schedule(static)
-    for (Index i = 0; i < n; ++i)
-        kind_real[i] = static_cast<Real>(kind[i]);
-}
-
 long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                     const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
                     const Real* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT wall_nx,

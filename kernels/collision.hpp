@@ -22,6 +22,7 @@
 
 #include "engine/cell_list.hpp"
 #include "engine/types.hpp"
+#include "kernels/kinds.hpp"
 
 #include <cstdint>
 
@@ -31,16 +32,11 @@ namespace wcmps::kernels {
 /// Returns the number of colliding pairs seen from fluid targets. With n_targets < 0 (the
 /// default) every particle is a target; with n_targets >= 0 only the n_targets particles that
 /// `targets` lists are computed, none for an empty list (du, dv of the others are not written).
-/// `kind_real`: the kinds as Real numbers (0 fluid, 1 wall layer, 2 dummy; kinds_as_real). An
-/// int32 kind read in the pair loops makes GCC 12 vectorise them with 32-byte vectors: the full
-/// pass took 24.0-25.3 ms at 10^5 particles (1 thread) that way, 14.6-15.2 ms with Real kinds.
+/// `kind_real`: the kinds as Real numbers (kernels/kinds.hpp).
 long long collision(Index n, const Real* x, const Real* y, const Real* u, const Real* v,
                     const Real* kind_real, const Real* wall_nx, const Real* wall_ny,
                     const CellListView& cells, Real distance, Real restitution, Real* du, Real* dv,
                     const Index* targets = nullptr, Index n_targets = -1);
-
-/// kind_real[i] = kind[i] as a Real, for the kernels that read the neighbours' kinds.
-void kinds_as_real(Index n, const std::int32_t* kind, Real* kind_real);
 
 /// Parameters of the dynamic pair-wise collision (DPC) of Jandaghian et al. 2021 (method.md §4.4).
 struct DpcParams {

@@ -99,7 +99,7 @@ void pressure_smoothing(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
-                const Real kj = kind_real[j];  // a double mask: see collision.hpp
+                const Real kj = kind_real[j];  // a double mask: kernels/kinds.hpp
                 const Real wij = kj != Real(kDummy) ? w.masked(dx * dx + dy * dy) : Real(0);
                 num.v[l] += wij * (p[j] - pi + rho0_g * dy);
                 den.v[l] += wij;

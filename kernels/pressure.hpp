@@ -61,8 +61,7 @@ void dummy_pressure_from_parent(Index n, const std::int32_t* kind, const std::in
 ///   p_i <- p_i + kappa sum_j w_ij (p_j - p_i + rho0 g (y_j - y_i)) / sum_j w_ij
 /// The hydrostatic term leaves p = rho0 g (H - y) unchanged; kappa = 1 replaces p by the
 /// Shepard mean of the hydrostatically corrected neighbour pressures. Other particles keep p.
-/// kind_real: the same kinds as Real (kinds_as_real, kernels/collision.hpp), read for the
-/// neighbours; an int32 read there halves GCC 12's vector width.
+/// kind_real: the same kinds as Real (kernels/kinds.hpp), read for the neighbours.
 template <class Weight>
 void pressure_smoothing(Index n, const Real* x, const Real* y, const Real* p,
                         const std::int32_t* kind, const Real* kind_real,

@@ -19,16 +19,16 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                                const VelocityDerivatives& out) {
     const Real tiny = w.tiny_r2();
     const Real* WCMPS_RESTRICT nut = out.nut;
-    const Real* WCMPS_RESTRICT fl = out.fluid;
     const Real* WCMPS_RESTRICT kr = out.kind_real;
     const Real* WCMPS_RESTRICT nc = out.nc;
     const Real hc = out.hydro_coef;
     const bool ca = out.av_compressive_only;
-    // Largest kind that takes part in the diffusion (fluid 0, wall layer 1, dummy 2).
+    // Largest kind that takes part in the diffusion and in grad nu_t (fluid 0, wall 1, dummy 2).
     const Real kdiff = out.diffusion_walls ? Real(kWall) : Real(kFluid);
-#pragma omp parallel for default(none) firstprivate(                                               \
-    n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, tiny, nut, fl, kr, nc, hc, ca, kdiff) \
-    schedule(static)
+    const Real knut = out.nut_fluid_only ? Real(kFluid) : Real(kDummy);
+#pragma omp parallel for default(none)                                                           \
+    firstprivate(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, tiny, nut, kr, nc, hc, \
+                 ca, kdiff, knut) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             out.lap_u[i] = out.lap_v[i] = 0;
@@ -60,9 +60,9 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                 gsh.v[l] += (du * dy + dv * dx) * s;
                 gyy.v[l] += dv * dy * s;
                 if constexpr (kWithNut) {
-                    // Fluid neighbours only (VelocityDerivatives::fluid); the mask is a Real:
-                    // an int32 kind in this loop halves GCC 12's vector width (8.9 -> 20.8 ms).
-                    const Real dn = fl[j] * (nut[j] - nui) * s;  // finite: |s| <= 1e30 / re^2
+                    // Fluid neighbours only, unless !nut_fluid_only (VelocityDerivatives).
+                    const Real fn = kr[j] <= knut ? Real(1) : Real(0);
+                    const Real dn = fn * (nut[j] - nui) * s;  // finite: |s| <= 1e30 / re^2
                     nx.v[l] += dn * dx;
                     ny.v[l] += dn * dy;
                 }
@@ -105,11 +105,10 @@ void velocity_derivatives(Index n, const Real* x, const Real* y, const Real* u, 
                           const std::int32_t* kind, const CellListView& cells, const Weight& w,
                           Real lap_coef, Real grad_coef, const VelocityDerivatives& out) {
     const bool t = out.nut != nullptr, d = out.diffusion != nullptr, v2 = out.av_x != nullptr;
-    if (t && out.fluid == nullptr)
-        throw std::invalid_argument("velocity_derivatives: the nu_t gradient needs the fluid mask");
-    if ((d || v2) && out.kind_real == nullptr)
+    if ((t || d || v2) && out.kind_real == nullptr)
         throw std::invalid_argument(
-            "velocity_derivatives: the diffusion and the acoustic viscosity need kind_real");
+            "velocity_derivatives: nu_t, the diffusion and the acoustic "
+            "viscosity need kind_real");
     // Compile-time flags: no conditional loads in the block loop.
     const int key = (t ? 4 : 0) | (d ? 2 : 0) | (v2 ? 1 : 0);
     switch (key) {

@@ -21,13 +21,13 @@ struct VelocityDerivatives {
     Real* dvdy;
     /// Optional: the MPS gradient of a scalar (the eddy viscosity of the previous step) in the
     /// same pass, <grad nu_t>_i = (d/n0) sum_j (nu_j - nu_i)(r_j - r_i)/r_ij^2 w_ij  [m/s].
-    /// Only fluid neighbours enter it (fluid[j] = 1 for fluid, 0 for wall and dummy particles,
-    /// required with nut): nu_t is not defined on the walls. Their stored 0 made the gradient
-    /// point away from the wall, and 2 S.grad(nu_t) then pushed a particle sliding over the bed
-    /// along its shear, with a force that grows as u nu_t ~ u^2 (method.md §2; an IISPH run of
-    /// LaRocque at l0 = 0.02 m blew up that way, and WC-MPS gained energy from it at the bed).
+    /// With nut_fluid_only (sps.nut_gradient = "fluid", the default) only fluid neighbours
+    /// enter it: nu_t is not defined on the walls. Their stored 0 made the gradient point away
+    /// from the wall, and 2 S.grad(nu_t) then pushed a particle sliding over the bed along its
+    /// shear, with a force that grows as u nu_t ~ u^2 (method.md §2; an IISPH run of LaRocque at
+    /// l0 = 0.02 m blew up that way, and WC-MPS gained energy from it at the bed).
     const Real* nut = nullptr;
-    const Real* fluid = nullptr;
+    bool nut_fluid_only = true;
     Real* gx_nut = nullptr;
     Real* gy_nut = nullptr;
     /// Optional: the hydrostatic-corrected Laplacian sum of the continuity number density over
@@ -50,9 +50,8 @@ struct VelocityDerivatives {
     Real* av_x = nullptr;
     Real* av_y = nullptr;
     bool av_compressive_only = true;
-    /// The kinds as Real (kinds_as_real, kernels/collision.hpp), required with the diffusion
-    /// and the acoustic viscosity, which read the neighbours' kind: an int32 read in the block
-    /// loop halves GCC 12's vector width.
+    /// The kinds as Real (kernels/kinds.hpp), required with nut, the diffusion and the acoustic
+    /// viscosity, which read the neighbours' kind.
     const Real* kind_real = nullptr;
 };
 

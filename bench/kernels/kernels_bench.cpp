@@ -3,6 +3,7 @@
 // threads (issue 5). The number-density pass is the reference: the simplest neighbour pass.
 #include "bench/support/fixtures.hpp"
 #include "kernels/collision.hpp"
+#include "kernels/kinds.hpp"
 #include "kernels/number_density.hpp"
 #include "kernels/pressure.hpp"
 #include "kernels/viscous.hpp"
@@ -120,14 +121,13 @@ static void BM_ViscousLaplacianWithSpsGradient(benchmark::State& state) {
     // the same pass with grad nu_t (SPS on, the default)
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
-    Real* fluid = b.store.data(RealField::FluidW);  // as the engine fills it every step
-    for (Index i = 0; i < b.size(); ++i)
-        fluid[i] = b.kind()[i] == kFluid ? Real(1) : Real(0);
+    Real* kind_real = b.store.data(RealField::KindR);  // as the engine fills it at every sort
+    kernels::kinds_as_real(b.size(), b.kind(), kind_real);
     for (auto _ : state) {
         kernels::VelocityDerivatives out{b.out_a.data(), b.out_b.data(), b.out_c.data(),
                                          b.out_d.data(), b.out_e.data()};
         out.nut = b.store.data(RealField::NuT);
-        out.fluid = fluid;
+        out.kind_real = kind_real;
         out.gx_nut = b.out_g.data();
         out.gy_nut = b.out_h.data();
         kernels::velocity_derivatives(b.size(), b.x(), b.y(), b.store.data(RealField::U),

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Every kernel is in gather form: the result must be bitwise identical for 1 and 2 threads.
 #include "kernels/collision.hpp"
+#include "kernels/kinds.hpp"
 #include "kernels/number_density.hpp"
 #include "kernels/pressure.hpp"
 #include "kernels/viscous.hpp"
@@ -90,11 +91,10 @@ TEST(Threading, VelocityDerivativesAndSps) {
         Real* q = o.data();
         const std::size_t n = s.n();
         VelocityDerivatives out{q, q + n, q + 2 * n, q + 3 * n, q + 4 * n};
-        std::vector<Real> fluid(n);
-        for (std::size_t i = 0; i < n; ++i)
-            fluid[i] = s.lat.store.data(IntField::Kind)[i] == kFluid ? Real(1) : Real(0);
+        std::vector<Real> kind_real(n);
+        kinds_as_real(s.lat.size(), s.lat.store.data(IntField::Kind), kind_real.data());
         out.nut = s.p.data();
-        out.fluid = fluid.data();
+        out.kind_real = kind_real.data();
         out.gx_nut = q + 5 * n;
         out.gy_nut = q + 6 * n;
         velocity_derivatives(s.lat.size(), s.lat.x(), s.lat.y(), s.u.data(), s.v.data(),

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/viscous.hpp"
 
-#include "kernels/collision.hpp"
+#include "kernels/kinds.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/number_density.hpp"
 #include "kernels/weight.hpp"
@@ -84,9 +84,10 @@ TEST(VelocityDerivatives, GradientAndLaplacianOfAKnownField) {
     const auto nu = s.lat.sample([](Real x, Real y) { return 3 * x + y; });
     std::vector<Real> lu(s.n()), lv(s.n()), a(s.n()), b(s.n()), d(s.n()), gx(s.n()), gy(s.n());
     VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
-    const std::vector<Real> fluid(s.n(), 1.0);  // all fluid
+    std::vector<Real> kind_real(s.n());
+    kinds_as_real(s.lat.size(), s.lat.store.data(IntField::Kind), kind_real.data());
     out.nut = nu.data();
-    out.fluid = fluid.data();
+    out.kind_real = kind_real.data();
     out.gx_nut = gx.data();
     out.gy_nut = gy.data();
     velocity_derivatives(s.lat.size(), s.lat.x(), s.lat.y(), u.data(), v.data(),
@@ -185,12 +186,12 @@ TEST(Sps, AFilmSlidingOverAWallIsSlowedDownNotPushed) {
     const std::int32_t* kind = lat.store.data(IntField::Kind);
     const Index n = lat.size();
     const auto sz = static_cast<std::size_t>(n);
-    std::vector<Real> u(sz), v(sz, 0), mask(sz), all(sz, 1.0);
+    std::vector<Real> u(sz), v(sz, 0), kind_real(sz);
+    kinds_as_real(n, kind, kind_real.data());
     Real* y = lat.store.data(RealField::Y);
     const Real h = 0.4;  // film height above the wall layer, in l0 (compressed toward it)
     for (std::size_t k = 0; k < sz; ++k) {
         u[k] = kind[k] == kFluid ? U : 0;
-        mask[k] = kind[k] == kFluid ? 1 : 0;
         if (kind[k] == kFluid) y[k] = 3 * l0 + h * l0;  // stays in its cell: the list holds
     }
     const CubicWeight w(4 * l0);
@@ -206,7 +207,8 @@ TEST(Sps, AFilmSlidingOverAWallIsSlowedDownNotPushed) {
     for (const bool fluid_only : {true, false}) {
         VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
         out.nut = nut.data();
-        out.fluid = fluid_only ? mask.data() : all.data();
+        out.kind_real = kind_real.data();
+        out.nut_fluid_only = fluid_only;
         out.gx_nut = gx.data();
         out.gy_nut = gy.data();
         velocity_derivatives(n, lat.x(), lat.y(), u.data(), v.data(), kind, lat.cells.view(), w,
