@@ -94,8 +94,8 @@ TEST(Zhou1999, CoarseGaugesAndWallPressure) {
 // 0.1 H. The velocity at 1 s is the scatter of those few layers: with c0 changed by 1e-4 m/s
 // (other rounding) it is 0.041-0.088 m/s over four runs (mean 0.070), and 0.037-0.060 (mean
 // 0.052) with sps.nut_gradient = "all", the form before 2026-12-13 (more bed friction now:
-// kernels/viscous.hpp). Its ceiling, 0.12 m/s, fails a doubling of that mean; the other three
-// are steady to 3 % and keep their 1.5x ceilings.
+// kernels/viscous.hpp). Its ceiling is 1.5x that mean, 0.105 m/s, the rule of the other three
+// (steady to 3 %, 1.5x their single values); the largest of the four runs is 0.088.
 TEST(LaRocque2013, CoarseSurfaceAndVelocityAgainstRitter) {
     const auto s = run(case_file("larocque_2013/case.toml"),
                        {"particles.spacing=0.02", "time.end=1.0", "probes.surface.times=[0.5, 1.0]",
@@ -108,7 +108,7 @@ TEST(LaRocque2013, CoarseSurfaceAndVelocityAgainstRitter) {
     EXPECT_LT(sf[0]["rmse"].get<double>(), 0.025);
     EXPECT_LT(sf[1]["rmse"].get<double>(), 0.019);
     EXPECT_LT(vl[0]["rmse"].get<double>(), 0.18);
-    EXPECT_LT(vl[1]["rmse"].get<double>(), 0.12);
+    EXPECT_LT(vl[1]["rmse"].get<double>(), 0.105);
     EXPECT_TRUE(s["derived"]["tank_truncated"].get<bool>());
 }
 
