@@ -55,6 +55,7 @@ enum class RealField : int {
     AvX,    ///< acoustic viscosity sum x [m/s]
     AvY,    ///< acoustic viscosity sum y [m/s]
     KindR,  ///< the kind as a Real (0 fluid, 1 wall, 2 dummy; kernels/kinds.hpp): every sort [1]
+    PoN,    ///< p / n of the pnd-weighted gradient (GradientExtras::p_over_n) [Pa]
     // IISPH (kernels/iisph.hpp, method.md §5)
     Vb,      ///< Akinci boundary volume [m^2]
     DiiX,    ///< d_ii x (d_ii p is a displacement) [m/Pa]
@@ -135,6 +136,7 @@ inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
     {"av_x", "m/s", FieldRole::Scratch},
     {"av_y", "m/s", FieldRole::Scratch},
     {"kind_real", "1", FieldRole::Scratch},
+    {"p_over_n", "Pa", FieldRole::Scratch},
     {"boundary_volume", "m^2", FieldRole::Scratch},
     {"d_ii_x", "m/Pa", FieldRole::Scratch},
     {"d_ii_y", "m/Pa", FieldRole::Scratch},

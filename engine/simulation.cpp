@@ -635,6 +635,7 @@ void Simulation::gradient_and_corrector(Real dt, const Weight& w, Real theta, Re
         ScopedTimer tm(times_.gradient);
         kernels::GradientExtras ex;
         if (!kernels::needs_separate_pmin(cfg_.gradient)) ex.p_min_out = pmin;
+        ex.p_over_n = store_.data(RealField::PoN);  // scratch of the pnd-weighted form
         if (cfg_.collision) {
             // A pair collides below d_c; a wall face acts on a particle within d_c of the
             // wall-layer line, whose nearest wall particle is then within sqrt(d_c^2 + l0^2/4).

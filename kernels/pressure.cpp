@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace wcmps::kernels {
 
@@ -215,9 +216,17 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
     const Real near2 = ex.near * ex.near;
     Real* WCMPS_RESTRICT h_out = ex.p_min_out;
     std::int32_t* WCMPS_RESTRICT near_flag = ex.near_flag;
+    Real* WCMPS_RESTRICT q = ex.p_over_n;
+    if constexpr (F == GradientForm::PndWeighted) {
+        // p / n once per particle: the pair term n_i p_j / n_j + n_j p_i / n_i then takes one
+        // load instead of a division per pair (bench/README). Every particle is a source j.
+#pragma omp parallel for default(none) firstprivate(n, p, nd, q) schedule(static)
+        for (Index i = 0; i < n; ++i)
+            q[i] = p[i] / nd[i];
+    }
 #pragma omp parallel for default(none)                                                           \
     firstprivate(n, x, y, p, h_in, nd, kind, cells, w, coef, gx, gy, tiny, min_re2, kInf, near2, \
-                 h_out, near_flag) schedule(static)
+                 h_out, near_flag, q) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             gx[i] = 0;
@@ -229,7 +238,7 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
         const Real xi = x[i], yi = y[i], pi = p[i];
         const Real hi = (F == GradientForm::Cmps) ? h_in[i] : Real(0);
         const Real ni = (F == GradientForm::PndWeighted) ? nd[i] : Real(1);
-        const Real qi = (F == GradientForm::PndWeighted) ? pi / ni : Real(0);
+        const Real qi = (F == GradientForm::PndWeighted) ? q[i] : Real(0);  // p_i / n_i
         detail::Acc sx, sy, tx, ty, cl;
         Real mn[detail::kLanes];
         for (int l = 0; l < detail::kLanes; ++l)
@@ -248,9 +257,8 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
                 } else if constexpr (F == GradientForm::CmpsI) {
                     pair = pi + pj;
                 } else if constexpr (F == GradientForm::PndWeighted) {
-                    // n_i p_j / n_j + n_j p_i / n_i with one division per pair (q_i = p_i / n_i).
-                    const Real nj = nd[j];
-                    pair = ni * (pj / nj) + nj * qi;
+                    // n_i p_j / n_j + n_j p_i / n_i with p / n from the first pass (q).
+                    pair = ni * q[j] + nd[j] * qi;
                 } else {
                     const Real hj = (F == GradientForm::Cmps) ? h_in[j] : Real(0);
                     pair = pair_term<F>(pi, pj, hi, hj);
@@ -294,6 +302,10 @@ void pressure_gradient(GradientForm form, Index n, const Real* x, const Real* y,
                        const Real* p_min, const Real* nd, const std::int32_t* kind,
                        const CellListView& cells, const Weight& w, Real coef, Real* gx, Real* gy,
                        const GradientExtras& ex) {
+    if (form == GradientForm::PndWeighted && ex.p_over_n == nullptr)
+        throw std::invalid_argument(
+            "pressure_gradient: the pnd-weighted form needs GradientExtras::p_over_n (n Real of "
+            "scratch)");
     switch (form) {
 #define WCMPS_CASE(F)                                                                              \
     case GradientForm::F:                                                                          \

@@ -61,25 +61,25 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                 gyy.v[l] += dv * dy * s;
                 if constexpr (kWithNut) {
                     // Fluid neighbours only, unless !nut_fluid_only (VelocityDerivatives).
-                    const Real fn = kr[j] <= knut ? Real(1) : Real(0);
-                    const Real dn = fn * (nut[j] - nui) * s;  // finite: |s| <= 1e30 / re^2
+                    const Real dnu = nut[j] - nui;
+                    const Real dn = (kr[j] <= knut ? dnu : Real(0)) * s;  // |s| <= 1e30 / re^2
                     nx.v[l] += dn * dx;
                     ny.v[l] += dn * dy;
                 }
                 if constexpr (kWithAv) {
                     // Fluid pairs only: against a wall the pressure must stop the water, not a
                     // viscosity that would keep the wall pressure from building up.
-                    const Real fa = kr[j] == Real(kFluid) ? Real(1) : Real(0);
                     const Real un = du * dx + dv * dy;
-                    const Real q = fa * (ca ? std::min(un, Real(0)) : un) * s;  // (u.r) w / r^2
+                    const Real uc = ca ? std::min(un, Real(0)) : un;
+                    const Real q = (kr[j] == Real(kFluid) ? uc : Real(0)) * s;  // (u.r) w / r^2
                     ax.v[l] += q * dx;
                     ay.v[l] += q * dy;
                 }
                 if constexpr (kWithDiff) {
                     // Fluid neighbours (and wall-layer ones with diffusion_walls; the kind as a
                     // Real: VelocityDerivatives::kind_real).
-                    const Real fm = kr[j] <= kdiff ? Real(1) : Real(0);
-                    df.v[l] += fm * (nc[j] - nci + hc * dy) * wij;
+                    const Real dnc = nc[j] - nci + hc * dy;
+                    df.v[l] += (kr[j] <= kdiff ? dnc : Real(0)) * wij;
                 }
             });
         out.lap_u[i] = lap_coef * lu.sum();

@@ -62,6 +62,8 @@ static void BM_PressureGradient(benchmark::State& state) {
     std::fill(b.out_d.begin(), b.out_d.end(), b.n0);
     kernels::GradientExtras ex;
     if (!kernels::needs_separate_pmin(form)) ex.p_min_out = b.out_e.data();
+    std::vector<Real> p_over_n(static_cast<std::size_t>(b.size()));
+    ex.p_over_n = p_over_n.data();  // pnd: filled by the pass (its per-particle division)
     for (auto _ : state) {
         kernels::pressure_gradient(form, b.size(), b.x(), b.y(), b.store.data(RealField::P),
                                    b.out_c.data(), b.out_d.data(), b.kind(), b.cells.view(), b.w,

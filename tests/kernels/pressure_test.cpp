@@ -71,20 +71,23 @@ struct GradSetup {
     test::Lattice lat{30, 30, 0.01, 4.2 * 0.01};
     CubicWeight w{4 * 0.01};
     Real n0 = square_lattice_constants(w, 0.01).n0;
-    std::vector<Real> p, pmin, nd;
+    std::vector<Real> p, pmin, nd, scratch;
     std::vector<Real> gx, gy;
     explicit GradSetup(const std::function<Real(Real, Real)>& f) {
         p = lat.sample(f);
         pmin.resize(p.size());
+        scratch.resize(p.size());
         nd.assign(p.size(), n0);
         gx.resize(p.size());
         gy.resize(p.size());
         neighbour_min(lat.size(), lat.x(), lat.y(), p.data(), lat.cells.view(), w.re, pmin.data());
     }
     void run(GradientForm f) {
+        GradientExtras ex;
+        ex.p_over_n = scratch.data();  // read by PndWeighted only
         pressure_gradient(f, lat.size(), lat.x(), lat.y(), p.data(), pmin.data(), nd.data(),
                           lat.store.data(IntField::Kind), lat.cells.view(), w, kDim / n0, gx.data(),
-                          gy.data());
+                          gy.data(), ex);
     }
 };
 }  // namespace
@@ -101,6 +104,17 @@ TEST(PressureGradient, ConsistentFormsAreExactForLinearFields) {
             EXPECT_NEAR(s.gy[static_cast<std::size_t>(i)], -9810, 1e-6) << static_cast<int>(f);
         }
     }
+}
+
+// The pnd-weighted form divides p by n once per particle, into scratch that the caller owns:
+// without it the call names what is missing instead of writing through a null pointer.
+TEST(PressureGradient, PndWeightedFormWithoutScratchIsRefused) {
+    GradSetup s([](Real, Real y) { return 9810 * (0.3 - y); });
+    EXPECT_THROW(
+        pressure_gradient(GradientForm::PndWeighted, s.lat.size(), s.lat.x(), s.lat.y(), s.p.data(),
+                          s.pmin.data(), s.nd.data(), s.lat.store.data(IntField::Kind),
+                          s.lat.cells.view(), s.w, 1.0, s.gx.data(), s.gy.data()),
+        std::invalid_argument);
 }
 
 // The pairwise-antisymmetric Khayyer-Gotoh CMPS form subtracts p-hat_i + p-hat_j; for a linear

@@ -73,10 +73,12 @@ TEST(Threading, PressureGradientEveryForm) {
          {GradientForm::Plain, GradientForm::MinI, GradientForm::Symmetric, GradientForm::Cmps,
           GradientForm::CmpsI, GradientForm::PndWeighted}) {
         auto [a, b] = both([&] {
-            std::vector<Real> gx(s.n()), gy(s.n());
+            std::vector<Real> gx(s.n()), gy(s.n()), scratch(s.n());
+            GradientExtras ex;
+            ex.p_over_n = scratch.data();
             pressure_gradient(f, s.lat.size(), s.lat.x(), s.lat.y(), s.p.data(), s.pmin.data(),
                               s.nd.data(), s.lat.store.data(IntField::Kind), s.lat.cells.view(),
-                              s.w, 0.5, gx.data(), gy.data());
+                              s.w, 0.5, gx.data(), gy.data(), ex);
             gx.insert(gx.end(), gy.begin(), gy.end());
             return gx;
         });
