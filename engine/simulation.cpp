@@ -518,8 +518,9 @@ void Simulation::step_wcmps(Real dt) {
             kernels::number_density_moments(n, xs, ys, kind, cl2, w_, nd, mo);
             if (cfg_.pnd_walls)
                 kernels::wall_pnd_rate_and_diffusion(
-                    n, xs, ys, us, vs, kind, store_.data(RealField::NC), cl2, w_, d_.hydro_pnd,
-                    store_.data(RealField::DivS), store_.data(RealField::Dsum));
+                    n, xs, ys, us, vs, store_.data(RealField::KindR), store_.data(RealField::NC),
+                    cl2, w_, d_.hydro_pnd, store_.data(RealField::DivS),
+                    store_.data(RealField::Dsum));
         } else {
             kernels::number_density(n, xs, ys, cl2, w_, nd);
         }
@@ -582,7 +583,8 @@ void Simulation::step_wcmps(Real dt) {
                                cfg_.rho0};
         Real* du = store_.data(RealField::DU);
         Real* dv = store_.data(RealField::DV);
-        collisions_ += kernels::dpc(n, x, y, u, v, pp, kind, cells_.view(), prm, du, dv);
+        collisions_ += kernels::dpc(n, x, y, u, v, pp, store_.data(RealField::KindR), cells_.view(),
+                                    prm, du, dv);
 #pragma omp parallel for default(none) shared(n, kind, x, y, u, v, du, dv, dt) schedule(static)
         for (Index i = 0; i < n; ++i) {
             if (kind[i] != kFluid) continue;
@@ -865,7 +867,7 @@ void Simulation::compute_pressure(const Real* xs, const Real* ys) {
         Real* p = store_.data(RealField::P);
         Real* tmp = store_.data(RealField::PMin);  // scratch until the gradient pass
         kernels::wall_pressure_from_fluid(
-            n, xs, ys, p, store_.data(IntField::Kind), cells_.view(), w_, cfg_.rho0 * cfg_.g,
+            n, xs, ys, p, store_.data(RealField::KindR), cells_.view(), w_, cfg_.rho0 * cfg_.g,
             eos_.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity(), false, tmp);
         std::copy(tmp, tmp + n, p);
     }

@@ -47,8 +47,8 @@ void Simulation::boundary_volumes(Real* vb) {
         return;
     }
     kernels::iisph::boundary_volume(n, store_.data(RealField::X), store_.data(RealField::Y),
-                                    store_.data(IntField::Kind), cells_.view(), im.spline, im.iisph,
-                                    vb);
+                                    store_.data(RealField::KindR), cells_.view(), im.spline,
+                                    im.iisph, vb);
 }
 
 void Simulation::init_iisph() {
@@ -57,10 +57,11 @@ void Simulation::init_iisph() {
     const Real* x = store_.data(RealField::X);
     const Real* y = store_.data(RealField::Y);
     const std::int32_t* kind = store_.data(IntField::Kind);
+    const Real* kr = store_.data(RealField::KindR);  // the kinds as Real (kernels/kinds.hpp)
     Real* vb = store_.data(RealField::Vb);
     Real* rho = store_.data(RealField::Rho);
     boundary_volumes(vb);
-    kernels::iisph::density(n, x, y, kind, vb, cells_.view(), im.spline, im.iisph, rho);
+    kernels::iisph::density(n, x, y, kr, vb, cells_.view(), im.spline, im.iisph, rho);
     density_to_fields(n, kind, rho, cfg_.rho0, d_.n0, cfg_.beta, store_.data(RealField::N),
                       store_.data(IntField::Surface));
     hydrostatic_guess();
@@ -84,6 +85,7 @@ bool Simulation::step_iisph(Real dt, int attempt) {
     const Real* us = store_.data(RealField::Us);
     const Real* vs = store_.data(RealField::Vs);
     const std::int32_t* kind = store_.data(IntField::Kind);
+    const Real* kr = store_.data(RealField::KindR);  // the kinds as Real (kernels/kinds.hpp)
     Real* vb = store_.data(RealField::Vb);
     Real* rho = store_.data(RealField::Rho);
     Real* diix = store_.data(RealField::DiiX);
@@ -113,7 +115,7 @@ bool Simulation::step_iisph(Real dt, int attempt) {
     {
         ScopedTimer tm(times_.iisph_setup);
         boundary_volumes(vb);
-        kernels::iisph::density(n, x, y, kind, vb, cl, w, prm, rho);
+        kernels::iisph::density(n, x, y, kr, vb, cl, w, prm, rho);
         // Non-pressure terms that need rho (§5 step 2) go into v_adv: v_adv += f (ax, ay).
         Real* sx = store_.data(RealField::JSx);  // scratch until the Jacobi iteration
         Real* sy = store_.data(RealField::JSy);
@@ -129,19 +131,19 @@ bool Simulation::step_iisph(Real dt, int attempt) {
         };
         if (prm.boundary_force_factor == 2) {
             // The hydrostatic part of the mirrored boundary pressure [m/s^2].
-            kernels::iisph::boundary_hydrostatic_acceleration(n, x, y, kind, vb, rho, cl, w, prm,
+            kernels::iisph::boundary_hydrostatic_acceleration(n, x, y, kr, vb, rho, cl, w, prm,
                                                               cfg_.g, sx, sy);
             add_to_v_adv(dt);
         }
         if (cfg_.iisph_xsph > 0) {
             // XSPH viscosity from u^n, a velocity change [m/s].
-            kernels::iisph::xsph_velocity_change(n, x, y, u, v, kind, rho, cl, w, prm,
+            kernels::iisph::xsph_velocity_change(n, x, y, u, v, kr, rho, cl, w, prm,
                                                  cfg_.iisph_xsph, sx, sy);
             add_to_v_adv(Real(1));
         }
-        kernels::iisph::advection_terms(n, x, y, us, vs, kind, vb, rho, cl, w, prm, diix, diiy,
+        kernels::iisph::advection_terms(n, x, y, us, vs, kr, vb, rho, cl, w, prm, diix, diiy,
                                         rho_adv);
-        kernels::iisph::a_ii(n, x, y, kind, vb, rho, diix, diiy, cl, w, prm, aii);
+        kernels::iisph::a_ii(n, x, y, kr, vb, rho, diix, diiy, cl, w, prm, aii);
     }
     // ---- Steps 6, 8: relaxed Jacobi from the warm start 0.5 p(t - dt) ----
     kernels::iisph::SolveStats st;
@@ -149,7 +151,7 @@ bool Simulation::step_iisph(Real dt, int attempt) {
         ScopedTimer tm(times_.iisph_solve);
         const kernels::iisph::JacobiScratch scratch{
             store_.data(RealField::JSx), store_.data(RealField::JSy), store_.data(RealField::JErr)};
-        st = kernels::iisph::solve_pressure(n, x, y, kind, vb, rho, diix, diiy, rho_adv, aii, cl, w,
+        st = kernels::iisph::solve_pressure(n, x, y, kr, vb, rho, diix, diiy, rho_adv, aii, cl, w,
                                             prm, im.control, scratch, ptmp, p);
     }
     ++solver_.solves;
@@ -176,9 +178,9 @@ bool Simulation::step_iisph(Real dt, int attempt) {
     // ---- Step 9: pressure acceleration; step 10: symplectic Euler ----
     {
         ScopedTimer tm(times_.gradient);
-        kernels::iisph::pressure_acceleration(n, x, y, kind, vb, rho, p, cl, w, prm, axp, ayp);
+        kernels::iisph::pressure_acceleration(n, x, y, kr, vb, rho, p, cl, w, prm, axp, ayp);
         // Boundary pressures for the wall probes and the output, at r^n where the cell list is.
-        kernels::iisph::boundary_pressure(n, x, y, kind, cl, w, prm, cfg_.g, p, ptmp);
+        kernels::iisph::boundary_pressure(n, x, y, kr, cl, w, prm, cfg_.g, p, ptmp);
         std::copy(ptmp, ptmp + n, p);
     }
     {

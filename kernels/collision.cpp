@@ -116,7 +116,7 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
 
 long long dpc(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
               const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
-              const Real* WCMPS_RESTRICT p, const std::int32_t* WCMPS_RESTRICT kind,
+              const Real* WCMPS_RESTRICT p, const Real* WCMPS_RESTRICT kind,
               const CellListView& cells, const DpcParams& prm, Real* WCMPS_RESTRICT du,
               Real* WCMPS_RESTRICT dv) {
     const Real l02 = prm.l0 * prm.l0, half2 = Real(0.25) * l02;
@@ -143,7 +143,7 @@ long long dpc(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT 
             detail::Acc sx, sy, cnt;
             detail::for_each_candidate(
                 cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                    const Real kj = static_cast<Real>(kind[j]);
+                    const Real kj = kind[j];
                     const Real rx = xi - x[j], ry = yi - y[j];  // r_ij = r_i - r_j
                     const Real r2 = rx * rx + ry * ry;
                     const bool in = (r2 > Real(0)) & (r2 < reach2);

@@ -61,7 +61,7 @@ struct DpcParams {
 ///   chi_ij = sqrt(w(r)/w(l0/2)), k_ij = chi_ij for r >= l0/2 and 1 below.
 /// Returns the number of approaching pairs. Gather form; thread-count independent.
 long long dpc(Index n, const Real* x, const Real* y, const Real* u, const Real* v, const Real* p,
-              const std::int32_t* kind, const CellListView& cells, const DpcParams& prm, Real* du,
+              const Real* kind, const CellListView& cells, const DpcParams& prm, Real* du,
               Real* dv);
 
 }  // namespace wcmps::kernels

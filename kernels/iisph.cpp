@@ -36,7 +36,7 @@ void validate(const CubicSpline2D& w, const Params& prm, unsigned needs) {
 /// not depend on the thread count: kChunks fixed ranges, each summed in index order, then the
 /// partial sums in chunk order.
 Real average_over_compressed(Index n, const Real* WCMPS_RESTRICT err, const Real* WCMPS_RESTRICT p,
-                             const std::int32_t* WCMPS_RESTRICT kind) {
+                             const Real* WCMPS_RESTRICT kind) {
     constexpr Index kChunks = 64;
     Real part[kChunks];
     Index count[kChunks];
@@ -67,7 +67,7 @@ Real average_over_compressed(Index n, const Real* WCMPS_RESTRICT err, const Real
 }  // namespace
 
 void boundary_volume(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
-                     const std::int32_t* WCMPS_RESTRICT kind, const CellListView& cells,
+                     const Real* WCMPS_RESTRICT kind, const CellListView& cells,
                      const CubicSpline2D& w, const Params& prm, Real* WCMPS_RESTRICT vb) {
     validate(w, prm, 0);
 #pragma omp parallel for default(none) firstprivate(n, x, y, kind, cells, w, vb) schedule(static)
@@ -81,7 +81,7 @@ void boundary_volume(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RE
         // §5 "Boundary": V_b = 1 / sum_{k boundary} W_bk, k = b included (W(0) > 0).
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                const Real kj = static_cast<Real>(kind[j]);  // a double mask: see collision.cpp
+                const Real kj = kind[j];
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real wij = w.masked(dx * dx + dy * dy);
                 s.v[l] += kj != Real(kFluid) ? wij : Real(0);
@@ -91,7 +91,7 @@ void boundary_volume(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RE
 }
 
 void density(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
-             const std::int32_t* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT vb,
+             const Real* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT vb,
              const CellListView& cells, const CubicSpline2D& w, const Params& prm,
              Real* WCMPS_RESTRICT rho) {
     validate(w, prm, kNeedMass);
@@ -108,7 +108,7 @@ void density(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y
         // §5 step 1: rho_i = sum_j m W_ij + sum_b Psi_b W_ib, Psi_b = rho0 V_b; self included.
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                const Real kj = static_cast<Real>(kind[j]);
+                const Real kj = kind[j];
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real c = kj == Real(kFluid) ? m : rho0 * vb[j];
                 s.v[l] += c * w.masked(dx * dx + dy * dy);
@@ -119,7 +119,7 @@ void density(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y
 
 void advection_terms(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                      const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
-                     const std::int32_t* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT vb,
+                     const Real* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT vb,
                      const Real* WCMPS_RESTRICT rho, const CellListView& cells,
                      const CubicSpline2D& w, const Params& prm, Real* WCMPS_RESTRICT dii_x,
                      Real* WCMPS_RESTRICT dii_y, Real* WCMPS_RESTRICT rho_adv) {
@@ -137,7 +137,7 @@ void advection_terms(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RE
         detail::Acc gx, gy, div;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                const Real kj = static_cast<Real>(kind[j]);
+                const Real kj = kind[j];
                 const Real rx = xi - x[j], ry = yi - y[j];  // r_i - r_j
                 const Real f = w.grad_factor(rx * rx + ry * ry);
                 const Real wx = f * rx, wy = f * ry;  // grad_i W_ij [1/m^3]
@@ -160,7 +160,7 @@ void advection_terms(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RE
 }
 
 void a_ii(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
-          const std::int32_t* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT vb,
+          const Real* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT vb,
           const Real* WCMPS_RESTRICT rho, const Real* WCMPS_RESTRICT dii_x,
           const Real* WCMPS_RESTRICT dii_y, const CellListView& cells, const CubicSpline2D& w,
           const Params& prm, Real* WCMPS_RESTRICT aii) {
@@ -179,7 +179,7 @@ void a_ii(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
         detail::Acc s;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                const Real kj = static_cast<Real>(kind[j]);
+                const Real kj = kind[j];
                 const Real rx = xi - x[j], ry = yi - y[j];
                 const Real f = w.grad_factor(rx * rx + ry * ry);
                 const Real wx = f * rx, wy = f * ry;
@@ -195,7 +195,7 @@ void a_ii(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
 }
 
 Real jacobi_iteration(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
-                      const std::int32_t* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT vb,
+                      const Real* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT vb,
                       const Real* WCMPS_RESTRICT rho, const Real* WCMPS_RESTRICT dii_x,
                       const Real* WCMPS_RESTRICT dii_y, const Real* WCMPS_RESTRICT rho_adv,
                       const Real* WCMPS_RESTRICT aii, const Real* WCMPS_RESTRICT p_in,
@@ -223,7 +223,7 @@ Real jacobi_iteration(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_R
         detail::Acc ax, ay;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                const Real kj = static_cast<Real>(kind[j]);
+                const Real kj = kind[j];
                 const Real rx = xi - x[j], ry = yi - y[j];
                 const Real f = w.grad_factor(rx * rx + ry * ry);
                 const Real rj = rho[j];
@@ -250,7 +250,7 @@ Real jacobi_iteration(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_R
         detail::Acc gx, gy, t;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                const Real kj = static_cast<Real>(kind[j]);
+                const Real kj = kind[j];
                 const Real rx = xi - x[j], ry = yi - y[j];
                 const Real f = w.grad_factor(rx * rx + ry * ry);
                 const Real wx = f * rx, wy = f * ry;
@@ -281,8 +281,8 @@ Real jacobi_iteration(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_R
     return average_over_compressed(n, err, p_out, kind) / rho0;
 }
 
-SolveStats solve_pressure(Index n, const Real* x, const Real* y, const std::int32_t* kind,
-                          const Real* vb, const Real* rho, const Real* dii_x, const Real* dii_y,
+SolveStats solve_pressure(Index n, const Real* x, const Real* y, const Real* kind, const Real* vb,
+                          const Real* rho, const Real* dii_x, const Real* dii_y,
                           const Real* rho_adv, const Real* aii, const CellListView& cells,
                           const CubicSpline2D& w, const Params& prm, const SolveControl& ctl,
                           const JacobiScratch& scratch, Real* p_tmp, Real* p) {
@@ -319,7 +319,7 @@ SolveStats solve_pressure(Index n, const Real* x, const Real* y, const std::int3
 }
 
 void pressure_acceleration(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
-                           const std::int32_t* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT vb,
+                           const Real* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT vb,
                            const Real* WCMPS_RESTRICT rho, const Real* WCMPS_RESTRICT p,
                            const CellListView& cells, const CubicSpline2D& w, const Params& prm,
                            Real* WCMPS_RESTRICT ax, Real* WCMPS_RESTRICT ay) {
@@ -337,7 +337,7 @@ void pressure_acceleration(Index n, const Real* WCMPS_RESTRICT x, const Real* WC
         detail::Acc sx, sy;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                const Real kj = static_cast<Real>(kind[j]);
+                const Real kj = kind[j];
                 const Real rx = xi - x[j], ry = yi - y[j];
                 const Real f = w.grad_factor(rx * rx + ry * ry);
                 const Real rj = rho[j];
@@ -355,7 +355,7 @@ void pressure_acceleration(Index n, const Real* WCMPS_RESTRICT x, const Real* WC
 
 void boundary_hydrostatic_acceleration(Index n, const Real* WCMPS_RESTRICT x,
                                        const Real* WCMPS_RESTRICT y,
-                                       const std::int32_t* WCMPS_RESTRICT kind,
+                                       const Real* WCMPS_RESTRICT kind,
                                        const Real* WCMPS_RESTRICT vb,
                                        const Real* WCMPS_RESTRICT rho, const CellListView& cells,
                                        const CubicSpline2D& w, const Params& prm, Real g,
@@ -373,7 +373,7 @@ void boundary_hydrostatic_acceleration(Index n, const Real* WCMPS_RESTRICT x,
         detail::Acc gx, gy;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                const Real kj = static_cast<Real>(kind[j]);
+                const Real kj = kind[j];
                 const Real rx = xi - x[j], ry = yi - y[j];  // ry = y_i - y_b
                 const Real f = w.grad_factor(rx * rx + ry * ry);
                 const Real c = kj == Real(kFluid) ? Real(0) : rho0 * vb[j] * rg * ry;
@@ -388,7 +388,7 @@ void boundary_hydrostatic_acceleration(Index n, const Real* WCMPS_RESTRICT x,
 
 void xsph_velocity_change(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                           const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
-                          const std::int32_t* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT rho,
+                          const Real* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT rho,
                           const CellListView& cells, const CubicSpline2D& w, const Params& prm,
                           Real c, Real* WCMPS_RESTRICT du, Real* WCMPS_RESTRICT dv) {
     validate(w, prm, kNeedMass);
@@ -404,7 +404,7 @@ void xsph_velocity_change(Index n, const Real* WCMPS_RESTRICT x, const Real* WCM
         detail::Acc sx, sy;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                const Real kj = static_cast<Real>(kind[j]);
+                const Real kj = kind[j];
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 // Fluid neighbours only (j = i adds 0): the walls act through the pressure.
                 const Real q = kj == Real(kFluid) ? w.masked(dx * dx + dy * dy) / rho[j] : Real(0);
@@ -417,7 +417,7 @@ void xsph_velocity_change(Index n, const Real* WCMPS_RESTRICT x, const Real* WCM
 }
 
 void boundary_pressure(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
-                       const std::int32_t* WCMPS_RESTRICT kind, const CellListView& cells,
+                       const Real* WCMPS_RESTRICT kind, const CellListView& cells,
                        const CubicSpline2D& w, const Params& prm, Real g,
                        const Real* WCMPS_RESTRICT p, Real* WCMPS_RESTRICT p_out) {
     validate(w, prm, 0);

@@ -134,7 +134,7 @@ struct Params {
 ///   V_b = 1 / sum_{k boundary} W_bk   (k = b included)                       [m^2]
 /// for every particle of kind != kFluid; vb[i] = 0 for fluid particles. Only the boundary
 /// neighbours count: fluid particles never change V_b.
-void boundary_volume(Index n, const Real* x, const Real* y, const std::int32_t* kind,
+void boundary_volume(Index n, const Real* x, const Real* y, const Real* kind,
                      const CellListView& cells, const CubicSpline2D& w, const Params& prm,
                      Real* vb);
 
@@ -142,7 +142,7 @@ void boundary_volume(Index n, const Real* x, const Real* y, const std::int32_t* 
 ///   rho_i = sum_{j fluid} m W_ij (j = i included) + sum_{b boundary} rho0 V_b W_ib  [kg/m^3]
 /// for fluid i; rho[i] = rho0 for boundary particles (not used by the solver; it keeps
 /// p/rho^2 finite should anyone form it).
-void density(Index n, const Real* x, const Real* y, const std::int32_t* kind, const Real* vb,
+void density(Index n, const Real* x, const Real* y, const Real* kind, const Real* vb,
              const CellListView& cells, const CubicSpline2D& w, const Params& prm, Real* rho);
 
 /// Advection terms, method.md §5 steps 4 and 5, for fluid i (boundary entries get 0):
@@ -151,18 +151,18 @@ void density(Index n, const Real* x, const Real* y, const std::int32_t* kind, co
 /// u, v hold the predicted velocity v_adv (step 3) for fluid entries and the boundary velocity
 /// v_b [m/s] for boundary entries (0 for a fixed wall). rho from `density`.
 void advection_terms(Index n, const Real* x, const Real* y, const Real* u, const Real* v,
-                     const std::int32_t* kind, const Real* vb, const Real* rho,
-                     const CellListView& cells, const CubicSpline2D& w, const Params& prm,
-                     Real* dii_x, Real* dii_y, Real* rho_adv);
+                     const Real* kind, const Real* vb, const Real* rho, const CellListView& cells,
+                     const CubicSpline2D& w, const Params& prm, Real* dii_x, Real* dii_y,
+                     Real* rho_adv);
 
 /// Diagonal of the IISPH system, method.md §5 step 7 (PySPH boundary form), for fluid i
 /// (boundary entries get 0):
 ///   a_ii = sum_j m (d_ii - d_ji).grad W_ij + sum_b Psi_b d_ii.grad W_ib,
 ///   d_ji = dt^2 (m/rho_i^2) grad W_ij.                                          [s^2/m^2]
 /// a_ii < 0 for every fluid particle with a neighbour; 0 for an isolated one.
-void a_ii(Index n, const Real* x, const Real* y, const std::int32_t* kind, const Real* vb,
-          const Real* rho, const Real* dii_x, const Real* dii_y, const CellListView& cells,
-          const CubicSpline2D& w, const Params& prm, Real* aii);
+void a_ii(Index n, const Real* x, const Real* y, const Real* kind, const Real* vb, const Real* rho,
+          const Real* dii_x, const Real* dii_y, const CellListView& cells, const CubicSpline2D& w,
+          const Params& prm, Real* aii);
 
 /// |a_ii| at or below this is "tiny" (method.md §5 step 8): p = 0. Scaled with dt^2/h^2, the
 /// size of a_ii: at h = l0 an interior lattice particle has a_ii = -0.519 dt^2/h^2, one next to
@@ -190,11 +190,11 @@ struct JacobiScratch {
 /// Returns the average of err_i / rho0 (or |err_i| / rho0) over the fluid particles with
 /// p_i^{l+1} > 0 (0 if none),
 /// summed in a fixed order.
-Real jacobi_iteration(Index n, const Real* x, const Real* y, const std::int32_t* kind,
-                      const Real* vb, const Real* rho, const Real* dii_x, const Real* dii_y,
-                      const Real* rho_adv, const Real* aii, const Real* p_in,
-                      const CellListView& cells, const CubicSpline2D& w, const Params& prm,
-                      const JacobiScratch& scratch, Real* p_out);
+Real jacobi_iteration(Index n, const Real* x, const Real* y, const Real* kind, const Real* vb,
+                      const Real* rho, const Real* dii_x, const Real* dii_y, const Real* rho_adv,
+                      const Real* aii, const Real* p_in, const CellListView& cells,
+                      const CubicSpline2D& w, const Params& prm, const JacobiScratch& scratch,
+                      Real* p_out);
 
 /// Stopping rule of the iteration (method.md §5 step 8 and the parameter table).
 struct SolveControl {
@@ -216,8 +216,8 @@ struct SolveStats {
 /// p: on entry the pressure of the previous step p(t - dt) (fluid entries; boundary entries are
 /// ignored), on return the solution [Pa] (0 at boundary entries). p_tmp: one more scratch array
 /// of n entries (the other Jacobi buffer).
-SolveStats solve_pressure(Index n, const Real* x, const Real* y, const std::int32_t* kind,
-                          const Real* vb, const Real* rho, const Real* dii_x, const Real* dii_y,
+SolveStats solve_pressure(Index n, const Real* x, const Real* y, const Real* kind, const Real* vb,
+                          const Real* rho, const Real* dii_x, const Real* dii_y,
                           const Real* rho_adv, const Real* aii, const CellListView& cells,
                           const CubicSpline2D& w, const Params& prm, const SolveControl& ctl,
                           const JacobiScratch& scratch, Real* p_tmp, Real* p);
@@ -226,10 +226,9 @@ SolveStats solve_pressure(Index n, const Real* x, const Real* y, const std::int3
 /// (boundary entries get 0):
 ///   a_i^p = -sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij - sum_b Psi_b (p_i/rho_i^2) grad W_ib
 /// [m/s^2]. Boundary entries of p are ignored.
-void pressure_acceleration(Index n, const Real* x, const Real* y, const std::int32_t* kind,
-                           const Real* vb, const Real* rho, const Real* p,
-                           const CellListView& cells, const CubicSpline2D& w, const Params& prm,
-                           Real* ax, Real* ay);
+void pressure_acceleration(Index n, const Real* x, const Real* y, const Real* kind, const Real* vb,
+                           const Real* rho, const Real* p, const CellListView& cells,
+                           const CubicSpline2D& w, const Params& prm, Real* ax, Real* ay);
 
 /// Hydrostatic part of the boundary pressure force for the mirrored form (Params::
 /// boundary_force_factor = 2), for fluid i (boundary entries get 0):
@@ -238,10 +237,10 @@ void pressure_acceleration(Index n, const Real* x, const Real* y, const std::int
 /// Adami, Hu & Adams 2012) instead of p_i. It does not depend on the unknown pressure, so it
 /// belongs to the non-pressure acceleration (method.md §5 step 2). Without it the first fluid
 /// row over a floor lacks rho0 g l0 of support and the column sinks into its bottom rows.
-void boundary_hydrostatic_acceleration(Index n, const Real* x, const Real* y,
-                                       const std::int32_t* kind, const Real* vb, const Real* rho,
-                                       const CellListView& cells, const CubicSpline2D& w,
-                                       const Params& prm, Real g, Real* ax, Real* ay);
+void boundary_hydrostatic_acceleration(Index n, const Real* x, const Real* y, const Real* kind,
+                                       const Real* vb, const Real* rho, const CellListView& cells,
+                                       const CubicSpline2D& w, const Params& prm, Real g, Real* ax,
+                                       Real* ay);
 
 /// XSPH viscosity (Schechter & Bridson 2012; the default viscosity of SPlisHSPlasH's IISPH
 /// scenes), a non-pressure term of method.md §5 step 2, as the velocity change of one step:
@@ -250,7 +249,7 @@ void boundary_hydrostatic_acceleration(Index n, const Real* x, const Real* y,
 /// (pairwise antisymmetric up to rho_i/rho_j) and damps the velocity noise between
 /// neighbours that the density constraint alone leaves undamped.
 void xsph_velocity_change(Index n, const Real* x, const Real* y, const Real* u, const Real* v,
-                          const std::int32_t* kind, const Real* rho, const CellListView& cells,
+                          const Real* kind, const Real* rho, const CellListView& cells,
                           const CubicSpline2D& w, const Params& prm, Real c, Real* du, Real* dv);
 
 /// Pressure of the boundary particles, for the wall probes and the output only (the solver
@@ -260,7 +259,7 @@ void xsph_velocity_change(Index n, const Real* x, const Real* y, const Real* u, 
 ///   p_b = sum_f W_bf (p_f + rho0 g (y_f - y_b)) / sum_f W_bf,  clipped at 0,      [Pa]
 /// and 0 with no fluid neighbour. g [m/s^2] acts in -y. Reads p (fluid entries), writes
 /// p_out: p_b for the boundary entries, a copy of p for the fluid ones (distinct arrays).
-void boundary_pressure(Index n, const Real* x, const Real* y, const std::int32_t* kind,
+void boundary_pressure(Index n, const Real* x, const Real* y, const Real* kind,
                        const CellListView& cells, const CubicSpline2D& w, const Params& prm, Real g,
                        const Real* p, Real* p_out);
 

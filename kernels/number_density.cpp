@@ -127,8 +127,7 @@ void number_density_moments(Index n, const Real* x, const Real* y, const std::in
 template <class Weight>
 void wall_pnd_rate_and_diffusion(Index n, const Real* WCMPS_RESTRICT x,
                                  const Real* WCMPS_RESTRICT y, const Real* WCMPS_RESTRICT u,
-                                 const Real* WCMPS_RESTRICT v,
-                                 const std::int32_t* WCMPS_RESTRICT kind,
+                                 const Real* WCMPS_RESTRICT v, const Real* WCMPS_RESTRICT kind,
                                  const Real* WCMPS_RESTRICT nc, const CellListView& cells,
                                  const Weight& w, Real hydro_coef, Real* WCMPS_RESTRICT rate,
                                  Real* WCMPS_RESTRICT diff) {
@@ -144,7 +143,7 @@ void wall_pnd_rate_and_diffusion(Index n, const Real* WCMPS_RESTRICT x,
                 const Real r2 = dx * dx + dy * dy;
                 const Real g = w.masked_dw_over_r(r2);
                 rt.v[l] += g * (dx * (u[j] - ui) + dy * (v[j] - vi));
-                const Real kj = static_cast<Real>(kind[j]);  // a double mask: see collision.cpp
+                const Real kj = kind[j];
                 const Real wij = kj != Real(kDummy) ? w.masked(r2) : Real(0);
                 df.v[l] += wij * (nc[j] - nci + hydro_coef * dy);
             });
@@ -154,9 +153,9 @@ void wall_pnd_rate_and_diffusion(Index n, const Real* WCMPS_RESTRICT x,
 }
 
 template void wall_pnd_rate_and_diffusion<CubicWeight>(Index, const Real*, const Real*, const Real*,
-                                                       const Real*, const std::int32_t*,
-                                                       const Real*, const CellListView&,
-                                                       const CubicWeight&, Real, Real*, Real*);
+                                                       const Real*, const Real*, const Real*,
+                                                       const CellListView&, const CubicWeight&,
+                                                       Real, Real*, Real*);
 
 template void number_density_moments<CubicWeight>(Index, const Real*, const Real*,
                                                   const std::int32_t*, const CellListView&,

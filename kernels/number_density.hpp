@@ -63,7 +63,7 @@ void number_density_moments(Index n, const Real* x, const Real* y, const std::in
 /// delta-MPS). Other entries are left alone.
 template <class Weight>
 void wall_pnd_rate_and_diffusion(Index n, const Real* x, const Real* y, const Real* u,
-                                 const Real* v, const std::int32_t* kind, const Real* nc,
+                                 const Real* v, const Real* kind, const Real* nc,
                                  const CellListView& cells, const Weight& w, Real hydro_coef,
                                  Real* rate, Real* diff);
 

@@ -117,10 +117,10 @@ template void pressure_smoothing<CubicWeight>(Index, const Real*, const Real*, c
 
 template <class Weight>
 void wall_pressure_from_fluid(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
-                              const Real* WCMPS_RESTRICT p, const std::int32_t* WCMPS_RESTRICT kind,
+                              const Real* WCMPS_RESTRICT p, const Real* WCMPS_RESTRICT kind,
                               const CellListView& cells, const Weight& w, Real rho0_g, Real p_min,
                               bool with_dummies, Real* WCMPS_RESTRICT p_out) {
-    const std::int32_t last = with_dummies ? kDummy : kWall;  // kinds kWall..last are targets
+    const Real last = with_dummies ? kDummy : kWall;  // kinds kWall..last are targets
 #pragma omp parallel for default(none) \
     firstprivate(n, x, y, p, kind, cells, w, rho0_g, p_min, last, p_out) schedule(static)
     for (Index i = 0; i < n; ++i) {
@@ -133,7 +133,7 @@ void wall_pressure_from_fluid(Index n, const Real* WCMPS_RESTRICT x, const Real*
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
-                const Real kj = static_cast<Real>(kind[j]);  // a double mask: see collision.cpp
+                const Real kj = kind[j];
                 const Real wij = kj == Real(kFluid) ? w.masked(dx * dx + dy * dy) : Real(0);
                 num.v[l] += wij * (p[j] + rho0_g * dy);
                 den.v[l] += wij;
@@ -145,10 +145,10 @@ void wall_pressure_from_fluid(Index n, const Real* WCMPS_RESTRICT x, const Real*
 }
 
 template void wall_pressure_from_fluid<CubicWeight>(Index, const Real*, const Real*, const Real*,
-                                                    const std::int32_t*, const CellListView&,
+                                                    const Real*, const CellListView&,
                                                     const CubicWeight&, Real, Real, bool, Real*);
 template void wall_pressure_from_fluid<iisph::CubicSpline2D>(Index, const Real*, const Real*,
-                                                             const Real*, const std::int32_t*,
+                                                             const Real*, const Real*,
                                                              const CellListView&,
                                                              const iisph::CubicSpline2D&, Real,
                                                              Real, bool, Real*);

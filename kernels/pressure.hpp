@@ -78,7 +78,7 @@ void pressure_smoothing(Index n, const Real* x, const Real* y, const Real* p,
 /// and by IISPH for its boundary particles (iisph::boundary_pressure).
 template <class Weight>
 void wall_pressure_from_fluid(Index n, const Real* x, const Real* y, const Real* p,
-                              const std::int32_t* kind, const CellListView& cells, const Weight& w,
+                              const Real* kind, const CellListView& cells, const Weight& w,
                               Real rho0_g, Real p_min, bool with_dummies, Real* p_out);
 
 /// p-hat_i = min(p_i, min_{j: r_ij < re} p_j)  [Pa] (Koshizuka et al. 1998).

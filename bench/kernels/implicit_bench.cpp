@@ -5,6 +5,7 @@
 #include "bench/support/fixtures.hpp"
 #include "engine/ppe_solver.hpp"
 #include "kernels/iisph.hpp"
+#include "kernels/kinds.hpp"
 #include "kernels/number_density.hpp"
 #include "kernels/ppe.hpp"
 
@@ -90,17 +91,19 @@ static void BM_IisphJacobiSweep(benchmark::State& state) {
     const Real* v = b.store.data(RealField::V);
     for (std::size_t i = 0; i < n; ++i)
         vb[i] = b.kind()[i] == kFluid ? 0 : prm.mass / 1000;
-    kernels::iisph::density(b.size(), b.x(), b.y(), b.kind(), vb.data(), cl, w, prm, rho.data());
-    kernels::iisph::advection_terms(b.size(), b.x(), b.y(), u, v, b.kind(), vb.data(), rho.data(),
-                                    cl, w, prm, dx.data(), dy.data(), radv.data());
-    kernels::iisph::a_ii(b.size(), b.x(), b.y(), b.kind(), vb.data(), rho.data(), dx.data(),
-                         dy.data(), cl, w, prm, aii.data());
+    Real* kr = b.store.data(RealField::KindR);  // as the engine fills it at every sort
+    kernels::kinds_as_real(b.size(), b.kind(), kr);
+    kernels::iisph::density(b.size(), b.x(), b.y(), kr, vb.data(), cl, w, prm, rho.data());
+    kernels::iisph::advection_terms(b.size(), b.x(), b.y(), u, v, kr, vb.data(), rho.data(), cl, w,
+                                    prm, dx.data(), dy.data(), radv.data());
+    kernels::iisph::a_ii(b.size(), b.x(), b.y(), kr, vb.data(), rho.data(), dx.data(), dy.data(),
+                         cl, w, prm, aii.data());
     std::copy(b.store.data(RealField::P), b.store.data(RealField::P) + n, p.begin());
     const kernels::iisph::JacobiScratch scratch{sx.data(), sy.data(), err.data()};
     for (auto _ : state) {
         benchmark::DoNotOptimize(kernels::iisph::jacobi_iteration(
-            b.size(), b.x(), b.y(), b.kind(), vb.data(), rho.data(), dx.data(), dy.data(),
-            radv.data(), aii.data(), p.data(), cl, w, prm, scratch, q.data()));
+            b.size(), b.x(), b.y(), kr, vb.data(), rho.data(), dx.data(), dy.data(), radv.data(),
+            aii.data(), p.data(), cl, w, prm, scratch, q.data()));
     }
     // Pairs within the support 2h = 2 l0 (not the fixture's re = 4 l0): two passes per sweep.
     double pairs = 0;

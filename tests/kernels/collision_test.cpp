@@ -2,6 +2,7 @@
 #include "kernels/collision.hpp"
 
 #include "engine/particle_store.hpp"
+#include "kernels/kinds.hpp"
 
 #include <gtest/gtest.h>
 
@@ -156,9 +157,11 @@ DpcParams dpc_params(Real p_max) {
 long long run_dpc(Pair& p, Real p_max, std::vector<Real>& du, std::vector<Real>& dv) {
     du.assign(static_cast<std::size_t>(p.s.size()), 0);
     dv.assign(du.size(), 0);
+    std::vector<Real> kind_real(du.size());
+    kinds_as_real(p.s.size(), p.s.data(IntField::Kind), kind_real.data());
     return dpc(p.s.size(), p.s.data(RealField::X), p.s.data(RealField::Y), p.s.data(RealField::U),
-               p.s.data(RealField::V), p.s.data(RealField::P), p.s.data(IntField::Kind),
-               p.cl.view(), dpc_params(p_max), du.data(), dv.data());
+               p.s.data(RealField::V), p.s.data(RealField::P), kind_real.data(), p.cl.view(),
+               dpc_params(p_max), du.data(), dv.data());
 }
 }  // namespace
 

@@ -2,6 +2,7 @@
 #include "kernels/iisph.hpp"
 
 #include "engine/particle_store.hpp"
+#include "kernels/kinds.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -80,8 +81,14 @@ struct Scene {
     std::size_t un() const { return static_cast<std::size_t>(n()); }
     const Real* x() const { return s.data(RealField::X); }
     const Real* y() const { return s.data(RealField::Y); }
-    const std::int32_t* kind() const { return s.data(IntField::Kind); }
-    bool fluid(Index i) const { return kind()[i] == kFluid; }
+    /// The kinds as Real, as the kernels read them (kernels/kinds.hpp), from the current ones.
+    const Real* kind() const {
+        kind_real.resize(un());
+        kinds_as_real(n(), s.data(IntField::Kind), kind_real.data());
+        return kind_real.data();
+    }
+    bool fluid(Index i) const { return s.data(IntField::Kind)[i] == kFluid; }
+    mutable std::vector<Real> kind_real;
     /// Lattice site of particle i (unjittered scenes).
     int site_x(Index i) const { return static_cast<int>(std::lround(x()[i] / kL0)); }
     int site_y(Index i) const { return static_cast<int>(std::lround(y()[i] / kL0)); }

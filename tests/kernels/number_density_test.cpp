@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/number_density.hpp"
 
+#include "kernels/kinds.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"
 #include "tests/support/lattice.hpp"
@@ -150,11 +151,12 @@ TEST(WallPnd, RateIsTheTimeDerivativeAndDiffusionKeepsTheHydrostaticField) {
     }
     const CubicWeight w(4 * l0);
     const Real hc = 0.03;  // [1/m]
-    std::vector<Real> nc(sz), rate(sz, -7), diff(sz, -7);
+    std::vector<Real> nc(sz), rate(sz, -7), diff(sz, -7), kind_real(sz);
+    kinds_as_real(n, kind, kind_real.data());
     for (Index i = 0; i < n; ++i)
         nc[static_cast<std::size_t>(i)] = kind[i] == kDummy ? 99 : 4.2 - hc * lat.y()[i];
-    wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind, nc.data(),
-                                lat.cells.view(), w, hc, rate.data(), diff.data());
+    wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind_real.data(),
+                                nc.data(), lat.cells.view(), w, hc, rate.data(), diff.data());
     const std::vector<Real> fd_rate = central_difference_rate(lat, u, v, w);
     int walls = 0;
     Real largest = 0;
@@ -179,8 +181,8 @@ TEST(WallPnd, RateIsTheTimeDerivativeAndDiffusionKeepsTheHydrostaticField) {
         if (kind[i] == kFluid && lat.y()[i] < 6 * l0 && lat.x()[i] > 5 * l0) bump = i;
     ASSERT_GE(bump, 0);
     nc[static_cast<std::size_t>(bump)] += 0.1;
-    wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind, nc.data(),
-                                lat.cells.view(), w, hc, rate.data(), diff.data());
+    wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind_real.data(),
+                                nc.data(), lat.cells.view(), w, hc, rate.data(), diff.data());
     Real most = 0;
     for (Index i = 0; i < n; ++i)
         if (kind[i] == kWall) most = std::max(most, diff[static_cast<std::size_t>(i)]);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/pressure.hpp"
 
+#include "kernels/kinds.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"
 #include "tests/support/lattice.hpp"
@@ -190,9 +191,10 @@ TEST(WallPressureFromFluid, ExactUnderAHydrostaticFluidZeroWhereDry) {
     std::vector<Real> p = lat.sample([&](Real, Real y) { return rho0_g * (H - y); });
     for (Index i = 0; i < lat.size(); ++i)
         if (kind[i] == kWall) p[static_cast<std::size_t>(i)] = -123;  // must be overwritten
-    std::vector<Real> out(p.size());
-    wall_pressure_from_fluid(lat.size(), lat.x(), lat.y(), p.data(), kind, lat.cells.view(),
-                             CubicWeight(re), rho0_g, Real(0), false, out.data());
+    std::vector<Real> out(p.size()), kind_real(p.size());
+    kinds_as_real(lat.size(), kind, kind_real.data());
+    wall_pressure_from_fluid(lat.size(), lat.x(), lat.y(), p.data(), kind_real.data(),
+                             lat.cells.view(), CubicWeight(re), rho0_g, Real(0), false, out.data());
     int wet = 0, dry = 0;
     for (Index i = 0; i < lat.size(); ++i) {
         const auto k = static_cast<std::size_t>(i);

@@ -127,8 +127,8 @@ TEST(VelocityDerivatives, DiffusionOverWallNeighboursConservesTheContinuityPnd) 
     std::vector<Real> lu(sz), lv(sz), a(sz), b(sz), d(sz), fd(sz), rate(sz), wd(sz, 0);
     std::vector<Real> kind_real(sz);
     kinds_as_real(n, kind, kind_real.data());
-    wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind, nc.data(),
-                                lat.cells.view(), w, hc, rate.data(), wd.data());
+    wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind_real.data(),
+                                nc.data(), lat.cells.view(), w, hc, rate.data(), wd.data());
     for (const bool walls : {true, false}) {
         VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
         out.nc = nc.data();
