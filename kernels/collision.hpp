@@ -60,6 +60,7 @@ struct DpcParams {
 ///     with p^b_ij = chi_ij clamp(lambda |p_i + p_j|, p_min, lambda p_max),
 ///   chi_ij = sqrt(w(r)/w(l0/2)), k_ij = chi_ij for r >= l0/2 and 1 below.
 /// Returns the number of approaching pairs. Gather form; thread-count independent.
+/// `kind`: the kinds as Real (kernels/kinds.hpp).
 long long dpc(Index n, const Real* x, const Real* y, const Real* u, const Real* v, const Real* p,
               const Real* kind, const CellListView& cells, const DpcParams& prm, Real* du,
               Real* dv);

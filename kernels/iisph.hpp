@@ -20,7 +20,9 @@
 /// Conventions shared by every function:
 /// - Kinds (engine/types.hpp): kFluid particles are the unknowns; every other kind (wall and
 ///   dummy alike) is an Akinci boundary particle. Outputs of boundary entries are written too
-///   (0, or rho0 for the density) so that no entry is left undefined.
+///   (0, or rho0 for the density) so that no entry is left undefined. `kind` is the kinds as
+///   Real numbers (kernels/kinds.hpp; RealField::KindR in the engine): an int32 kind in a block
+///   loop halves its vector width (the Jacobi sweep took 66 ms against 37.7 ms at 10^5).
 /// - Gather form with fixed-order per-lane sums: every i writes only its own outputs, so all
 ///   results are bitwise independent of the number of threads.
 /// - Precondition: the cell list was built with a cell size >= the kernel support 2h (the 3 x 3

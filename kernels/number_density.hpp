@@ -61,6 +61,7 @@ void number_density_moments(Index n, const Real* x, const Real* y, const std::in
 ///   diff_i = sum_{j fluid or wall} (nc_j - nc_i + hydro_coef (y_j - y_i)) w_ij        [1]
 /// (the exact rate of the summation, and the hydrostatic-corrected diffusion sum of the fluid's
 /// delta-MPS). Other entries are left alone.
+/// `kind`: the kinds as Real (kernels/kinds.hpp).
 template <class Weight>
 void wall_pnd_rate_and_diffusion(Index n, const Real* x, const Real* y, const Real* u,
                                  const Real* v, const Real* kind, const Real* nc,

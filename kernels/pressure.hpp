@@ -76,6 +76,7 @@ void pressure_smoothing(Index n, const Real* x, const Real* y, const Real* p,
 /// is left out: the moving gate of Janosi 2004 lifts at a constant speed. Used by WC-MPS
 /// (remedies.wall_pressure = "fluid", wall layer only: the dummies then take their parent's)
 /// and by IISPH for its boundary particles (iisph::boundary_pressure).
+/// `kind`: the kinds as Real (kernels/kinds.hpp).
 template <class Weight>
 void wall_pressure_from_fluid(Index n, const Real* x, const Real* y, const Real* p,
                               const Real* kind, const CellListView& cells, const Weight& w,
