@@ -855,10 +855,9 @@ void Simulation::compute_pressure(const Real* xs, const Real* ys) {
         // At r* (xs, ys), with the cell list of the step; the result replaces p.
         Real* p = store_.data(RealField::P);
         Real* tmp = store_.data(RealField::PMin);  // scratch until the gradient pass
-        kernels::pressure_smoothing(n, xs, ys, p, store_.data(IntField::Kind),
-                                    store_.data(RealField::KindR), store_.data(IntField::Surface),
-                                    cells_.view(), w_, cfg_.pressure_smoothing, cfg_.rho0 * cfg_.g,
-                                    tmp);
+        kernels::pressure_smoothing(n, xs, ys, p, store_.data(RealField::KindR),
+                                    store_.data(IntField::Surface), cells_.view(), w_,
+                                    cfg_.pressure_smoothing, cfg_.rho0 * cfg_.g, tmp);
         std::copy(tmp, tmp + n, p);
     }
     if (cfg_.wall_pressure_fluid) {

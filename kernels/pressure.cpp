@@ -83,14 +83,13 @@ void dummy_pressure_from_parent(Index n, const std::int32_t* kind, const std::in
 
 template <class Weight>
 void pressure_smoothing(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
-                        const Real* WCMPS_RESTRICT p, const std::int32_t* WCMPS_RESTRICT kind,
-                        const Real* WCMPS_RESTRICT kind_real,
+                        const Real* WCMPS_RESTRICT p, const Real* WCMPS_RESTRICT kind,
                         const std::int32_t* WCMPS_RESTRICT surface, const CellListView& cells,
                         const Weight& w, Real kappa, Real rho0_g, Real* WCMPS_RESTRICT p_out) {
-#pragma omp parallel for default(none) firstprivate(n, x, y, p, kind, kind_real, surface, cells, \
-                                                    w, kappa, rho0_g, p_out) schedule(static)
+#pragma omp parallel for default(none) \
+    firstprivate(n, x, y, p, kind, surface, cells, w, kappa, rho0_g, p_out) schedule(static)
     for (Index i = 0; i < n; ++i) {
-        const bool target = (kind[i] == kFluid && !surface[i]) || kind[i] == kWall;
+        const bool target = (kind[i] == Real(kFluid) && !surface[i]) || kind[i] == Real(kWall);
         if (!target) {
             p_out[i] = p[i];
             continue;
@@ -100,7 +99,7 @@ void pressure_smoothing(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
-                const Real kj = kind_real[j];  // a double mask: kernels/kinds.hpp
+                const Real kj = kind[j];
                 const Real wij = kj != Real(kDummy) ? w.masked(dx * dx + dy * dy) : Real(0);
                 num.v[l] += wij * (p[j] - pi + rho0_g * dy);
                 den.v[l] += wij;
@@ -111,9 +110,8 @@ void pressure_smoothing(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS
 }
 
 template void pressure_smoothing<CubicWeight>(Index, const Real*, const Real*, const Real*,
-                                              const std::int32_t*, const Real*, const std::int32_t*,
-                                              const CellListView&, const CubicWeight&, Real, Real,
-                                              Real*);
+                                              const Real*, const std::int32_t*, const CellListView&,
+                                              const CubicWeight&, Real, Real, Real*);
 
 template <class Weight>
 void wall_pressure_from_fluid(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,

@@ -61,10 +61,9 @@ void dummy_pressure_from_parent(Index n, const std::int32_t* kind, const std::in
 ///   p_i <- p_i + kappa sum_j w_ij (p_j - p_i + rho0 g (y_j - y_i)) / sum_j w_ij
 /// The hydrostatic term leaves p = rho0 g (H - y) unchanged; kappa = 1 replaces p by the
 /// Shepard mean of the hydrostatically corrected neighbour pressures. Other particles keep p.
-/// kind_real: the same kinds as Real (kernels/kinds.hpp), read for the neighbours.
+/// `kind`: the kinds as Real (kernels/kinds.hpp).
 template <class Weight>
-void pressure_smoothing(Index n, const Real* x, const Real* y, const Real* p,
-                        const std::int32_t* kind, const Real* kind_real,
+void pressure_smoothing(Index n, const Real* x, const Real* y, const Real* p, const Real* kind,
                         const std::int32_t* surface, const CellListView& cells, const Weight& w,
                         Real kappa, Real rho0_g, Real* p_out);
 

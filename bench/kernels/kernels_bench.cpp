@@ -190,9 +190,8 @@ static void BM_PressureSmoothing(benchmark::State& state) {
     Real* kind_real = b.store.data(RealField::KindR);  // as the engine fills it every step
     kernels::kinds_as_real(b.size(), b.kind(), kind_real);
     for (auto _ : state) {
-        kernels::pressure_smoothing(b.size(), b.x(), b.y(), b.store.data(RealField::P), b.kind(),
-                                    kind_real, surf.data(), b.cells.view(), b.w, 0.5, 9810,
-                                    b.out_a.data());
+        kernels::pressure_smoothing(b.size(), b.x(), b.y(), b.store.data(RealField::P), kind_real,
+                                    surf.data(), b.cells.view(), b.w, 0.5, 9810, b.out_a.data());
         benchmark::ClobberMemory();
     }
     set_rates(state, b.size(), b.pairs());

@@ -107,13 +107,13 @@ TEST(StabilityMps, IterationCapBelowTheFirstSolveIsASolverFailureAndAboveItRuns)
               "");
 }
 
-TEST(StabilityMps, LongStepsBlowUpInThePlungingJetAndTwoMillisecondsAreSafe) {
+TEST(StabilityMps, LongStepsBlowUpInThePlungingJetAndTwoMillisecondsPassTheImpact) {
     // Map "implicit MPS, time-step cap" at C = 0.5: a cap of 8 ms passes the first impact and
     // stops at t = 1.41 s with a density error in the plunging jet; 8.5 ms and more stop at the
     // start (t < 0.1 s); 2 ms runs past the impact (to 0.75 s here; it stops at 1.43 s in the
-    // plunging jet, docs/stability; 1 ms is stable to 1.5 s at every C up to 1). Before the gradient of
-    // nu_t took fluid neighbours only (sps.nut_gradient, 2026-12-13), 8 ms stopped at the
-    // first impact (t = 0.66 s): a bed particle in the corner at the wall, pushed along its
+    // plunging jet, docs/stability; 1 ms is stable to 1.5 s at every C up to 1). Before the
+    // gradient of nu_t took fluid neighbours only (sps.nut_gradient, 2026-12-13), 8 ms stopped at
+    // the first impact (t = 0.66 s): a bed particle in the corner at the wall, pushed along its
     // shear by 2 S.grad(nu_t) (kernels/viscous.hpp).
     const std::vector<std::string> base{"solver.method=mps", "time.courant=0.5"};
     auto with = [&](const char* dt, const char* end) {
