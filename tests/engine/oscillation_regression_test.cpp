@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Regression tests on the pressure-oscillation statistics (issue 4): a still tank and a coarse
 // Zhou dam break at two sound speeds. They assert (a) the ordering the physics implies, (b) each
-// statistic within a band around the baseline recorded in tests/baselines/oscillation.json, and
-// (c) that the low-passed wall pressure still meets the experiment's first impact peak.
+// statistic within a band around the baseline recorded in tests/baselines/oscillation.json,
+// (c) that the low-passed wall pressure still meets the experiment's first impact peak, (d) the
+// energy budget, and (e) that the best remedy so far stays a third as noisy with that peak.
 //
 // Record the baselines (after a deliberate change of the scheme, stating why in the commit):
 //   WCMPS_RECORD=1 build/release/tests/test_engine_oscillation_regression
@@ -89,6 +90,9 @@ struct Runs {
     /// The c0 = 35 m/s run and four more with c0 = 35 +- 1e-4, +- 2e-4 m/s: the same physics
     /// with other rounding, for the first-peak check (c), whose single-run value scatters.
     std::vector<nlohmann::json> zhou35;
+    /// The same five c0 = 35 m/s runs with the quietest remedy that keeps H1 and the first
+    /// peak (README, "Continuity PND with particle shifting"), for check (e).
+    std::vector<nlohmann::json> remedy35;
     Runs() {
         const std::string zhou = std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
         for (const std::string c0 : {"20", "35", "35.0001", "34.9999", "35.0002", "34.9998"}) {
@@ -96,7 +100,14 @@ struct Runs {
                                                      "eos.sound_speed=" + c0}),
                                "zhou_c0_" + c0);
             if (c0 == "20" || c0 == "35") values["zhou_c0_" + c0] = stats(s, "P");
-            if (c0 != "20") zhou35.push_back(s);
+            if (c0 == "20") continue;
+            zhou35.push_back(s);
+            remedy35.push_back(
+                run(load_case_file(
+                        zhou, {"particles.spacing=0.02", "time.end=1.2", "eos.sound_speed=" + c0,
+                               "remedies.pnd=continuity", "remedies.pnd_walls=true",
+                               "remedies.pnd_diffusion=1", "remedies.shifting=2"}),
+                    "remedy_c0_" + c0));
         }
         values["still_tank"] =
             stats(run(load_case_text(kStill, "still", ".", {"time.end=1.5"}), "still"), "bottom");
@@ -108,8 +119,8 @@ const Runs& runs() {
 }
 }  // namespace
 
-// One test (one process) for the three checks: the three runs are shared.
-TEST(OscillationRegression, OrderingBaselinesAndFirstPeak) {
+// One test (one process) for the five checks: the runs are shared.
+TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
     const auto& v = runs().values;
     // (a) Ordering. Noise falls with the sound speed (the reference paper's finding, measured
     // in the sound-speed study): the acoustic rings of an impact carry pressure ~ rho0 c0 u. A
@@ -175,6 +186,23 @@ TEST(OscillationRegression, OrderingBaselinesAndFirstPeak) {
     EXPECT_LT(v.at("still_tank").at("energy_lost"), 2.0 / 3.0 * g * H / (c0 * c0));
     for (const char* z : {"zhou_c0_20", "zhou_c0_35"})
         EXPECT_GT(v.at(z).at("energy_lost"), 0.0) << z;
+
+    // (e) The cure, on the same five runs: the continuity PND over fluid and wall layers
+    // (diffusion 1) with shifting 2 must stay at most a third as noisy as plain WC-MPS (the
+    // issue's goal) at 10 Hz, on the mean of the five, and keep the first peak within the bound
+    // of (c). Measured: noise 0.062-0.080 against plain's 0.295-0.356 (4.6x on the means),
+    // first peak -0.361 (standard error 0.036) against plain's -0.477, arrival +0.059 s. The
+    // bound fails if the remedy stops quieting (plain's noise is 3x the bound; without the PND
+    // diffusion the noise is 4x plain's: 0.53 against 0.12 at l0 = 0.01 m, README) or if it
+    // quiets by damping (the damped signal of (c), -0.695, fails the first-peak bound).
+    double noise_plain = 0, noise_remedy = 0, peak_remedy = 0;
+    for (std::size_t k = 0; k < runs().remedy35.size(); ++k) {
+        noise_plain += stat(runs().zhou35[k], "P", 10, "noise_rms");
+        noise_remedy += stat(runs().remedy35[k], "P", 10, "noise_rms");
+        peak_remedy += runs().remedy35[k]["errors"]["P"]["first_peak_error_rel"].get<double>();
+    }
+    EXPECT_LT(noise_remedy, noise_plain / 3);
+    EXPECT_LT(std::abs(peak_remedy / static_cast<double>(runs().remedy35.size())), 0.62);
 }
 
 }  // namespace wcmps
