@@ -96,18 +96,15 @@ struct Runs {
     Runs() {
         const std::string zhou = std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
         for (const std::string c0 : {"20", "35", "35.0001", "34.9999", "35.0002", "34.9998"}) {
-            const auto s = run(load_case_file(zhou, {"particles.spacing=0.02", "time.end=1.2",
-                                                     "eos.sound_speed=" + c0}),
-                               "zhou_c0_" + c0);
+            std::vector<std::string> keys{"particles.spacing=0.02", "time.end=1.2",
+                                          "eos.sound_speed=" + c0};
+            const auto s = run(load_case_file(zhou, keys), "zhou_c0_" + c0);
             if (c0 == "20" || c0 == "35") values["zhou_c0_" + c0] = stats(s, "P");
             if (c0 == "20") continue;
             zhou35.push_back(s);
-            remedy35.push_back(
-                run(load_case_file(
-                        zhou, {"particles.spacing=0.02", "time.end=1.2", "eos.sound_speed=" + c0,
-                               "remedies.pnd=continuity", "remedies.pnd_walls=true",
-                               "remedies.pnd_diffusion=1", "remedies.shifting=2"}),
-                    "remedy_c0_" + c0));
+            keys.insert(keys.end(), {"remedies.pnd=continuity", "remedies.pnd_walls=true",
+                                     "remedies.pnd_diffusion=1", "remedies.shifting=2"});
+            remedy35.push_back(run(load_case_file(zhou, keys), "remedy_c0_" + c0));
         }
         values["still_tank"] =
             stats(run(load_case_text(kStill, "still", ".", {"time.end=1.5"}), "still"), "bottom");
