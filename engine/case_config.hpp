@@ -119,10 +119,11 @@ struct CaseConfig {
     int wall_layers = 0;  ///< 0: derived from re
 
     // Pressure-oscillation remedies (method.md §4), independent switches.
-    bool pnd_continuity = false;       ///< evolve the fluid PND by the continuity equation
-    Real pnd_diffusion = 0.1;          ///< delta of the PND diffusion (continuity mode) [1]
-    bool pnd_kernel_rate = true;       ///< continuity PND advanced by the exact kernel rate
-    bool pnd_walls = false;            ///< wall-layer particles on the continuity PND too
+    bool pnd_continuity = false;          ///< evolve the fluid PND by the continuity equation
+    Real pnd_diffusion = 0.1;             ///< delta of the PND diffusion (continuity mode) [1]
+    bool pnd_kernel_rate = true;          ///< continuity PND advanced by the exact kernel rate
+    bool pnd_diffusion_gradient = false;  ///< diffusion corrected by the renormalised gradient
+    bool pnd_walls = false;               ///< wall-layer particles on the continuity PND too
     bool wall_pressure_fluid = false;  ///< wall-layer pressure from the fluid (Adami et al. 2012)
     Real shifting = 0;                 ///< Fickian shifting coefficient A (0: off) [1]
     bool corrected_gradient = false;   ///< corrective-matrix pressure gradient

@@ -368,6 +368,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
                                       : DummyPressure::Wall;
     c.pnd_continuity = str_at(t, "remedies.pnd") == "continuity";
     c.pnd_kernel_rate = str_at(t, "remedies.pnd_rate") == "kernel";
+    c.pnd_diffusion_gradient = str_at(t, "remedies.pnd_diffusion_correction") == "gradient";
     c.pnd_walls = bool_at(t, "remedies.pnd_walls");
     if (c.pnd_walls && (!c.pnd_continuity || !c.pnd_kernel_rate))
         fail(source, "remedies.pnd_walls",

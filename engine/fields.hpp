@@ -66,6 +66,8 @@ enum class RealField : int {
     JSy,     ///< y [m]
     JErr,    ///< predicted density error of the iterate [kg/m^3]
     PTmp,    ///< second pressure buffer of the Jacobi iteration [Pa]
+    GncX,    ///< renormalised gradient of the continuity PND, x [1/m]
+    GncY,    ///< y [1/m]
     Count
 };
 
@@ -146,6 +148,8 @@ inline constexpr std::array<FieldInfo, kNumRealFields> kRealFieldInfo{{
     {"jacobi_sy", "m", FieldRole::Scratch},
     {"jacobi_err", "kg/m^3", FieldRole::Scratch},
     {"p_tmp", "Pa", FieldRole::Scratch},
+    {"grad_nc_x", "1/m", FieldRole::Scratch},
+    {"grad_nc_y", "1/m", FieldRole::Scratch},
 }};
 // clang-format on
 

@@ -415,6 +415,16 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
             out.diffusion = store_.data(RealField::Dsum);
             out.hydro_coef = d_.hydro_pnd;
             out.diffusion_walls = cfg_.pnd_walls;
+            if (cfg_.pnd_diffusion_gradient) {
+                // Antuono et al. 2010 (method.md §4.1): the pair term corrected by the mean
+                // renormalised gradient of nc at r^n, over the particles that carry one.
+                kernels::renormalised_gradient(n, x, y, store_.data(RealField::KindR), out.nc, cl,
+                                               w, Real(cfg_.pnd_walls ? kWall : kFluid), d_.n0,
+                                               store_.data(RealField::GncX),
+                                               store_.data(RealField::GncY));
+                out.diffusion_gx = store_.data(RealField::GncX);
+                out.diffusion_gy = store_.data(RealField::GncY);
+            }
         }
         if (cfg_.artificial_viscosity > 0) {
             out.av_x = store_.data(RealField::AvX);
@@ -516,11 +526,22 @@ void Simulation::step_wcmps(Real dt) {
                 mo.pnd_rate = cfg_.pnd_kernel_rate;
             }
             kernels::number_density_moments(n, xs, ys, kind, cl2, w_, nd, mo);
-            if (cfg_.pnd_walls)
+            if (cfg_.pnd_walls) {
+                const Real* kr = store_.data(RealField::KindR);
+                const Real* nc = store_.data(RealField::NC);
+                Real* lgx = nullptr;
+                Real* lgy = nullptr;
+                if (cfg_.pnd_diffusion_gradient && cfg_.pnd_diffusion > 0) {
+                    // Again at r*: the sort since the predictor does not carry scratch fields.
+                    lgx = store_.data(RealField::GncX);
+                    lgy = store_.data(RealField::GncY);
+                    kernels::renormalised_gradient(n, xs, ys, kr, nc, cl2, w_, Real(kWall), d_.n0,
+                                                   lgx, lgy);
+                }
                 kernels::wall_pnd_rate_and_diffusion(
-                    n, xs, ys, us, vs, store_.data(RealField::KindR), store_.data(RealField::NC),
-                    cl2, w_, d_.hydro_pnd, store_.data(RealField::DivS),
-                    store_.data(RealField::Dsum));
+                    n, xs, ys, us, vs, kr, nc, cl2, w_, d_.hydro_pnd, lgx, lgy,
+                    store_.data(RealField::DivS), store_.data(RealField::Dsum));
+            }
         } else {
             kernels::number_density(n, xs, ys, cl2, w_, nd);
         }

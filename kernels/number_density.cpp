@@ -129,13 +129,15 @@ void wall_pnd_rate_and_diffusion(Index n, const Real* WCMPS_RESTRICT x,
                                  const Real* WCMPS_RESTRICT y, const Real* WCMPS_RESTRICT u,
                                  const Real* WCMPS_RESTRICT v, const Real* WCMPS_RESTRICT kind,
                                  const Real* WCMPS_RESTRICT nc, const CellListView& cells,
-                                 const Weight& w, Real hydro_coef, Real* WCMPS_RESTRICT rate,
+                                 const Weight& w, Real hydro_coef, const Real* WCMPS_RESTRICT lgx,
+                                 const Real* WCMPS_RESTRICT lgy, Real* WCMPS_RESTRICT rate,
                                  Real* WCMPS_RESTRICT diff) {
-#pragma omp parallel for default(none) \
-    firstprivate(n, x, y, u, v, kind, nc, cells, w, hydro_coef, rate, diff) schedule(static)
+#pragma omp parallel for default(none) firstprivate(n, x, y, u, v, kind, nc, cells, w, hydro_coef, \
+                                                    lgx, lgy, rate, diff) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kWall) continue;
         const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i], nci = nc[i];
+        const Real lxi = lgx ? lgx[i] : Real(0), lyi = lgy ? lgy[i] : Real(0);
         detail::Acc rt, df;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
@@ -145,17 +147,75 @@ void wall_pnd_rate_and_diffusion(Index n, const Real* WCMPS_RESTRICT x,
                 rt.v[l] += g * (dx * (u[j] - ui) + dy * (v[j] - vi));
                 const Real kj = kind[j];
                 const Real wij = kj != Real(kDummy) ? w.masked(r2) : Real(0);
-                df.v[l] += wij * (nc[j] - nci + hydro_coef * dy);
+                // The pair term of the fluid's sum with the opposite sign (VelocityDerivatives):
+                // hydrostatic-corrected, or corrected by the mean renormalised gradient.
+                const Real dn =
+                    lgx ? nc[j] - nci - Real(0.5) * ((lxi + lgx[j]) * dx + (lyi + lgy[j]) * dy)
+                        : nc[j] - nci + hydro_coef * dy;
+                df.v[l] += wij * dn;
             });
         rate[i] = rt.sum();
         diff[i] = df.sum();
     }
 }
 
+template <class Weight>
+void renormalised_gradient(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
+                           const Real* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT f,
+                           const CellListView& cells, const Weight& w, Real max_kind, Real n0,
+                           Real* WCMPS_RESTRICT gx, Real* WCMPS_RESTRICT gy) {
+    const Real tiny = w.tiny_r2(), inv_n0 = 1 / n0;
+#pragma omp parallel for default(none) \
+    firstprivate(n, x, y, kind, f, cells, w, max_kind, inv_n0, gx, gy, tiny) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] > max_kind) {
+            gx[i] = gy[i] = 0;
+            continue;
+        }
+        const Real xi = x[i], yi = y[i], fi = f[i];
+        detail::Acc sx, sy, mxx, mxy, myy;
+        detail::for_each_candidate(
+            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+                const Real dx = x[j] - xi, dy = y[j] - yi;
+                const Real r2 = dx * dx + dy * dy;
+                // self pair kept: every term carries dx or dy (weight.hpp, masked_with_self)
+                const Real s =
+                    (kind[j] <= max_kind ? w.masked_with_self(r2) : Real(0)) / (r2 + tiny);
+                const Real df = (f[j] - fi) * s;
+                sx.v[l] += df * dx;
+                sy.v[l] += df * dy;
+                mxx.v[l] += s * dx * dx;
+                mxy.v[l] += s * dx * dy;
+                myy.v[l] += s * dy * dy;
+            });
+        const Real a = mxx.sum() * inv_n0, b = mxy.sum() * inv_n0, c = myy.sum() * inv_n0;
+        const Real bx = sx.sum() * inv_n0, by = sy.sum() * inv_n0;
+        // Invert M where it is well conditioned (a corner's quarter support still is: M/n0 ~
+        // I/8 there); a few nearly collinear neighbours (spray) take the plain gradient.
+        const Real det = a * c - b * b, half_trace = Real(0.5) * (a + c);
+        if (half_trace > Real(0.025) && det > Real(0.05) * half_trace * half_trace) {
+            gx[i] = (c * bx - b * by) / det;
+            gy[i] = (a * by - b * bx) / det;
+        } else {
+            gx[i] = 2 * bx;  // d = 2: the plain MPS gradient, exact on a full lattice support
+            gy[i] = 2 * by;
+        }
+    }
+}
+
+template void renormalised_gradient<CubicWeight>(Index, const Real*, const Real*, const Real*,
+                                                 const Real*, const CellListView&,
+                                                 const CubicWeight&, Real, Real, Real*, Real*);
+template void renormalised_gradient<KoshizukaWeight>(Index, const Real*, const Real*, const Real*,
+                                                     const Real*, const CellListView&,
+                                                     const KoshizukaWeight&, Real, Real, Real*,
+                                                     Real*);
+
 template void wall_pnd_rate_and_diffusion<CubicWeight>(Index, const Real*, const Real*, const Real*,
                                                        const Real*, const Real*, const Real*,
                                                        const CellListView&, const CubicWeight&,
-                                                       Real, Real*, Real*);
+                                                       Real, const Real*, const Real*, Real*,
+                                                       Real*);
 
 template void number_density_moments<CubicWeight>(Index, const Real*, const Real*,
                                                   const std::int32_t*, const CellListView&,

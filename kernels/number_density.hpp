@@ -60,12 +60,29 @@ void number_density_moments(Index n, const Real* x, const Real* y, const std::in
 ///   rate_i = sum_j w'(r_ij) (r_j - r_i).(u_j - u_i) / r_ij   (every neighbour)        [1/s]
 ///   diff_i = sum_{j fluid or wall} (nc_j - nc_i + hydro_coef (y_j - y_i)) w_ij        [1]
 /// (the exact rate of the summation, and the hydrostatic-corrected diffusion sum of the fluid's
-/// delta-MPS). Other entries are left alone.
+/// delta-MPS). With `lgx`, `lgy` (the renormalised gradient of nc, renormalised_gradient) the
+/// pair term is instead nc_j - nc_i - (L_i + L_j).(r_j - r_i) / 2 (Antuono et al. 2010).
+/// Other entries are left alone.
 /// `kind`: the kinds as Real (kernels/kinds.hpp).
 template <class Weight>
 void wall_pnd_rate_and_diffusion(Index n, const Real* x, const Real* y, const Real* u,
                                  const Real* v, const Real* kind, const Real* nc,
                                  const CellListView& cells, const Weight& w, Real hydro_coef,
-                                 Real* rate, Real* diff);
+                                 const Real* lgx, const Real* lgy, Real* rate, Real* diff);
+
+/// Renormalised gradient of a scalar field f (the continuity PND), for the corrected PND
+/// diffusion of Antuono et al. 2010 (method.md §4.1):
+///   L_i = M_i^-1 sum_j (f_j - f_i)(r_j - r_i) w_ij / r_ij^2,
+///   M_i = sum_j (r_j - r_i)(r_j - r_i)^T w_ij / r_ij^2                              [f/m]
+/// over targets and neighbours whose kind (as a Real, kernels/kinds.hpp) is <= `max_kind`
+/// (fluid only, or fluid and wall layer). L is exact for a linear field whatever the support
+/// (cut at the free surface, disordered particles). Where M_i / n0 is ill conditioned (det
+/// below 0.05 (tr/2)^2, nearly collinear neighbours) or nearly empty (tr/2 < 0.025; a full
+/// lattice support gives I/d, tr/2 = 0.5) the plain MPS gradient (d/n0) sum ... is used.
+/// Other targets get 0.
+template <class Weight>
+void renormalised_gradient(Index n, const Real* x, const Real* y, const Real* kind, const Real* f,
+                           const CellListView& cells, const Weight& w, Real max_kind, Real n0,
+                           Real* gx, Real* gy);
 
 }  // namespace wcmps::kernels

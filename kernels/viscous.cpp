@@ -11,13 +11,18 @@
 namespace wcmps::kernels {
 
 namespace {
-template <bool kWithNut, bool kWithDiff, bool kWithAv, class Weight>
+template <bool kWithNut, int kDiff, bool kWithAv, class Weight>
 void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                                const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
                                const std::int32_t* WCMPS_RESTRICT kind, const CellListView& cells,
                                const Weight& w, Real lap_coef, Real grad_coef,
                                const VelocityDerivatives& out) {
+    // kDiff: 0 no diffusion sum, 1 hydrostatic-corrected, 2 corrected by the renormalised
+    // gradient of nc (Antuono et al. 2010).
+    constexpr bool kWithDiff = kDiff > 0;
     const Real tiny = w.tiny_r2();
+    const Real* WCMPS_RESTRICT lgx = out.diffusion_gx;
+    const Real* WCMPS_RESTRICT lgy = out.diffusion_gy;
     const Real* WCMPS_RESTRICT nut = out.nut;
     const Real* WCMPS_RESTRICT kr = out.kind_real;
     const Real* WCMPS_RESTRICT nc = out.nc;
@@ -26,9 +31,9 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
     // Largest kind that takes part in the diffusion and in grad nu_t (fluid 0, wall 1, dummy 2).
     const Real kdiff = out.diffusion_walls ? Real(kWall) : Real(kFluid);
     const Real knut = out.nut_fluid_only ? Real(kFluid) : Real(kDummy);
-#pragma omp parallel for default(none)                                                           \
-    firstprivate(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, tiny, nut, kr, nc, hc, \
-                 ca, kdiff, knut) schedule(static)
+#pragma omp parallel for default(none)                                                             \
+    firstprivate(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, tiny, lgx, lgy, nut, kr, \
+                 nc, hc, ca, kdiff, knut) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             out.lap_u[i] = out.lap_v[i] = 0;
@@ -41,6 +46,7 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
         const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
         const Real nui = kWithNut ? nut[i] : Real(0);
         const Real nci = kWithDiff ? nc[i] : Real(0);
+        const Real lxi = kDiff == 2 ? lgx[i] : Real(0), lyi = kDiff == 2 ? lgy[i] : Real(0);
         detail::Acc lu, lv, gxx, gsh, gyy, nx, ny, df, ax, ay;
         // loads: 4-5 Real per candidate, 6-8 accumulators.
         detail::for_each_candidate(
@@ -78,7 +84,11 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                 if constexpr (kWithDiff) {
                     // Fluid neighbours (and wall-layer ones with diffusion_walls; the kind as a
                     // Real: VelocityDerivatives::kind_real).
-                    const Real dnc = nc[j] - nci + hc * dy;
+                    Real dnc;
+                    if constexpr (kDiff == 2)
+                        dnc = nc[j] - nci - Real(0.5) * ((lxi + lgx[j]) * dx + (lyi + lgy[j]) * dy);
+                    else
+                        dnc = nc[j] - nci + hc * dy;
                     df.v[l] += (kr[j] <= kdiff ? dnc : Real(0)) * wij;
                 }
             });
@@ -105,26 +115,31 @@ void velocity_derivatives(Index n, const Real* x, const Real* y, const Real* u, 
                           const std::int32_t* kind, const CellListView& cells, const Weight& w,
                           Real lap_coef, Real grad_coef, const VelocityDerivatives& out) {
     const bool t = out.nut != nullptr, d = out.diffusion != nullptr, v2 = out.av_x != nullptr;
+    const bool dg = d && out.diffusion_gx != nullptr;
     if ((t || d || v2) && out.kind_real == nullptr)
         throw std::invalid_argument(
             "velocity_derivatives: nu_t, the diffusion and the acoustic "
             "viscosity need kind_real");
     // Compile-time flags: no conditional loads in the block loop.
-    const int key = (t ? 4 : 0) | (d ? 2 : 0) | (v2 ? 1 : 0);
+    const int key = (dg ? 8 : 0) | (t ? 4 : 0) | (d ? 2 : 0) | (v2 ? 1 : 0);
     switch (key) {
 #define WCMPS_CASE(K, T, D, A)                                                                 \
     case K:                                                                                    \
         velocity_derivatives_impl<T, D, A>(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, \
                                            out);                                               \
         break;
-        WCMPS_CASE(0, false, false, false)
-        WCMPS_CASE(1, false, false, true)
-        WCMPS_CASE(2, false, true, false)
-        WCMPS_CASE(3, false, true, true)
-        WCMPS_CASE(4, true, false, false)
-        WCMPS_CASE(5, true, false, true)
-        WCMPS_CASE(6, true, true, false)
-        WCMPS_CASE(7, true, true, true)
+        WCMPS_CASE(0, false, 0, false)
+        WCMPS_CASE(1, false, 0, true)
+        WCMPS_CASE(2, false, 1, false)
+        WCMPS_CASE(3, false, 1, true)
+        WCMPS_CASE(4, true, 0, false)
+        WCMPS_CASE(5, true, 0, true)
+        WCMPS_CASE(6, true, 1, false)
+        WCMPS_CASE(7, true, 1, true)
+        WCMPS_CASE(10, false, 2, false)
+        WCMPS_CASE(11, false, 2, true)
+        WCMPS_CASE(14, true, 2, false)
+        WCMPS_CASE(15, true, 2, true)
 #undef WCMPS_CASE
     }
 }

@@ -41,6 +41,14 @@ struct VelocityDerivatives {
     /// remedies.pnd_walls): the pair term is then the same, with opposite signs, in the fluid's
     /// and the wall's sum (wall_pnd_rate_and_diffusion), so the exchange conserves n.
     bool diffusion_walls = false;
+    /// Optional (with nc): the renormalised gradient L of nc (renormalised_gradient,
+    /// number_density.hpp). The pair term of the diffusion sum is then
+    ///   nc_j - nc_i - (L_i + L_j).(r_j - r_i) / 2
+    /// (Antuono et al. 2010, method.md §4.1) in place of the hydrostatic correction: it
+    /// vanishes for every linear field, so the diffusion acts on the noise and not on the
+    /// smooth (hydrostatic and dynamic) part of the pressure.
+    const Real* diffusion_gx = nullptr;
+    const Real* diffusion_gy = nullptr;
     /// Optional: the pair-normal velocity Laplacian of an artificial (acoustic) viscosity,
     ///   sum_j ((u_j - u_i).(r_j - r_i) / r_ij^2) (r_j - r_i) w_ij        [m/s]
     /// over fluid neighbours (Monaghan-type: damps compression, not rotation; walls excluded so

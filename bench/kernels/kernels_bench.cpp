@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <vector>
 
 namespace wcmps::bench {
 
@@ -37,17 +38,45 @@ static void BM_NumberDensity(benchmark::State& state) {
 }
 
 static void BM_NumberDensityMoments(benchmark::State& state) {
+    // The three forms of the pass (kernels/number_density.cpp, MomentsExtra): n, grad n and M
+    // only (particle shifting, corrected gradient: 6 sums); + the kernel rate of the continuity
+    // PND (remedies.pnd_rate = "kernel", the engine's continuity remedy: 7 sums); + the
+    // velocity-gradient tensor of the corrected divergence (remedies.pnd_rate = "divergence":
+    // 10 sums).
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
+    static const char* names[] = {"n, grad n, M", "+ kernel rate", "+ corrected divergence"};
+    state.SetLabel(names[state.range(2)]);
     kernels::DensityMoments mo{b.out_b.data(), b.out_c.data(), b.out_d.data(),
                                b.out_e.data(), b.out_f.data(), 1 / b.n0};
-    mo.u = b.store.data(RealField::U);
-    mo.v = b.store.data(RealField::V);
-    mo.div = b.out_g.data();
-    mo.grad_coef = b.grad_coef();
+    if (state.range(2) > 0) {
+        mo.u = b.store.data(RealField::U);
+        mo.v = b.store.data(RealField::V);
+        mo.div = b.out_g.data();
+        mo.grad_coef = b.grad_coef();
+        mo.pnd_rate = state.range(2) == 1;
+    }
     for (auto _ : state) {
         kernels::number_density_moments(b.size(), b.x(), b.y(), b.kind(), b.cells.view(), b.w,
                                         b.out_a.data(), mo);
+        benchmark::ClobberMemory();
+    }
+    set_rates(state, b.size(), b.pairs());
+}
+
+static void BM_RenormalisedGradient(benchmark::State& state) {
+    // The renormalised gradient of the continuity PND (remedies.pnd_diffusion_correction =
+    // "gradient"): 5 sums (the field's gradient and the moment matrix), fluid and wall layer.
+    Block& b = block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    Real* kind_real = b.store.data(RealField::KindR);  // as the engine fills it every step
+    kernels::kinds_as_real(b.size(), b.kind(), kind_real);
+    std::vector<Real> f(static_cast<std::size_t>(b.size()));
+    for (Index i = 0; i < b.size(); ++i)
+        f[static_cast<std::size_t>(i)] = b.n0 * (1 + 1e-3 * b.y()[i]);
+    for (auto _ : state) {
+        kernels::renormalised_gradient(b.size(), b.x(), b.y(), kind_real, f.data(), b.cells.view(),
+                                       b.w, Real(kWall), b.n0, b.out_a.data(), b.out_b.data());
         benchmark::ClobberMemory();
     }
     set_rates(state, b.size(), b.pairs());
@@ -219,7 +248,11 @@ static void BM_Collision(benchmark::State& state) {
         ->UseRealTime()                                         \
         ->Unit(benchmark::kMicrosecond)
 WCMPS_KERNEL_BENCH(BM_NumberDensity);
-WCMPS_KERNEL_BENCH(BM_NumberDensityMoments);
+BENCHMARK(BM_NumberDensityMoments)
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+WCMPS_KERNEL_BENCH(BM_RenormalisedGradient);
 BENCHMARK(BM_PressureGradient)
     ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1, 2, 3, 4, 5}})
     ->UseRealTime()

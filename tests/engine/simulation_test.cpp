@@ -93,21 +93,41 @@ TEST(Derived, SoundSpeedFromTheWaterHeightWhenAbsent) {
 // RMS departure below 4 % of rho0 g H. The RMS is dominated by the first two rows at the walls,
 // where the fixed wall lattice and the compressed fluid lattice do not match (measured 2.6 % in
 // all, 1.8 % in the interior); the surface must stay within half a spacing of H.
-TEST(StillTank, SettlesToHydrostaticPressure) {
-    Simulation sim(load_case_text(kStill, "still", ".", {"time.end=1.5"}));
+struct StillTankResult {
+    Real rms;    ///< RMS departure from rho0 g (H - y) of the time-averaged pressure / (rho0 g H)
+    Real ratio;  ///< mean pressure / mean hydrostatic pressure
+    Real top;    ///< highest fluid particle centre at the end [m]
+    int samples;
+    Index fluid;
+    Real top_mean;  ///< highest fluid particle centre, averaged over the last 0.5 s [m]
+    Real top_low;   ///< its range over the last 0.5 s [m]
+    Real top_high;
+};
+
+StillTankResult still_tank(std::vector<std::string> keys) {
+    keys.push_back("time.end=1.5");
+    Simulation sim(load_case_text(kStill, "still", ".", keys));
     const Real H = 0.3, rho_g = 1000 * 9.81;
     std::map<std::int32_t, std::array<Real, 3>> mean;  // id -> sum of y, p, samples
+    Real top_sum = 0, top_low = 1, top_high = 0;
+    int top_samples = 0;
     while (sim.time() < 1.5 - 1e-9) {
         sim.step();
         if (sim.time() < 1.0 || sim.steps() % 20 != 0) continue;
         const ParticleStore& s = sim.particles();
+        Real top_now = 0;
         for (Index i = 0; i < s.size(); ++i) {
             if (s.data(IntField::Kind)[i] != kFluid) continue;
+            top_now = std::max(top_now, s.data(RealField::Y)[i]);
             auto& m = mean[s.data(IntField::Id)[i]];
             m[0] += s.data(RealField::Y)[i];
             m[1] += s.data(RealField::P)[i];
             m[2] += 1;
         }
+        top_sum += top_now;
+        top_low = std::min(top_low, top_now);
+        top_high = std::max(top_high, top_now);
+        ++top_samples;
     }
     Real se = 0, sp = 0, sh = 0;
     int n = 0;
@@ -120,15 +140,46 @@ TEST(StillTank, SettlesToHydrostaticPressure) {
         sh += ph;
         ++n;
     }
-    ASSERT_GT(n, 800);
-    EXPECT_LT(std::sqrt(se / n) / (rho_g * H), 0.04) << "RMS departure from hydrostatics";
-    EXPECT_NEAR(sp / sh, 1.0, 0.02) << "mean pressure / hydrostatic";
     Real top = 0;
     const ParticleStore& s = sim.particles();
     for (Index i = 0; i < s.size(); ++i)
         if (s.data(IntField::Kind)[i] == kFluid) top = std::max(top, s.data(RealField::Y)[i]);
-    EXPECT_NEAR(top + 0.005, H, 0.005) << "free surface drifted";
-    EXPECT_EQ(sim.count(Kind::Fluid), 1200);
+    return {
+        std::sqrt(se / std::max(n, 1)) / (rho_g * H), sp / sh, top,     n, sim.count(Kind::Fluid),
+        top_sum / std::max(top_samples, 1),           top_low, top_high};
+}
+
+TEST(StillTank, SettlesToHydrostaticPressure) {
+    const StillTankResult r = still_tank({});
+    const Real H = 0.3;
+    ASSERT_GT(r.samples, 800);
+    EXPECT_LT(r.rms, 0.04) << "RMS departure from hydrostatics";
+    EXPECT_NEAR(r.ratio, 1.0, 0.02) << "mean pressure / hydrostatic";
+    EXPECT_NEAR(r.top + 0.005, H, 0.005) << "free surface drifted";
+    EXPECT_EQ(r.fluid, 1200);
+}
+
+// remedies.pnd_diffusion_correction = "gradient" (Antuono et al. 2010): the diffusion's pair
+// term is corrected by the renormalised gradient of the continuity PND instead of the
+// hydrostatic slope. It vanishes for a linear field, so with the walls on the continuity PND
+// too and delta = 1 (the strongest diffusion allowed) the still tank must hold hydrostatics as
+// the hydrostatic form does, far closer than plain WC-MPS (time-averaged RMS departure measured
+// 0.0053 of rho0 g H; the hydrostatic form 0.0047, plain 0.025): bound 0.01, which a doubling
+// fails. The mean pressure within 2 % (measured 0.995). The top row (centres at 0.295 m at the
+// start) settles lower than plain's with either correction, averaged over 1.0-1.5 s 0.2905 m
+// (gradient) and 0.2906 m (hydrostatic) against plain's 0.2930 m, and oscillates by +-1.5 mm
+// about it; over 20 s the hydrostatic form ends at the start level (README, still tank). Bound:
+// the average within 3/4 l0 of the start, 0.2875 m; a particle layer lost would fail it.
+TEST(StillTank, GradientCorrectedPndDiffusionKeepsHydrostatics) {
+    const StillTankResult r =
+        still_tank({"remedies.pnd=continuity", "remedies.pnd_walls=true",
+                    "remedies.pnd_diffusion=1", "remedies.pnd_diffusion_correction=gradient"});
+    const Real H = 0.3, l0 = 0.01;
+    ASSERT_GT(r.samples, 800);
+    EXPECT_LT(r.rms, 0.01) << "RMS departure from hydrostatics";
+    EXPECT_NEAR(r.ratio, 1.0, 0.02) << "mean pressure / hydrostatic";
+    EXPECT_NEAR(r.top_mean, H - l0 / 2, 0.75 * l0) << "free surface drifted";
+    EXPECT_EQ(r.fluid, 1200);
 }
 
 // remedies.wall_pressure = "fluid": the wall layer reads the fluid's pressure (Shepard mean,

@@ -156,7 +156,8 @@ TEST(WallPnd, RateIsTheTimeDerivativeAndDiffusionKeepsTheHydrostaticField) {
     for (Index i = 0; i < n; ++i)
         nc[static_cast<std::size_t>(i)] = kind[i] == kDummy ? 99 : 4.2 - hc * lat.y()[i];
     wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind_real.data(),
-                                nc.data(), lat.cells.view(), w, hc, rate.data(), diff.data());
+                                nc.data(), lat.cells.view(), w, hc, nullptr, nullptr, rate.data(),
+                                diff.data());
     const std::vector<Real> fd_rate = central_difference_rate(lat, u, v, w);
     int walls = 0;
     Real largest = 0;
@@ -182,11 +183,50 @@ TEST(WallPnd, RateIsTheTimeDerivativeAndDiffusionKeepsTheHydrostaticField) {
     ASSERT_GE(bump, 0);
     nc[static_cast<std::size_t>(bump)] += 0.1;
     wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind_real.data(),
-                                nc.data(), lat.cells.view(), w, hc, rate.data(), diff.data());
+                                nc.data(), lat.cells.view(), w, hc, nullptr, nullptr, rate.data(),
+                                diff.data());
     Real most = 0;
     for (Index i = 0; i < n; ++i)
         if (kind[i] == kWall) most = std::max(most, diff[static_cast<std::size_t>(i)]);
     EXPECT_GT(most, 0.01);
+}
+
+TEST(RenormalisedGradient, ExactForLinearFieldsOnCutAndDisorderedSupports) {
+    // L = M^-1 sum (f_j - f_i) r w / r^2 reproduces the gradient of a linear field exactly,
+    // whatever the support: at the lattice's edges and corners (the free surface), on a
+    // jittered lattice, and next to walls that are left out (max_kind = fluid). That is what
+    // makes the corrected PND diffusion vanish for smooth fields (Antuono et al. 2010).
+    const Real l0 = 0.01;
+    test::Lattice lat(16, 16, l0, 4.2 * l0, 0.2, 11);
+    lat.set_bottom_layers(2 * l0, 4 * l0);
+    const std::int32_t* kind = lat.store.data(IntField::Kind);
+    const Index n = lat.size();
+    const auto sz = static_cast<std::size_t>(n);
+    std::vector<Real> kr(sz), f(sz), gx(sz, -7), gy(sz, -7);
+    kinds_as_real(n, kind, kr.data());
+    const CubicWeight w(4 * l0);
+    const Real n0 = square_lattice_constants(w, l0).n0;
+    for (const Real max_kind : {Real(kFluid), Real(kWall)}) {
+        for (Index i = 0; i < n; ++i)  // garbage outside the particles that take part
+            f[static_cast<std::size_t>(i)] = kr[static_cast<std::size_t>(i)] <= max_kind
+                                                 ? 4.2 + 3 * lat.x()[i] - 7 * lat.y()[i]
+                                                 : 99;
+        renormalised_gradient(n, lat.x(), lat.y(), kr.data(), f.data(), lat.cells.view(), w,
+                              max_kind, n0, gx.data(), gy.data());
+        int taken = 0;
+        for (Index i = 0; i < n; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            if (kr[k] > max_kind) {
+                EXPECT_EQ(gx[k], 0);
+                EXPECT_EQ(gy[k], 0);
+                continue;
+            }
+            EXPECT_NEAR(gx[k], 3, 1e-9) << "particle " << i << " max_kind " << max_kind;
+            EXPECT_NEAR(gy[k], -7, 1e-9) << "particle " << i << " max_kind " << max_kind;
+            ++taken;
+        }
+        EXPECT_GT(taken, 150);
+    }
 }
 
 }  // namespace wcmps::kernels

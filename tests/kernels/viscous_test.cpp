@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -128,7 +129,8 @@ TEST(VelocityDerivatives, DiffusionOverWallNeighboursConservesTheContinuityPnd) 
     std::vector<Real> kind_real(sz);
     kinds_as_real(n, kind, kind_real.data());
     wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind_real.data(),
-                                nc.data(), lat.cells.view(), w, hc, rate.data(), wd.data());
+                                nc.data(), lat.cells.view(), w, hc, nullptr, nullptr, rate.data(),
+                                wd.data());
     for (const bool walls : {true, false}) {
         VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
         out.nc = nc.data();
@@ -151,6 +153,67 @@ TEST(VelocityDerivatives, DiffusionOverWallNeighboursConservesTheContinuityPnd) 
         else
             EXPECT_GT(std::abs(total), 1e-3 * scale);
     }
+}
+
+TEST(VelocityDerivatives, GradientCorrectedDiffusionVanishesForLinearFieldsAndConserves) {
+    // remedies.pnd_diffusion_correction = "gradient": the pair term nc_j - nc_i -
+    // (L_i + L_j).(r_j - r_i)/2 with the renormalised gradient L (Antuono et al. 2010). For a
+    // linear nc, in any direction, every pair term is 0 (L is exact), in the fluid's sum and in
+    // the walls'; the hydrostatic form leaves the horizontal part (it only knows the vertical
+    // hydrostatic slope). For any nc the pair terms stay antisymmetric: the exchange between
+    // fluid and walls sums to zero.
+    const Real l0 = 0.01;
+    test::Lattice lat(16, 16, l0, 4.2 * l0, 0.2, 5);
+    lat.set_bottom_layers(2 * l0, 4 * l0);
+    const std::int32_t* kind = lat.store.data(IntField::Kind);
+    const Index n = lat.size();
+    const auto sz = static_cast<std::size_t>(n);
+    const CubicWeight w(4 * l0);
+    const Real n0 = square_lattice_constants(w, l0).n0, hc = 0.03;
+    std::vector<Real> kind_real(sz), u(sz, 0), v(sz, 0), nc(sz), lx(sz), ly(sz);
+    kinds_as_real(n, kind, kind_real.data());
+    std::vector<Real> lu(sz), lv(sz), a(sz), b(sz), d(sz), fd(sz), rate(sz), wd(sz);
+    const auto sums = [&](bool corrected) {
+        renormalised_gradient(n, lat.x(), lat.y(), kind_real.data(), nc.data(), lat.cells.view(), w,
+                              Real(kWall), n0, lx.data(), ly.data());
+        wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind_real.data(),
+                                    nc.data(), lat.cells.view(), w, hc,
+                                    corrected ? lx.data() : nullptr,
+                                    corrected ? ly.data() : nullptr, rate.data(), wd.data());
+        VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
+        out.nc = nc.data();
+        out.diffusion = fd.data();
+        out.hydro_coef = hc;
+        out.diffusion_walls = true;
+        out.kind_real = kind_real.data();
+        if (corrected) {
+            out.diffusion_gx = lx.data();
+            out.diffusion_gy = ly.data();
+        }
+        velocity_derivatives(n, lat.x(), lat.y(), u.data(), v.data(), kind, lat.cells.view(), w,
+                             1.0, 1.0, out);
+        Real total = 0, scale = 0, largest = 0;
+        for (Index i = 0; i < n; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            const Real e = kind[i] == kFluid ? fd[k] : (kind[i] == kWall ? wd[k] : 0);
+            total += e;
+            scale += std::abs(e);
+            largest = std::max(largest, std::abs(e));
+        }
+        return std::array<Real, 3>{total, scale, largest};
+    };
+    for (Index i = 0; i < n; ++i)
+        nc[static_cast<std::size_t>(i)] = 5 + 2 * lat.x()[i] - hc * lat.y()[i];
+    const auto lin = sums(true);
+    EXPECT_LT(lin[2], 1e-12) << "corrected diffusion of a linear field";
+    EXPECT_GT(sums(false)[2], 1e-4) << "hydrostatic form on a horizontal slope";
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<Real> r(-0.2, 0.2);
+    for (auto& e : nc)
+        e = 5 + r(rng);
+    const auto rnd = sums(true);
+    ASSERT_GT(rnd[1], 1.0);
+    EXPECT_NEAR(rnd[0], 0, 1e-12 * rnd[1]);
 }
 
 TEST(Sps, EddyViscosityOfSimpleShear) {
