@@ -68,35 +68,44 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
         const Real xi = x[i], yi = y[i];
         const Real ui = kExtra != MomentsExtra::None ? u[i] : Real(0);
         const Real vi = kExtra != MomentsExtra::None ? v[i] : Real(0);
-        detail::Acc nn, gx, gy, sxx, sxy, syy, gux, guy, gvx, gvy, rate;
+        detail::Acc nn, gx, gy, sxx, sxy, gux, guy, gvx, gvy, rate;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
-                const auto t = w.masked_terms(dx * dx + dy * dy);
+                // The self pair is taken (terms_with_self: no compare or select per candidate)
+                // and adds exactly 1 to nn, subtracted below, and exactly 0 to every other
+                // sum: each carries dx or dy, or w'/r = 0.
+                const auto t = w.terms_with_self(dx * dx + dy * dy);
                 const Real g = t.dw_over_r;  // grad_i w = -g (r_j - r_i)
                 nn.v[l] += t.w;
                 gx.v[l] -= g * dx;
                 gy.v[l] -= g * dy;
-                const Real sx = t.w_over_r2 * dx, sy = t.w_over_r2 * dy;
+                const Real sx = t.w_over_r2 * dx;
                 sxx.v[l] += sx * dx;
                 sxy.v[l] += sx * dy;
-                syy.v[l] += sy * dy;
                 if constexpr (kDiv) {
+                    const Real sy = t.w_over_r2 * dy;
                     const Real du = u[j] - ui, dvv = v[j] - vi;
                     gux.v[l] += du * sx;
                     guy.v[l] += du * sy;
                     gvx.v[l] += dvv * sx;
                     gvy.v[l] += dvv * sy;
                 }
-                if constexpr (kRate) rate.v[l] += g * (dx * (u[j] - ui) + dy * (v[j] - vi));
+                // sum g (r_j - r_i).(u_j - u_i) = sum g (r_j - r_i).u_j + u_i.grad n (below):
+                // the u_i part reuses the grad n sums, two subtractions fewer per candidate.
+                if constexpr (kRate) rate.v[l] += g * (dx * u[j] + dy * v[j]);
             });
-        n_out[i] = nn.sum();
+        const Real nsum = nn.sum() - 1;  // without the self pair's w(0) = 1
+        n_out[i] = nsum;
         out.gnx[i] = gx.sum();
         out.gny[i] = gy.sum();
-        out.mxx[i] = sxx.sum() * out.inv_n0;
+        // M_yy from the trace: (dx^2 + dy^2) / r^2 = 1 for every pair, so sum w dy^2 / r^2 =
+        // sum w - sum w dx^2 / r^2 (one accumulator and two operations per candidate fewer).
+        const Real sxx_sum = sxx.sum();
+        out.mxx[i] = sxx_sum * out.inv_n0;
         out.mxy[i] = sxy.sum() * out.inv_n0;
-        out.myy[i] = syy.sum() * out.inv_n0;
-        if constexpr (kRate) out.div[i] = rate.sum();
+        out.myy[i] = (nsum - sxx_sum) * out.inv_n0;
+        if constexpr (kRate) out.div[i] = rate.sum() + ui * out.gnx[i] + vi * out.gny[i];
         // Corrected divergence: tr(G M^-1) with G = (1/n0) sum (u_j - u_i) (r_j - r_i)^T w / r^2,
         // exact for a linear velocity field also where the support is cut (near the free
         // surface and walls); the plain (d/n0) tr G where M is near singular.
@@ -124,20 +133,20 @@ void number_density_moments(Index n, const Real* x, const Real* y, const std::in
         moments_impl<MomentsExtra::Divergence>(n, x, y, kind, cells, w, n_out, out);
 }
 
-template <class Weight>
-void wall_pnd_rate_and_diffusion(Index n, const Real* WCMPS_RESTRICT x,
-                                 const Real* WCMPS_RESTRICT y, const Real* WCMPS_RESTRICT u,
-                                 const Real* WCMPS_RESTRICT v, const Real* WCMPS_RESTRICT kind,
-                                 const Real* WCMPS_RESTRICT nc, const CellListView& cells,
-                                 const Weight& w, Real hydro_coef, const Real* WCMPS_RESTRICT lgx,
-                                 const Real* WCMPS_RESTRICT lgy, Real* WCMPS_RESTRICT rate,
-                                 Real* WCMPS_RESTRICT diff) {
+namespace {
+template <bool kCorrected, class Weight>
+void wall_pnd_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
+                   const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
+                   const Real* WCMPS_RESTRICT kind, const Real* WCMPS_RESTRICT nc,
+                   const CellListView& cells, const Weight& w, Real hydro_coef,
+                   const Real* WCMPS_RESTRICT lgx, const Real* WCMPS_RESTRICT lgy,
+                   Real* WCMPS_RESTRICT rate, Real* WCMPS_RESTRICT diff) {
 #pragma omp parallel for default(none) firstprivate(n, x, y, u, v, kind, nc, cells, w, hydro_coef, \
                                                     lgx, lgy, rate, diff) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kWall) continue;
         const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i], nci = nc[i];
-        const Real lxi = lgx ? lgx[i] : Real(0), lyi = lgy ? lgy[i] : Real(0);
+        const Real lxi = kCorrected ? lgx[i] : Real(0), lyi = kCorrected ? lgy[i] : Real(0);
         detail::Acc rt, df;
         detail::for_each_candidate(
             cells, i, [&](Index j, int l) __attribute__((always_inline)) {
@@ -148,15 +157,31 @@ void wall_pnd_rate_and_diffusion(Index n, const Real* WCMPS_RESTRICT x,
                 const Real kj = kind[j];
                 const Real wij = kj != Real(kDummy) ? w.masked(r2) : Real(0);
                 // The pair term of the fluid's sum with the opposite sign (VelocityDerivatives):
-                // hydrostatic-corrected, or corrected by the mean renormalised gradient.
-                const Real dn =
-                    lgx ? nc[j] - nci - Real(0.5) * ((lxi + lgx[j]) * dx + (lyi + lgy[j]) * dy)
-                        : nc[j] - nci + hydro_coef * dy;
+                // hydrostatic-corrected, or corrected by the mean renormalised gradient. A
+                // template argument, not a test per candidate: that kept the loop from
+                // vectorising and doubled the density phase of a Zhou run.
+                Real dn;
+                if constexpr (kCorrected)
+                    dn = nc[j] - nci - Real(0.5) * ((lxi + lgx[j]) * dx + (lyi + lgy[j]) * dy);
+                else
+                    dn = nc[j] - nci + hydro_coef * dy;
                 df.v[l] += wij * dn;
             });
         rate[i] = rt.sum();
         diff[i] = df.sum();
     }
+}
+}  // namespace
+
+template <class Weight>
+void wall_pnd_rate_and_diffusion(Index n, const Real* x, const Real* y, const Real* u,
+                                 const Real* v, const Real* kind, const Real* nc,
+                                 const CellListView& cells, const Weight& w, Real hydro_coef,
+                                 const Real* lgx, const Real* lgy, Real* rate, Real* diff) {
+    if (lgx && lgy)
+        wall_pnd_impl<true>(n, x, y, u, v, kind, nc, cells, w, hydro_coef, lgx, lgy, rate, diff);
+    else
+        wall_pnd_impl<false>(n, x, y, u, v, kind, nc, cells, w, hydro_coef, lgx, lgy, rate, diff);
 }
 
 template <class Weight>

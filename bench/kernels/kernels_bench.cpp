@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -80,6 +81,28 @@ static void BM_RenormalisedGradient(benchmark::State& state) {
         benchmark::ClobberMemory();
     }
     set_rates(state, b.size(), b.pairs());
+}
+
+static void BM_WallPndRateAndDiffusion(benchmark::State& state) {
+    // remedies.pnd_walls: the wall layer's continuity-PND rate and diffusion sums (wall targets
+    // only, about a tenth of the fixture's particles; the rates are over all particles).
+    Block& b = block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    Real* kind_real = b.store.data(RealField::KindR);  // as the engine fills it every step
+    kernels::kinds_as_real(b.size(), b.kind(), kind_real);
+    std::vector<Real> nc(static_cast<std::size_t>(b.size()));
+    for (Index i = 0; i < b.size(); ++i)
+        nc[static_cast<std::size_t>(i)] = b.n0 * (1 - 1e-3 * b.y()[i]);
+    for (auto _ : state) {
+        kernels::wall_pnd_rate_and_diffusion(b.size(), b.x(), b.y(), b.store.data(RealField::U),
+                                             b.store.data(RealField::V), kind_real, nc.data(),
+                                             b.cells.view(), b.w, 1e-3 * b.n0, nullptr, nullptr,
+                                             b.out_a.data(), b.out_b.data());
+        benchmark::ClobberMemory();
+    }
+    // Rates of the wall targets it computes (the pass skips every other particle).
+    set_rates(state, static_cast<double>(std::count(b.kind(), b.kind() + b.size(), kWall)),
+              b.pairs(kWall));
 }
 
 static void BM_PressureGradient(benchmark::State& state) {
@@ -253,6 +276,7 @@ BENCHMARK(BM_NumberDensityMoments)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 WCMPS_KERNEL_BENCH(BM_RenormalisedGradient);
+WCMPS_KERNEL_BENCH(BM_WallPndRateAndDiffusion);
 BENCHMARK(BM_PressureGradient)
     ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1, 2, 3, 4, 5}})
     ->UseRealTime()

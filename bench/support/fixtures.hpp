@@ -79,7 +79,8 @@ struct Block {
     Real lap_coef() const { return 4 / (lambda * n0); }
 
     /// Neighbour pairs within re (each ordered pair once), for the interaction-rate counter.
-    double pairs() const {
+    /// Neighbour pairs within re of the targets of kind `only` (every target with -1).
+    double pairs(std::int32_t only = -1) const {
         const CellListView v = cells.view();
         double c = 0;
         for (Index i = 0; i < size(); ++i)
@@ -87,7 +88,7 @@ struct Block {
                 for (Index j = r.begin; j < r.end; ++j) {
                     const Real dx = x()[j] - x()[i], dy = y()[j] - y()[i];
                     const Real r2 = dx * dx + dy * dy;
-                    c += (r2 > 0 && r2 < w.re2) ? 1 : 0;
+                    c += (r2 > 0 && r2 < w.re2 && (only < 0 || kind()[i] == only)) ? 1 : 0;
                 }
         return c;
     }

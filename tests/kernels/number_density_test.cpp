@@ -129,6 +129,35 @@ TEST(NumberDensityMoments, KernelRateIsTheTimeDerivativeOfTheSummation) {
     }
     EXPECT_GT(checked, 150);
     EXPECT_GT(largest, 10.0);  // the field does compress the cloud: the check is not 0 = 0
+
+    // The other sums of the pass, against a plain double loop over all pairs with the masked
+    // weight (the pass takes the self pair and subtracts its w(0) = 1, and forms M_yy from the
+    // trace sum w - M_xx): n, grad n = -sum w'(r) (r_j - r_i) / r, and
+    // M = (1/n0) sum w (r_j - r_i)(r_j - r_i)^T / r^2.
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kFluid) continue;
+        const auto k = static_cast<std::size_t>(i);
+        Real sn = 0, sgx = 0, sgy = 0, sxx = 0, sxy = 0, syy = 0;
+        for (Index j = 0; j < n; ++j) {
+            const Real dx = lat.x()[j] - lat.x()[i], dy = lat.y()[j] - lat.y()[i];
+            const Real r2 = dx * dx + dy * dy;
+            const Real wij = w.masked(r2), g = w.masked_dw_over_r(r2);
+            sn += wij;
+            sgx -= g * dx;
+            sgy -= g * dy;
+            if (wij > 0) {
+                sxx += wij * dx * dx / r2;
+                sxy += wij * dx * dy / r2;
+                syy += wij * dy * dy / r2;
+            }
+        }
+        EXPECT_NEAR(nd[k], sn, 1e-12 * sn) << "particle " << i;
+        EXPECT_NEAR(gx[k], sgx, 1e-9 * (1 + std::abs(sgx))) << "particle " << i;
+        EXPECT_NEAR(gy[k], sgy, 1e-9 * (1 + std::abs(sgy))) << "particle " << i;
+        EXPECT_NEAR(m1[k], sxx / n0, 1e-12) << "particle " << i;
+        EXPECT_NEAR(m2[k], sxy / n0, 1e-12) << "particle " << i;
+        EXPECT_NEAR(m3[k], syy / n0, 1e-12) << "particle " << i;
+    }
 }
 
 TEST(WallPnd, RateIsTheTimeDerivativeAndDiffusionKeepsTheHydrostaticField) {
