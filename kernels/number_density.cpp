@@ -2,6 +2,7 @@
 #include "kernels/number_density.hpp"
 
 #include "kernels/detail/neighbor_blocks.hpp"
+#include "kernels/detail/pnd_diffusion.hpp"
 #include "kernels/weight.hpp"
 
 #include <algorithm>
@@ -156,16 +157,11 @@ void wall_pnd_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
                 rt.v[l] += g * (dx * (u[j] - ui) + dy * (v[j] - vi));
                 const Real kj = kind[j];
                 const Real wij = kj != Real(kDummy) ? w.masked(r2) : Real(0);
-                // The pair term of the fluid's sum with the opposite sign (VelocityDerivatives):
-                // hydrostatic-corrected, or corrected by the mean renormalised gradient. A
-                // template argument, not a test per candidate: that kept the loop from
-                // vectorising and doubled the density phase of a Zhou run.
-                Real dn;
-                if constexpr (kCorrected)
-                    dn = nc[j] - nci - Real(0.5) * ((lxi + lgx[j]) * dx + (lyi + lgy[j]) * dy);
-                else
-                    dn = nc[j] - nci + hydro_coef * dy;
-                df.v[l] += wij * dn;
+                // The pair term of the fluid's sum with the opposite sign (VelocityDerivatives).
+                // The form is a template argument, not a test per candidate: that kept the loop
+                // from vectorising and doubled the density phase of a Zhou run.
+                df.v[l] += wij * detail::pnd_pair_term<kCorrected>(nc, lgx, lgy, j, nci, lxi, lyi,
+                                                                   dx, dy, hydro_coef);
             });
         rate[i] = rt.sum();
         diff[i] = df.sum();

@@ -2,6 +2,7 @@
 #include "kernels/viscous.hpp"
 
 #include "kernels/detail/neighbor_blocks.hpp"
+#include "kernels/detail/pnd_diffusion.hpp"
 #include "kernels/weight.hpp"
 
 #include <algorithm>
@@ -84,11 +85,8 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                 if constexpr (kWithDiff) {
                     // Fluid neighbours (and wall-layer ones with diffusion_walls; the kind as a
                     // Real: VelocityDerivatives::kind_real).
-                    Real dnc;
-                    if constexpr (kDiff == 2)
-                        dnc = nc[j] - nci - Real(0.5) * ((lxi + lgx[j]) * dx + (lyi + lgy[j]) * dy);
-                    else
-                        dnc = nc[j] - nci + hc * dy;
+                    const Real dnc = detail::pnd_pair_term<kDiff == 2>(nc, lgx, lgy, j, nci, lxi,
+                                                                       lyi, dx, dy, hc);
                     df.v[l] += (kr[j] <= kdiff ? dnc : Real(0)) * wij;
                 }
             });

@@ -60,21 +60,11 @@ struct CubicWeight {
         Real dw_over_r;  ///< w'(r) / r      [1/m^2]
         Real w_over_r2;  ///< w(r) / r^2     [1/m^2]
     };
-    Terms masked_terms(Real r2) const {
-        const bool in = (r2 > Real(0)) & (r2 < re2);
-        const Real r = std::sqrt(in ? r2 : re2);
-        const Real inv_r = Real(1) / r;
-        const Real t = Real(1) - r * inv_re;
-        const Real t2 = t * t;
-        const Real wr = t2 * t;
-        return {in ? wr : Real(0), in ? Real(-3) * t2 * inv_re * inv_r : Real(0),
-                in ? wr * inv_r * inv_r : Real(0)};
-    }
-    /// The same three for 0 <= r < re, with the particle itself (r2 = 0) *not* excluded: there
+    /// The three for 0 <= r < re, with the particle itself (r2 = 0) *not* excluded: there
     /// w = 1 exactly (the caller subtracts it), w'/r = 0 and w/r^2 = 1e30 / re^2 (finite, so
     /// that every product with r_j - r_i = 0 is 0). No compare, no select: the cut-off is
     /// max(1 - r/re, 0), and 1/r = r / (r^2 + tiny) shares the one division with w/r^2. Beyond
-    /// r > 1e-7 re the terms equal masked_terms' up to round-off.
+    /// r > 1e-7 re the terms equal masked() and masked_dw_over_r() up to round-off.
     Terms terms_with_self(Real r2) const {
         const Real r = std::sqrt(r2);
         const Real inv_r2 = Real(1) / (r2 + tiny_r2());

@@ -100,8 +100,6 @@ struct StillTankResult {
     int samples;
     Index fluid;
     Real top_mean;  ///< highest fluid particle centre, averaged over the last 0.5 s [m]
-    Real top_low;   ///< its range over the last 0.5 s [m]
-    Real top_high;
 };
 
 StillTankResult still_tank(std::vector<std::string> keys) {
@@ -109,7 +107,7 @@ StillTankResult still_tank(std::vector<std::string> keys) {
     Simulation sim(load_case_text(kStill, "still", ".", keys));
     const Real H = 0.3, rho_g = 1000 * 9.81;
     std::map<std::int32_t, std::array<Real, 3>> mean;  // id -> sum of y, p, samples
-    Real top_sum = 0, top_low = 1, top_high = 0;
+    Real top_sum = 0;
     int top_samples = 0;
     while (sim.time() < 1.5 - 1e-9) {
         sim.step();
@@ -125,8 +123,6 @@ StillTankResult still_tank(std::vector<std::string> keys) {
             m[2] += 1;
         }
         top_sum += top_now;
-        top_low = std::min(top_low, top_now);
-        top_high = std::max(top_high, top_now);
         ++top_samples;
     }
     Real se = 0, sp = 0, sh = 0;
@@ -144,9 +140,12 @@ StillTankResult still_tank(std::vector<std::string> keys) {
     const ParticleStore& s = sim.particles();
     for (Index i = 0; i < s.size(); ++i)
         if (s.data(IntField::Kind)[i] == kFluid) top = std::max(top, s.data(RealField::Y)[i]);
-    return {
-        std::sqrt(se / std::max(n, 1)) / (rho_g * H), sp / sh, top,     n, sim.count(Kind::Fluid),
-        top_sum / std::max(top_samples, 1),           top_low, top_high};
+    return {std::sqrt(se / std::max(n, 1)) / (rho_g * H),
+            sp / sh,
+            top,
+            n,
+            sim.count(Kind::Fluid),
+            top_sum / std::max(top_samples, 1)};
 }
 
 TEST(StillTank, SettlesToHydrostaticPressure) {
