@@ -121,6 +121,7 @@ struct CaseConfig {
     // Pressure-oscillation remedies (method.md §4), independent switches.
     bool pnd_continuity = false;          ///< evolve the fluid PND by the continuity equation
     Real pnd_diffusion = 0.1;             ///< delta of the PND diffusion (continuity mode) [1]
+    Real pnd_diffusion_walls = 0.1;       ///< delta of the wall layer's PND diffusion [1]
     bool pnd_kernel_rate = true;          ///< continuity PND advanced by the exact kernel rate
     bool pnd_diffusion_gradient = false;  ///< diffusion corrected by the renormalised gradient
     bool pnd_walls = false;               ///< wall-layer particles on the continuity PND too

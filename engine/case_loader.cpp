@@ -2,6 +2,8 @@
 #include "engine/case_loader.hpp"
 
 #include "engine/case_schema.hpp"
+#include "kernels/lattice.hpp"
+#include "kernels/weight.hpp"
 
 #include <toml++/toml.h>
 
@@ -83,6 +85,14 @@ std::string where(const toml::node& n, std::string_view source) {
     std::ostringstream os;
     os << source;
     if (n.source().begin.line > 0) os << ":" << n.source().begin.line;
+    return os.str();
+}
+
+/// A number as the messages print it: 3 significant digits (1.5, 0.683, 2.2e-05).
+std::string fmt_number(double v) {
+    std::ostringstream os;
+    os.precision(3);
+    os << v;
     return os.str();
 }
 
@@ -379,6 +389,16 @@ CaseConfig build(const toml::table& t, std::string_view source) {
              "\"fluid\" replaces the wall-layer pressure that remedies.pnd_walls = true gives; "
              "choose one");
     c.pnd_diffusion = real_at(t, "remedies.pnd_diffusion");
+    c.pnd_diffusion_walls = c.pnd_diffusion;
+    if (auto v = t.at_path("remedies.pnd_diffusion_walls").value<double>()) {
+        if (!c.pnd_walls)
+            fail(source, "remedies.pnd_diffusion_walls", "needs remedies.pnd_walls = true");
+        if (c.pnd_diffusion <= 0 && *v > 0)
+            fail(source, "remedies.pnd_diffusion_walls",
+                 "needs remedies.pnd_diffusion > 0 (the walls' diffusion sum is computed with the "
+                 "fluid's)");
+        c.pnd_diffusion_walls = *v;
+    }
     c.shifting = real_at(t, "remedies.shifting");
     c.corrected_gradient = bool_at(t, "remedies.corrected_gradient");
     c.pressure_smoothing = real_at(t, "remedies.pressure_smoothing");
@@ -440,6 +460,27 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.t_end = real_at(t, "time.end");
     c.courant = real_at(t, "time.courant");
     c.dt_max = real_at(t, "time.dt_max");
+    if (c.method == Method::Wcmps && c.pnd_continuity) {
+        // The PND diffusion is explicit: n_i += dt delta l0 c0 (2d/(lambda n0)) sum (n_j - n_i)
+        // w_ij. With dt <= C l0 / c0 (method.md §1.8) the weight of n_i in one step is at most
+        // delta C 2d l0^2 / lambda (a full support); its highest lattice mode is amplified
+        // beyond 1 somewhat above 1 (still tank, re = 4 l0: stable at 1.52, blown up at 1.76).
+        // So a delta that would reach 1 at this Courant number is refused.
+        const kernels::CubicWeight w(c.re_over_l0 * c.spacing);
+        const auto lat = kernels::square_lattice_constants(w, c.spacing);
+        const double per_delta = c.courant * 2 * kDim * c.spacing * c.spacing / lat.lambda;
+        for (const auto& [key, delta] :
+             {std::pair<const char*, double>{"remedies.pnd_diffusion", c.pnd_diffusion},
+              {"remedies.pnd_diffusion_walls", c.pnd_walls ? c.pnd_diffusion_walls : 0.0}})
+            if (delta * per_delta > 1)
+                fail(source, key,
+                     "= " + fmt_number(delta) +
+                         " makes the explicit PND diffusion unstable at "
+                         "time.courant = " +
+                         fmt_number(c.courant) + " (delta C 2d l0^2/lambda = " +
+                         fmt_number(delta * per_delta) + " > 1): lower it below " +
+                         fmt_number(1 / per_delta) + " or lower time.courant");
+    }
     c.snapshots = bool_at(t, "output.snapshots");
     c.checkpoint_steps = static_cast<long>(int_at(t, "output.checkpoint_steps"));
     c.checkpoint_wall_interval = real_at(t, "output.checkpoint_wall_interval");

@@ -557,17 +557,20 @@ void Simulation::step_wcmps(Real dt) {
         const Real* ds = store_.data(RealField::Dsum);
         const Real coef =
             cfg_.pnd_diffusion > 0 ? cfg_.pnd_diffusion * d_.l0 * d_.c0 * d_.lap_coef : 0;
+        // The wall layer's own delta (remedies.pnd_diffusion_walls): the sensors read it.
+        const Real coef_w =
+            cfg_.pnd_diffusion > 0 ? cfg_.pnd_diffusion_walls * d_.l0 * d_.c0 * d_.lap_coef : 0;
         // A free-surface particle (summation n* < beta n0) is at the reference density: its
         // continuity PND is reset to n0, which keeps the cut support from accumulating error.
         const Real* nsum = store_.data(RealField::N);
         const Real n_surf = cfg_.beta * d_.n0, n0 = d_.n0;
         const bool rate = cfg_.pnd_kernel_rate;  // dv holds dn/dt itself, not div u
         const bool walls = cfg_.pnd_walls;
-#pragma omp parallel for default(none) firstprivate(n, kind, nc, ncs, dv, ds, coef, dt, nsum, \
-                                                    n_surf, n0, rate, walls) schedule(static)
+#pragma omp parallel for default(none) firstprivate( \
+    n, kind, nc, ncs, dv, ds, coef, coef_w, dt, nsum, n_surf, n0, rate, walls) schedule(static)
         for (Index i = 0; i < n; ++i) {
             if (walls && kind[i] == kWall) {
-                ncs[i] = nc[i] + dt * (dv[i] + coef * ds[i]);
+                ncs[i] = nc[i] + dt * (dv[i] + coef_w * ds[i]);
             } else if (kind[i] != kFluid) {
                 ncs[i] = 0;
             } else if (nsum[i] < n_surf) {
@@ -681,13 +684,16 @@ void Simulation::gradient_and_corrector(Real dt, const Weight& w, Real theta, Re
             const Real det_min = Real(0.5) / (kDim * kDim);
 #pragma omp parallel for default(none) \
     firstprivate(n, kind, surf, mxx, mxy, myy, axp, ayp, det_min) schedule(static)
+            // Explicit fma: a loop that vectorises has a scalar remainder, and where the
+            // compiler contracts a*b - c*d differently in the two, a particle's result would
+            // depend on where the thread's chunk ends (1 against 2 threads differed here).
             for (Index i = 0; i < n; ++i) {
                 if (kind[i] != kFluid || surf[i]) continue;
-                const Real det = mxx[i] * myy[i] - mxy[i] * mxy[i];
+                const Real det = std::fma(mxx[i], myy[i], -(mxy[i] * mxy[i]));
                 if (!(det > det_min)) continue;
                 const Real gx = axp[i], gy = ayp[i];
-                axp[i] = (myy[i] * gx - mxy[i] * gy) / (det * kDim);
-                ayp[i] = (mxx[i] * gy - mxy[i] * gx) / (det * kDim);
+                axp[i] = std::fma(myy[i], gx, -(mxy[i] * gy)) / (det * kDim);
+                ayp[i] = std::fma(mxx[i], gy, -(mxy[i] * gx)) / (det * kDim);
             }
         }
     }

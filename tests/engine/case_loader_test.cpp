@@ -65,6 +65,20 @@ TEST(CaseLoader, MinimalCaseGetsTheDocumentedDefaults) {
     EXPECT_NE(c.toml_text.find("courant = 0.2"), std::string::npos);
 }
 
+// The walls' delta follows the fluid's unless it is set (remedies.pnd_diffusion_walls).
+TEST(CaseLoader, WallsPndDiffusionFollowsTheFluidsUnlessSet) {
+    const std::vector<std::string> on{"remedies.pnd=continuity", "remedies.pnd_walls=true",
+                                      "remedies.pnd_diffusion=0.6"};
+    const CaseConfig a = load(kMinimal, on);
+    EXPECT_DOUBLE_EQ(a.pnd_diffusion, 0.6);
+    EXPECT_DOUBLE_EQ(a.pnd_diffusion_walls, 0.6);
+    auto keys = on;
+    keys.push_back("remedies.pnd_diffusion_walls=1.5");
+    const CaseConfig b = load(kMinimal, keys);
+    EXPECT_DOUBLE_EQ(b.pnd_diffusion, 0.6);
+    EXPECT_DOUBLE_EQ(b.pnd_diffusion_walls, 1.5);
+}
+
 TEST(CaseLoader, EverySchemaDefaultParsesAndRespectsItsRange) {
     for (const KeySpec& k : case_schema()) {
         if (k.def.empty() || k.def == "-") continue;
@@ -140,6 +154,25 @@ TEST(CaseLoader, ImpossibleValuesNameKeyAndProblem) {
         {{"remedies.pnd=continuity", "remedies.pnd_rate=divergence", "remedies.pnd_walls=true"},
          "remedies.pnd_walls",
          "needs remedies.pnd"},
+        {{"remedies.pnd=continuity", "remedies.pnd_diffusion_walls=1"},
+         "remedies.pnd_diffusion_walls",
+         "needs remedies.pnd_walls"},
+        {{"remedies.pnd=continuity", "remedies.pnd_walls=true", "remedies.pnd_diffusion=0",
+          "remedies.pnd_diffusion_walls=1"},
+         "remedies.pnd_diffusion_walls",
+         "needs remedies.pnd_diffusion > 0"},
+        {{"remedies.pnd=continuity", "remedies.pnd_walls=true", "remedies.pnd_diffusion_walls=3.5"},
+         "remedies.pnd_diffusion_walls",
+         "must be <= 3"},
+        // Explicit diffusion: delta C 2d l0^2/lambda = 3 * 0.4 * 1.463 = 1.76 > 1 (a still tank
+        // blows up there); the message names the largest delta allowed, 1/(0.4 * 1.463) = 1.71.
+        {{"remedies.pnd=continuity", "remedies.pnd_diffusion=3", "time.courant=0.4"},
+         "remedies.pnd_diffusion",
+         "unstable at time.courant = 0.4 (delta C 2d l0^2/lambda = 1.76 > 1): lower it below 1.71"},
+        {{"remedies.pnd=continuity", "remedies.pnd_walls=true", "remedies.pnd_diffusion=1",
+          "remedies.pnd_diffusion_walls=3", "time.courant=0.4"},
+         "remedies.pnd_diffusion_walls",
+         "unstable"},
     };
     for (const Case& c : cases) {
         const std::string m = error_of(kMinimal, c.sets);

@@ -181,6 +181,22 @@ TEST(StillTank, GradientCorrectedPndDiffusionKeepsHydrostatics) {
     EXPECT_EQ(r.fluid, 1200);
 }
 
+// remedies.pnd_diffusion_walls: the wall layer diffuses its continuity PND with its own delta
+// (here 2, the fluid 0.3). The hydrostatic correction of the pair term holds for either delta,
+// so the tank must keep hydrostatics as with one delta: bounds as in the test above. Measured:
+// RMS departure 0.0059 of rho0 g H, mean ratio 0.992, top row averaged over 1.0-1.5 s 0.2952 m.
+TEST(StillTank, WallsOwnPndDiffusionKeepsHydrostatics) {
+    const StillTankResult r =
+        still_tank({"remedies.pnd=continuity", "remedies.pnd_walls=true",
+                    "remedies.pnd_diffusion=0.3", "remedies.pnd_diffusion_walls=2"});
+    const Real H = 0.3, l0 = 0.01;
+    ASSERT_GT(r.samples, 800);
+    EXPECT_LT(r.rms, 0.01) << "RMS departure from hydrostatics";
+    EXPECT_NEAR(r.ratio, 1.0, 0.02) << "mean pressure / hydrostatic";
+    EXPECT_NEAR(r.top_mean, H - l0 / 2, 0.75 * l0) << "free surface drifted";
+    EXPECT_EQ(r.fluid, 1200);
+}
+
 // remedies.wall_pressure = "fluid": the wall layer reads the fluid's pressure (Shepard mean,
 // hydrostatically corrected) instead of its own number density. The walls must still hold the
 // water (no particle lost, surface within half a spacing of H), and the side-wall particles,
@@ -314,23 +330,35 @@ TEST(Escape, WallFaceCollisionKeepsAParticleShotAtTheWallInside) {
 }
 
 // Gather-form kernels and a stable counting sort: a whole run gives bitwise the same particles
-// on 1 and 2 threads.
+// on 1 and 2 threads, plain and with the remedies on (the corrected gradient's element-wise
+// loop differed in the last bit before its products were written as explicit fma).
 TEST(Threads, WholeRunIsIndependentOfTheThreadCount) {
-    const CaseConfig c = load_case_file(zhou_path(), {"particles.spacing=0.03", "time.end=10"});
-    auto run = [&](int threads) {
-        omp_set_num_threads(threads);
-        Simulation sim(c);
-        for (int k = 0; k < 400; ++k)
-            sim.step();
-        return sim.particles();
-    };
-    const int nt = omp_get_max_threads();
-    const ParticleStore a = run(1), b = run(2);
-    omp_set_num_threads(nt);
-    ASSERT_EQ(a.size(), b.size());
-    for (const RealField f : {RealField::X, RealField::Y, RealField::U, RealField::V, RealField::P})
-        for (Index i = 0; i < a.size(); ++i)
-            ASSERT_EQ(a.data(f)[i], b.data(f)[i]) << info(f).name;
+    const std::vector<std::vector<std::string>> variants{
+        {},
+        {"remedies.pnd=continuity", "remedies.pnd_walls=true", "remedies.pnd_diffusion=0.6",
+         "remedies.pnd_diffusion_walls=1", "remedies.shifting=2",
+         "remedies.corrected_gradient=true"}};
+    for (const auto& keys : variants) {
+        auto all = keys;
+        all.insert(all.end(), {"particles.spacing=0.03", "time.end=10"});
+        const CaseConfig c = load_case_file(zhou_path(), all);
+        auto run = [&](int threads) {
+            omp_set_num_threads(threads);
+            Simulation sim(c);
+            for (int k = 0; k < 400; ++k)
+                sim.step();
+            return sim.particles();
+        };
+        const int nt = omp_get_max_threads();
+        const ParticleStore a = run(1), b = run(2);
+        omp_set_num_threads(nt);
+        ASSERT_EQ(a.size(), b.size());
+        for (const RealField f :
+             {RealField::X, RealField::Y, RealField::U, RealField::V, RealField::P})
+            for (Index i = 0; i < a.size(); ++i)
+                ASSERT_EQ(a.data(f)[i], b.data(f)[i])
+                    << info(f).name << ", remedies " << keys.size();
+    }
 }
 
 TEST(ContinuityPnd, KernelRateStaysWithTheParticlesWhereTheDivergenceDrifts) {
