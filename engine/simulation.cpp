@@ -682,11 +682,11 @@ void Simulation::gradient_and_corrector(Real dt, const Weight& w, Real theta, Re
             const Real* myy = store_.data(RealField::Myy);
             const std::int32_t* surf = store_.data(IntField::Surface);
             const Real det_min = Real(0.5) / (kDim * kDim);
-#pragma omp parallel for default(none) \
-    firstprivate(n, kind, surf, mxx, mxy, myy, axp, ayp, det_min) schedule(static)
             // Explicit fma: a loop that vectorises has a scalar remainder, and where the
             // compiler contracts a*b - c*d differently in the two, a particle's result would
             // depend on where the thread's chunk ends (1 against 2 threads differed here).
+#pragma omp parallel for default(none) \
+    firstprivate(n, kind, surf, mxx, mxy, myy, axp, ayp, det_min) schedule(static)
             for (Index i = 0; i < n; ++i) {
                 if (kind[i] != kFluid || surf[i]) continue;
                 const Real det = std::fma(mxx[i], myy[i], -(mxy[i] * mxy[i]));
