@@ -3,7 +3,8 @@
 // Zhou dam break at two sound speeds. They assert (a) the ordering the physics implies, (b) each
 // statistic within a band around the baseline recorded in tests/baselines/oscillation.json,
 // (c) that the low-passed wall pressure still meets the experiment's first impact peak, (d) the
-// energy budget, and (e) that the best remedy so far stays a third as noisy with that peak.
+// energy budget, (e) that the quietest remedy so far stays a third as noisy with that peak, and
+// (f) that the balanced remedy stays a third as noisy with that peak, H1 and H2 kept.
 //
 // Record the baselines (after a deliberate change of the scheme, stating why in the commit):
 //   WCMPS_RECORD=1 build/release/tests/test_engine_oscillation_regression
@@ -93,6 +94,9 @@ struct Runs {
     /// The same five c0 = 35 m/s runs with the quietest remedy that keeps H1 and the first
     /// peak (README, "Continuity PND with particle shifting"), for check (e).
     std::vector<nlohmann::json> remedy35;
+    /// The same five with the balanced remedy (README, "The walls' own delta and the time
+    /// step"), for check (f).
+    std::vector<nlohmann::json> balanced35;
     Runs() {
         const std::string zhou = std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
         for (const std::string c0 : {"20", "35", "35.0001", "34.9999", "35.0002", "34.9998"}) {
@@ -102,9 +106,15 @@ struct Runs {
             if (c0 == "20" || c0 == "35") values["zhou_c0_" + c0] = stats(s, "P");
             if (c0 == "20") continue;
             zhou35.push_back(s);
+            auto balanced = keys;
             keys.insert(keys.end(), {"remedies.pnd=continuity", "remedies.pnd_walls=true",
                                      "remedies.pnd_diffusion=1", "remedies.shifting=2"});
             remedy35.push_back(run(load_case_file(zhou, keys), "remedy_c0_" + c0));
+            balanced.insert(balanced.end(),
+                            {"remedies.pnd=continuity", "remedies.pnd_walls=true",
+                             "remedies.pnd_diffusion=0.6", "remedies.pnd_diffusion_walls=1",
+                             "remedies.shifting=2", "remedies.corrected_gradient=true"});
+            balanced35.push_back(run(load_case_file(zhou, balanced), "balanced_c0_" + c0));
         }
         values["still_tank"] =
             stats(run(load_case_text(kStill, "still", ".", {"time.end=1.5"}), "still"), "bottom");
@@ -200,6 +210,32 @@ TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
     }
     EXPECT_LT(noise_remedy, noise_plain / 3);
     EXPECT_LT(std::abs(peak_remedy / static_cast<double>(runs().remedy35.size())), 0.62);
+
+    // (f) The balanced remedy (continuity 0.6, the walls' delta 1 + shifting 2 + corrected
+    // gradient), which at l0 = 0.01 m wins on noise and on every accuracy measure against
+    // plain in an ensemble (README), on the same five runs: a third of plain's noise at 10 Hz
+    // (measured 0.065-0.084 against 0.295-0.356, 4.1x on the means: a doubling fails), a first
+    // peak no lower than plain's (measured -0.285, standard error 0.036, against -0.477, 0.058),
+    // and H1 and H2 no worse than plain's within 10 % (measured 0.0148 / 0.0197 m against
+    // 0.0153 / 0.0201, standard errors 0.0005 / 0.0003: the margin is two of them on H1; to
+    // t = 1.2 s the depths hold the surge, not the reflected bore).
+    double noise_bal = 0, peak_bal = 0, peak_plain = 0, h1_bal = 0, h1_plain = 0, h2_bal = 0,
+           h2_plain = 0;
+    for (std::size_t k = 0; k < runs().balanced35.size(); ++k) {
+        const auto& b = runs().balanced35[k];
+        const auto& p = runs().zhou35[k];
+        noise_bal += stat(b, "P", 10, "noise_rms");
+        peak_bal += b["errors"]["P"]["first_peak_error_rel"].get<double>();
+        peak_plain += p["errors"]["P"]["first_peak_error_rel"].get<double>();
+        h1_bal += b["errors"]["H1"]["rmse"].get<double>();
+        h1_plain += p["errors"]["H1"]["rmse"].get<double>();
+        h2_bal += b["errors"]["H2"]["rmse"].get<double>();
+        h2_plain += p["errors"]["H2"]["rmse"].get<double>();
+    }
+    EXPECT_LT(noise_bal, noise_plain / 3);
+    EXPECT_LE(std::abs(peak_bal), std::abs(peak_plain));
+    EXPECT_LT(h1_bal, 1.1 * h1_plain);
+    EXPECT_LT(h2_bal, 1.1 * h2_plain);
 }
 
 }  // namespace wcmps
