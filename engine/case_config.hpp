@@ -128,12 +128,13 @@ struct CaseConfig {
     bool wall_pressure_fluid = false;  ///< wall-layer pressure from the fluid (Adami et al. 2012)
     Real shifting = 0;                 ///< Fickian shifting coefficient A (0: off) [1]
     bool corrected_gradient = false;   ///< corrective-matrix pressure gradient
-    Real pressure_smoothing = 0;       ///< kappa of the hydrostatic-corrected Shepard smoothing
-    Real artificial_viscosity = 0;     ///< alpha of the acoustic viscosity alpha l0 c0 [1]
-    bool av_compressive_only = true;   ///< acoustic viscosity on approaching pairs only
-    Real dpc = 0;                      ///< lambda_c of the dynamic pair-wise collision (0: off) [1]
-    Real dpc_distance = 0.85;          ///< reach of the DPC, in l0
-    Real bulk_viscosity = 0;           ///< alpha of the bulk-viscous pressure [1]
+    Real corrected_gradient_det_min = 0.5;  ///< det M bound, in units of the lattice 1/d^2
+    Real pressure_smoothing = 0;      ///< kappa of the hydrostatic-corrected Shepard smoothing
+    Real artificial_viscosity = 0;    ///< alpha of the acoustic viscosity alpha l0 c0 [1]
+    bool av_compressive_only = true;  ///< acoustic viscosity on approaching pairs only
+    Real dpc = 0;                     ///< lambda_c of the dynamic pair-wise collision (0: off) [1]
+    Real dpc_distance = 0.85;         ///< reach of the DPC, in l0
+    Real bulk_viscosity = 0;          ///< alpha of the bulk-viscous pressure [1]
 
     Method method = Method::Wcmps;
     // Implicit MPS (method.md §3).

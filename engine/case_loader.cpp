@@ -401,6 +401,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     }
     c.shifting = real_at(t, "remedies.shifting");
     c.corrected_gradient = bool_at(t, "remedies.corrected_gradient");
+    c.corrected_gradient_det_min = real_at(t, "remedies.corrected_gradient_det_min");
     c.pressure_smoothing = real_at(t, "remedies.pressure_smoothing");
     c.artificial_viscosity = real_at(t, "remedies.artificial_viscosity");
     c.av_compressive_only = str_at(t, "remedies.artificial_viscosity_pairs") == "approaching";

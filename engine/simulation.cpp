@@ -676,12 +676,13 @@ void Simulation::gradient_and_corrector(Real dt, const Weight& w, Real theta, Re
             // First-order consistent gradient (method.md §3.3): the MPS sum times
             // C = [(1/n0) sum w r r^T / r^2]^-1, i.e. grad = (1/d) M^-1 (d/n0) sum. On a full
             // lattice M = I/d and nothing changes; at the free surface M is singular, so only
-            // particles whose M is well conditioned (det M > 1/(2 d^2)) are corrected.
+            // particles whose M is well conditioned (det M above
+            // remedies.corrected_gradient_det_min times its lattice value 1/d^2) are corrected.
             const Real* mxx = store_.data(RealField::Mxx);
             const Real* mxy = store_.data(RealField::Mxy);
             const Real* myy = store_.data(RealField::Myy);
             const std::int32_t* surf = store_.data(IntField::Surface);
-            const Real det_min = Real(0.5) / (kDim * kDim);
+            const Real det_min = cfg_.corrected_gradient_det_min / (kDim * kDim);
             // Explicit fma: a loop that vectorises has a scalar remainder, and where the
             // compiler contracts a*b - c*d differently in the two, a particle's result would
             // depend on where the thread's chunk ends (1 against 2 threads differed here).
