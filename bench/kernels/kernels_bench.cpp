@@ -70,8 +70,7 @@ static void BM_RenormalisedGradient(benchmark::State& state) {
     // "gradient"): 5 sums (the field's gradient and the moment matrix), fluid and wall layer.
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
-    Real* kind_real = b.store.data(RealField::KindR);  // as the engine fills it every step
-    kernels::kinds_as_real(b.size(), b.kind(), kind_real);
+    Real* kind_real = b.kinds_real();
     std::vector<Real> f(static_cast<std::size_t>(b.size()));
     for (Index i = 0; i < b.size(); ++i)
         f[static_cast<std::size_t>(i)] = b.n0 * (1 + 1e-3 * b.y()[i]);
@@ -88,8 +87,7 @@ static void BM_WallPndRateAndDiffusion(benchmark::State& state) {
     // only, about a tenth of the fixture's particles; the rates are over all particles).
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
-    Real* kind_real = b.store.data(RealField::KindR);  // as the engine fills it every step
-    kernels::kinds_as_real(b.size(), b.kind(), kind_real);
+    Real* kind_real = b.kinds_real();
     std::vector<Real> nc(static_cast<std::size_t>(b.size()));
     for (Index i = 0; i < b.size(); ++i)
         nc[static_cast<std::size_t>(i)] = b.n0 * (1 - 1e-3 * b.y()[i]);
@@ -175,8 +173,7 @@ static void BM_ViscousLaplacianWithSpsGradient(benchmark::State& state) {
     // the same pass with grad nu_t (SPS on, the default)
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
-    Real* kind_real = b.store.data(RealField::KindR);  // as the engine fills it at every sort
-    kernels::kinds_as_real(b.size(), b.kind(), kind_real);
+    Real* kind_real = b.kinds_real();
     for (auto _ : state) {
         kernels::VelocityDerivatives out{b.out_a.data(), b.out_b.data(), b.out_c.data(),
                                          b.out_d.data(), b.out_e.data()};
@@ -239,8 +236,7 @@ static void BM_PressureSmoothing(benchmark::State& state) {
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
     std::vector<std::int32_t> surf(static_cast<std::size_t>(b.size()), 0);
-    Real* kind_real = b.store.data(RealField::KindR);  // as the engine fills it every step
-    kernels::kinds_as_real(b.size(), b.kind(), kind_real);
+    Real* kind_real = b.kinds_real();
     for (auto _ : state) {
         kernels::pressure_smoothing(b.size(), b.x(), b.y(), b.store.data(RealField::P), kind_real,
                                     surf.data(), b.cells.view(), b.w, 0.5, 9810, b.out_a.data());
@@ -253,8 +249,7 @@ static void BM_Collision(benchmark::State& state) {
     // all particles (a step visits only the few flagged by the gradient pass)
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
-    Real* kind_real = b.store.data(RealField::KindR);  // as the engine fills it every step
-    kernels::kinds_as_real(b.size(), b.kind(), kind_real);
+    Real* kind_real = b.kinds_real();
     for (auto _ : state) {
         kernels::collision(b.size(), b.x(), b.y(), b.store.data(RealField::U),
                            b.store.data(RealField::V), kind_real, b.store.data(RealField::WallNx),

@@ -7,6 +7,7 @@
 
 #include "engine/cell_list.hpp"
 #include "engine/particle_store.hpp"
+#include "kernels/kinds.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"
 
@@ -75,6 +76,12 @@ struct Block {
     const Real* x() const { return store.data(RealField::X); }
     const Real* y() const { return store.data(RealField::Y); }
     const std::int32_t* kind() const { return store.data(IntField::Kind); }
+    /// The kinds as Reals in RealField::KindR, filled as the engine fills them at every sort.
+    Real* kinds_real() {
+        Real* kr = store.data(RealField::KindR);
+        kernels::kinds_as_real(size(), kind(), kr);
+        return kr;
+    }
     Real grad_coef() const { return 2 / n0; }
     Real lap_coef() const { return 4 / (lambda * n0); }
 

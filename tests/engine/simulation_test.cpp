@@ -148,6 +148,18 @@ StillTankResult still_tank(std::vector<std::string> keys) {
             top_sum / std::max(top_samples, 1)};
 }
 
+/// The bounds of the continuity-PND still tanks below (their comments give the measured
+/// values): RMS departure under 0.01 of rho0 g H, mean pressure within 2 %, the top row
+/// averaged over 1.0-1.5 s within 3/4 l0 of its start, no particle lost.
+void expect_continuity_hydrostatics(const StillTankResult& r) {
+    const Real H = 0.3, l0 = 0.01;
+    ASSERT_GT(r.samples, 800);
+    EXPECT_LT(r.rms, 0.01) << "RMS departure from hydrostatics";
+    EXPECT_NEAR(r.ratio, 1.0, 0.02) << "mean pressure / hydrostatic";
+    EXPECT_NEAR(r.top_mean, H - l0 / 2, 0.75 * l0) << "free surface drifted";
+    EXPECT_EQ(r.fluid, 1200);
+}
+
 TEST(StillTank, SettlesToHydrostaticPressure) {
     const StillTankResult r = still_tank({});
     const Real H = 0.3;
@@ -173,12 +185,7 @@ TEST(StillTank, GradientCorrectedPndDiffusionKeepsHydrostatics) {
     const StillTankResult r =
         still_tank({"remedies.pnd=continuity", "remedies.pnd_walls=true",
                     "remedies.pnd_diffusion=1", "remedies.pnd_diffusion_correction=gradient"});
-    const Real H = 0.3, l0 = 0.01;
-    ASSERT_GT(r.samples, 800);
-    EXPECT_LT(r.rms, 0.01) << "RMS departure from hydrostatics";
-    EXPECT_NEAR(r.ratio, 1.0, 0.02) << "mean pressure / hydrostatic";
-    EXPECT_NEAR(r.top_mean, H - l0 / 2, 0.75 * l0) << "free surface drifted";
-    EXPECT_EQ(r.fluid, 1200);
+    expect_continuity_hydrostatics(r);
 }
 
 // remedies.pnd_diffusion_walls: the wall layer diffuses its continuity PND with its own delta
@@ -189,12 +196,7 @@ TEST(StillTank, WallsOwnPndDiffusionKeepsHydrostatics) {
     const StillTankResult r =
         still_tank({"remedies.pnd=continuity", "remedies.pnd_walls=true",
                     "remedies.pnd_diffusion=0.3", "remedies.pnd_diffusion_walls=2"});
-    const Real H = 0.3, l0 = 0.01;
-    ASSERT_GT(r.samples, 800);
-    EXPECT_LT(r.rms, 0.01) << "RMS departure from hydrostatics";
-    EXPECT_NEAR(r.ratio, 1.0, 0.02) << "mean pressure / hydrostatic";
-    EXPECT_NEAR(r.top_mean, H - l0 / 2, 0.75 * l0) << "free surface drifted";
-    EXPECT_EQ(r.fluid, 1200);
+    expect_continuity_hydrostatics(r);
 }
 
 // remedies.wall_pressure = "fluid": the wall layer reads the fluid's pressure (Shepard mean,
