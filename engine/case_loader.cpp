@@ -176,6 +176,46 @@ void apply_override(toml::table& root, const std::string& spec) {
     t->insert_or_assign(segs.back(), *v.node());
 }
 
+/// remedies.preset (issue 4): fill the keys of a tested combination of remedies where the case
+/// and the --set overrides leave them unset, before the defaults are filled, so that a key that
+/// is set wins and the resolved case (the run's case.toml) lists every value the run used. The
+/// remedies cure the weakly compressible scheme only: for the implicit solvers the preset
+/// fills nothing (the Zhou case, which sets it, also runs them). Values that are not strings
+/// are left for resolve() to report.
+void apply_preset(toml::table& root) {
+    const auto preset = root.at_path("remedies.preset").value<std::string>();
+    if (!preset || *preset != "quiet") return;
+    if (root.at_path("solver.method").value<std::string>().value_or("wcmps") != "wcmps") return;
+    toml::table* r = root["remedies"].as_table();  // exists: it holds the preset
+    const auto fill = [](toml::table& t, const char* key, auto value) {
+        if (!t.contains(key)) t.insert(key, value);
+    };
+    // The ensembles behind these values: README, "The quiet preset". The continuity PND and
+    // its walls (delta-MPS, method.md §4.2) carry the pressure; shifting (§4.3) keeps the
+    // kernel rate smooth; the corrected gradient (§3.3), applied where det M > 0.9 of its
+    // lattice value, keeps the kinetic energy and H2 that the diffusion alone takes; the
+    // symmetric gradient under it lowers the noise and the low-passed pressure error further.
+    fill(*r, "pnd", std::string("continuity"));
+    fill(*r, "shifting", 2.0);
+    fill(*r, "corrected_gradient", true);
+    fill(*r, "corrected_gradient_det_min", 0.9);
+    fill(*r, "pnd_diffusion", 0.6);
+    // The walls' continuity PND needs the continuity PND with its kernel rate and replaces the
+    // fluid-read wall pressure: where the case chose otherwise, the preset leaves the walls.
+    const bool continuity = r->at_path("pnd").value<std::string>().value_or("") == "continuity";
+    const bool kernel_rate =
+        r->at_path("pnd_rate").value<std::string>().value_or("kernel") == "kernel";
+    const bool eos_walls =
+        r->at_path("wall_pressure").value<std::string>().value_or("eos") == "eos";
+    if (continuity && kernel_rate && eos_walls && r->at_path("pnd_walls").value_or(true)) {
+        fill(*r, "pnd_walls", true);
+        // The walls' own delta needs the fluid's diffusion sum (pnd_diffusion > 0).
+        if (r->at_path("pnd_diffusion").value_or(0.0) > 0) fill(*r, "pnd_diffusion_walls", 1.0);
+    }
+    if (!root.contains("mps")) root.insert("mps", toml::table{});
+    if (toml::table* m = root["mps"].as_table()) fill(*m, "gradient", std::string("symmetric"));
+}
+
 /// Resolve one key: check type and range, or fill the default. Returns false when the key is
 /// optional and absent.
 bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& parent,
@@ -638,6 +678,7 @@ CaseConfig load_case_text(std::string_view text, std::string_view source, std::s
     check_leaves(root, segs, source);
     for (const std::string& s : overrides)
         apply_override(root, s);
+    apply_preset(root);
     resolve(root, source);
     CaseConfig c = build(root, source);
     c.source_path = std::string(source);

@@ -21,7 +21,9 @@ for l0 in 0.02 0.01; do
     [ "$c0" = rule ] && value=$(awk 'BEGIN{print 20*sqrt(9.81*0.6)}')
     set_c0=(--set "eos.sound_speed=$value")
     t0=$SECONDS
-    if "$bin/dambreak_dry" --set "particles.spacing=$l0" "${set_c0[@]}" "$@" \
+    # Plain WC-MPS, the paper's scheme (the Zhou case ships with remedies.preset = "quiet");
+    # extra options come after, so --set remedies.preset=quiet studies the cure.
+    if "$bin/dambreak_dry" --set "particles.spacing=$l0" "${set_c0[@]}" --set remedies.preset=none "$@" \
          --out "$out/$name" --quiet --no-plots >> "$out/runs.log" 2>&1; then
       echo "ok     $name ($((SECONDS - t0)) s)"
     else

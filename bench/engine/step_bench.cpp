@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// A whole WC-MPS step on the Zhou dam break scaled to N particles (l0 from N).
+// A whole WC-MPS step on the Zhou dam break scaled to N particles (l0 from N): plain WC-MPS
+// (BM_WholeStep, BM_WholeStepMethod) and the case as shipped, with its quiet preset.
 #include "bench/support/fixtures.hpp"
 #include "engine/case_loader.hpp"
 #include "engine/simulation.hpp"
@@ -7,16 +8,19 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
 
 namespace wcmps::bench {
 
-static void BM_WholeStep(benchmark::State& state) {
+/// One step of the Zhou case at N particles with the remedies preset `preset`.
+static void whole_step(benchmark::State& state, const std::string& preset) {
     Threads t(static_cast<int>(state.range(1)));
     // Zhou: fluid area 0.72 m^2 and walls of about 4 x 11 m / l0: N ~ 0.72 / l0^2 + 44 / l0.
     const double n = static_cast<double>(state.range(0));
     const double l0 = (44 + std::sqrt(44.0 * 44 + 4 * 0.72 * n)) / (2 * n);
-    CaseConfig c = load_case_file(std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml",
-                                  {"particles.spacing=" + std::to_string(l0), "time.end=100"});
+    CaseConfig c = load_case_file(
+        std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml",
+        {"particles.spacing=" + std::to_string(l0), "time.end=100", "remedies.preset=" + preset});
     Simulation sim(c);
     sim.keep_last_good(false);
     for (int k = 0; k < 20; ++k)
@@ -25,6 +29,14 @@ static void BM_WholeStep(benchmark::State& state) {
         sim.step();
     state.counters["particles"] = sim.particles().size();
     set_rates(state, sim.particles().size(), 0);
+}
+/// Plain WC-MPS, the paper's scheme (and the kernels the rest of bench/ measures).
+static void BM_WholeStep(benchmark::State& state) {
+    whole_step(state, "none");
+}
+/// The Zhou case as shipped: remedies.preset = "quiet" (README, "The quiet preset").
+static void BM_WholeStepQuiet(benchmark::State& state) {
+    whole_step(state, "quiet");
 }
 static void BM_WholeStepMethod(benchmark::State& state) {
     // One time step of each method on the Zhou case at N particles (range 2: 0 WC-MPS,
@@ -35,9 +47,9 @@ static void BM_WholeStepMethod(benchmark::State& state) {
     const double n = static_cast<double>(state.range(0));
     const double l0 = (44 + std::sqrt(44.0 * 44 + 4 * 0.72 * n)) / (2 * n);
     const char* method[] = {"solver.method=wcmps", "solver.method=mps", "solver.method=iisph"};
-    CaseConfig c = load_case_file(
-        std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml",
-        {"particles.spacing=" + std::to_string(l0), "time.end=100", method[state.range(2)]});
+    CaseConfig c = load_case_file(std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml",
+                                  {"particles.spacing=" + std::to_string(l0), "time.end=100",
+                                   method[state.range(2)], "remedies.preset=none"});
     Simulation sim(c);
     sim.keep_last_good(false);
     // A method that stops on this scene (IISPH at 10^5: its iteration cap in the first steps
@@ -83,6 +95,11 @@ BENCHMARK(BM_WholeStepMethod)
 
 BENCHMARK(BM_WholeStep)
     ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+BENCHMARK(BM_WholeStepQuiet)
+    ->ArgsProduct({{10000, 100000}, {1, 2}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

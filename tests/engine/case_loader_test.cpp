@@ -79,6 +79,58 @@ TEST(CaseLoader, WallsPndDiffusionFollowsTheFluidsUnlessSet) {
     EXPECT_DOUBLE_EQ(b.pnd_diffusion_walls, 1.5);
 }
 
+// remedies.preset = "quiet" fills the remedy keys the case leaves unset (README, "The quiet
+// preset"), a key that is set wins, and the implicit solvers get none of them.
+TEST(CaseLoader, QuietPresetFillsTheUnsetRemedyKeys) {
+    using GF = kernels::GradientForm;
+    const CaseConfig none = load(kMinimal);
+    EXPECT_FALSE(none.pnd_continuity);
+    EXPECT_EQ(none.gradient, GF::CmpsI);
+
+    const CaseConfig q = load(kMinimal, {"remedies.preset=quiet"});
+    EXPECT_TRUE(q.pnd_continuity);
+    EXPECT_TRUE(q.pnd_kernel_rate);
+    EXPECT_TRUE(q.pnd_walls);
+    EXPECT_DOUBLE_EQ(q.pnd_diffusion, 0.6);
+    EXPECT_DOUBLE_EQ(q.pnd_diffusion_walls, 1.0);
+    EXPECT_DOUBLE_EQ(q.shifting, 2.0);
+    EXPECT_TRUE(q.corrected_gradient);
+    EXPECT_DOUBLE_EQ(q.corrected_gradient_det_min, 0.9);
+    EXPECT_EQ(q.gradient, GF::Symmetric);
+    // The resolved case lists the filled values, so that the run's case.toml reproduces it.
+    EXPECT_NE(q.toml_text.find("corrected_gradient_det_min = 0.9"), std::string::npos);
+
+    // A key that is set wins, in the file or by --set.
+    const CaseConfig s = load(kMinimal + "[remedies]\nshifting = 1.0\n",
+                              {"remedies.preset=quiet", "mps.gradient=cmps_i"});
+    EXPECT_DOUBLE_EQ(s.shifting, 1.0);
+    EXPECT_EQ(s.gradient, GF::CmpsI);
+    EXPECT_TRUE(s.corrected_gradient);
+
+    // The summation PND chosen over the preset's: no walls' continuity PND (which would need
+    // it), the rest of the preset stays.
+    const CaseConfig sum = load(kMinimal, {"remedies.preset=quiet", "remedies.pnd=summation"});
+    EXPECT_FALSE(sum.pnd_continuity);
+    EXPECT_FALSE(sum.pnd_walls);
+    EXPECT_TRUE(sum.corrected_gradient);
+    // The same with the wall pressure read from the fluid, which replaces the walls' PND.
+    const CaseConfig wf = load(kMinimal, {"remedies.preset=quiet", "remedies.wall_pressure=fluid"});
+    EXPECT_TRUE(wf.pnd_continuity);
+    EXPECT_FALSE(wf.pnd_walls);
+    EXPECT_TRUE(wf.wall_pressure_fluid);
+
+    // The implicit solvers: nothing to cure, nothing filled (no "applies to wcmps only").
+    for (const char* m : {"solver.method=mps", "solver.method=iisph"}) {
+        const CaseConfig i = load(kMinimal, {"remedies.preset=quiet", m});
+        EXPECT_FALSE(i.pnd_continuity) << m;
+        EXPECT_FALSE(i.corrected_gradient) << m;
+        EXPECT_DOUBLE_EQ(i.shifting, 0.0) << m;
+        EXPECT_EQ(i.gradient, GF::CmpsI) << m;
+    }
+    EXPECT_NE(error_of(kMinimal, {"remedies.preset=loud"}).find("remedies.preset"),
+              std::string::npos);
+}
+
 TEST(CaseLoader, EverySchemaDefaultParsesAndRespectsItsRange) {
     for (const KeySpec& k : case_schema()) {
         if (k.def.empty() || k.def == "-") continue;

@@ -3,8 +3,9 @@
 // Zhou dam break at two sound speeds. They assert (a) the ordering the physics implies, (b) each
 // statistic within a band around the baseline recorded in tests/baselines/oscillation.json,
 // (c) that the low-passed wall pressure still meets the experiment's first impact peak, (d) the
-// energy budget, (e) that the quietest remedy so far stays a third as noisy with that peak, and
-// (f) that the balanced remedy stays a third as noisy with that peak, H1 and H2 kept.
+// energy budget, (e) that the quietest remedy so far stays a third as noisy with that peak,
+// (f) that the balanced remedy stays a third as noisy with that peak, H1 and H2 kept, and (g)
+// the same for the Zhou case's default, the quiet preset.
 //
 // Record the baselines (after a deliberate change of the scheme, stating why in the commit):
 //   WCMPS_RECORD=1 build/release/tests/test_engine_oscillation_regression
@@ -97,11 +98,15 @@ struct Runs {
     /// The same five with the balanced remedy (README, "The walls' own delta and the time
     /// step"), for check (f).
     std::vector<nlohmann::json> balanced35;
+    /// The same five with the Zhou case as shipped, remedies.preset = "quiet" (README, "The
+    /// quiet preset"), for check (g).
+    std::vector<nlohmann::json> quiet35;
     Runs() {
         const std::string zhou = std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
         for (const std::string c0 : {"20", "35", "35.0001", "34.9999", "35.0002", "34.9998"}) {
+            // The case ships with remedies.preset = "quiet": plain WC-MPS is asked for.
             std::vector<std::string> keys{"particles.spacing=0.02", "time.end=1.2",
-                                          "eos.sound_speed=" + c0};
+                                          "eos.sound_speed=" + c0, "remedies.preset=none"};
             const auto s = run(load_case_file(zhou, keys), "zhou_c0_" + c0);
             if (c0 == "20" || c0 == "35") values["zhou_c0_" + c0] = stats(s, "P");
             if (c0 == "20") continue;
@@ -115,6 +120,10 @@ struct Runs {
                              "remedies.pnd_diffusion=0.6", "remedies.pnd_diffusion_walls=1",
                              "remedies.shifting=2", "remedies.corrected_gradient=true"});
             balanced35.push_back(run(load_case_file(zhou, balanced), "balanced_c0_" + c0));
+            // The case as shipped (its quiet preset), at the same resolution and c0.
+            quiet35.push_back(run(load_case_file(zhou, {"particles.spacing=0.02", "time.end=1.2",
+                                                        "eos.sound_speed=" + c0}),
+                                  "quiet_c0_" + c0));
         }
         values["still_tank"] =
             stats(run(load_case_text(kStill, "still", ".", {"time.end=1.5"}), "still"), "bottom");
@@ -236,6 +245,30 @@ TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
     EXPECT_LE(std::abs(peak_bal), std::abs(peak_plain));
     EXPECT_LT(h1_bal, 1.1 * h1_plain);
     EXPECT_LT(h2_bal, 1.1 * h2_plain);
+
+    // (g) The Zhou case's default, the quiet preset (the balanced remedy with the corrected
+    // gradient where det M > 0.9 of its lattice value, over the symmetric gradient), which at
+    // l0 = 0.01 m has 3.0x less noise than plain and smaller H1, H2, first-peak and pressure
+    // errors on ten runs (README), on the same five coarse runs: a third of plain's noise at
+    // 10 Hz (measured 0.0756 against 0.320 on the means, 4.2x; 0.069-0.092 per run with
+    // snapshots off), a first peak no lower than plain's (measured -0.260 against -0.477), and
+    // H1 and H2 no worse than plain's (measured 0.0142 / 0.0180 m against 0.0153 / 0.0201: a
+    // margin of 7 and 10 %). A preset that stops quieting, damps the impact or slows the surge
+    // fails.
+    double noise_q = 0, peak_q = 0, h1_q = 0, h2_q = 0;
+    for (const auto& q : runs().quiet35) {
+        noise_q += stat(q, "P", 10, "noise_rms");
+        peak_q += q["errors"]["P"]["first_peak_error_rel"].get<double>();
+        h1_q += q["errors"]["H1"]["rmse"].get<double>();
+        h2_q += q["errors"]["H2"]["rmse"].get<double>();
+    }
+    std::cout << "quiet preset, sums of five: noise " << noise_q << " (plain " << noise_plain
+              << "), first peak " << peak_q << " (" << peak_plain << "), H1 " << h1_q << " ("
+              << h1_plain << "), H2 " << h2_q << " (" << h2_plain << ")\n";
+    EXPECT_LT(noise_q, noise_plain / 3);
+    EXPECT_LE(std::abs(peak_q), std::abs(peak_plain));
+    EXPECT_LE(h1_q, h1_plain);
+    EXPECT_LE(h2_q, h2_plain);
 }
 
 }  // namespace wcmps

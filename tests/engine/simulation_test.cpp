@@ -199,6 +199,25 @@ TEST(StillTank, WallsOwnPndDiffusionKeepsHydrostatics) {
     expect_continuity_hydrostatics(r);
 }
 
+// remedies.preset = "quiet" (the Zhou case's default: continuity PND 0.6 with the walls' delta
+// 1, shifting 2, the corrected gradient over the symmetric gradient) must hold a still tank
+// closer to hydrostatic than plain WC-MPS. Measured: RMS departure 0.0127 of rho0 g H, time-
+// averaged over 1.0-1.5 s (plain 0.025, the continuity PND alone 0.005-0.006: shifting and the
+// corrected gradient keep the particles moving, 0.15 J/m of kinetic energy over 20 s); bound
+// 0.02, which a doubling fails and plain fails. Mean ratio 1.013 (within 2 %), top row averaged
+// over 1.0-1.5 s 0.2948 m (within 3/4 l0 of its start). Over 20 s (README, "The quiet preset")
+// the RMS departure is 0.026 in the case's own measure (plain 0.087) and the wall heights stay
+// at 0.286-0.291 m.
+TEST(StillTank, QuietPresetKeepsHydrostatics) {
+    const StillTankResult r = still_tank({"remedies.preset=quiet"});
+    const Real H = 0.3, l0 = 0.01;
+    ASSERT_GT(r.samples, 800);
+    EXPECT_LT(r.rms, 0.02) << "RMS departure from hydrostatics";
+    EXPECT_NEAR(r.ratio, 1.0, 0.02) << "mean pressure / hydrostatic";
+    EXPECT_NEAR(r.top_mean, H - l0 / 2, 0.75 * l0) << "free surface drifted";
+    EXPECT_EQ(r.fluid, 1200);
+}
+
 // remedies.wall_pressure = "fluid": the wall layer reads the fluid's pressure (Shepard mean,
 // hydrostatically corrected) instead of its own number density. The walls must still hold the
 // water (no particle lost, surface within half a spacing of H), and the side-wall particles,
@@ -244,7 +263,8 @@ TEST(StillTank, WallPressureFromTheFluidHoldsTheWaterAndReadsHydrostatic) {
 // dissipates energy: kinetic + potential energy may not grow (the scheme has no energy source;
 // 0.5 % allows for the weak compressibility's elastic energy).
 TEST(CoarseDamBreak, ConservesParticlesAndMassAndStaysBounded) {
-    CaseConfig c = load_case_file(zhou_path(), {"particles.spacing=0.02", "time.end=1.2"});
+    CaseConfig c = load_case_file(
+        zhou_path(), {"particles.spacing=0.02", "time.end=1.2", "remedies.preset=none"});
     Simulation sim(c);
     const Index n_fluid = sim.count(Kind::Fluid);
     EXPECT_EQ(n_fluid, 60 * 30);
@@ -332,14 +352,16 @@ TEST(Escape, WallFaceCollisionKeepsAParticleShotAtTheWallInside) {
 }
 
 // Gather-form kernels and a stable counting sort: a whole run gives bitwise the same particles
-// on 1 and 2 threads, plain and with the remedies on (the corrected gradient's element-wise
-// loop differed in the last bit before its products were written as explicit fma).
+// on 1 and 2 threads, plain, with the remedies on and with the quiet preset (the corrected
+// gradient's element-wise loop differed in the last bit before its products were written as
+// explicit fma).
 TEST(Threads, WholeRunIsIndependentOfTheThreadCount) {
     const std::vector<std::vector<std::string>> variants{
-        {},
-        {"remedies.pnd=continuity", "remedies.pnd_walls=true", "remedies.pnd_diffusion=0.6",
-         "remedies.pnd_diffusion_walls=1", "remedies.shifting=2",
-         "remedies.corrected_gradient=true"}};
+        {"remedies.preset=none"},
+        {"remedies.preset=none", "remedies.pnd=continuity", "remedies.pnd_walls=true",
+         "remedies.pnd_diffusion=0.6", "remedies.pnd_diffusion_walls=1", "remedies.shifting=2",
+         "remedies.corrected_gradient=true"},
+        {"remedies.preset=quiet"}};
     for (const auto& keys : variants) {
         auto all = keys;
         all.insert(all.end(), {"particles.spacing=0.03", "time.end=10"});
@@ -376,9 +398,10 @@ TEST(ContinuityPnd, KernelRateStaysWithTheParticlesWhereTheDivergenceDrifts) {
             sim.step();
     };
     auto config = [](const std::string& rate) {
-        return load_case_file(zhou_path(),
-                              {"particles.spacing=0.02", "time.end=0.5", "remedies.pnd=continuity",
-                               "remedies.pnd_diffusion=0", "remedies.pnd_rate=" + rate});
+        return load_case_file(
+            zhou_path(),
+            {"particles.spacing=0.02", "time.end=0.5", "remedies.preset=none",
+             "remedies.pnd=continuity", "remedies.pnd_diffusion=0", "remedies.pnd_rate=" + rate});
     };
     {
         const CaseConfig c = config("kernel");

@@ -29,7 +29,10 @@ std::string zhou_path() {
 }
 
 std::vector<std::string> coarse(std::vector<std::string> more) {
-    std::vector<std::string> s{"particles.spacing=0.02", "output.snapshots=false"};
+    // Plain WC-MPS (the Zhou case ships with remedies.preset = "quiet"): the stability maps
+    // are those of the paper's scheme.
+    std::vector<std::string> s{"particles.spacing=0.02", "output.snapshots=false",
+                               "remedies.preset=none"};
     s.insert(s.end(), more.begin(), more.end());
     return s;
 }
