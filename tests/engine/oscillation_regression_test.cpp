@@ -129,6 +129,22 @@ struct Runs {
             stats(run(load_case_text(kStill, "still", ".", {"time.end=1.5"}), "still"), "bottom");
     }
 };
+/// Sums over a set of runs of the measures checks (e) to (g) compare: the noise at 10 Hz, the
+/// first-peak error and the H1 and H2 RMSE.
+struct Sums {
+    double noise = 0, peak = 0, h1 = 0, h2 = 0;
+};
+Sums sums(const std::vector<nlohmann::json>& set) {
+    Sums m;
+    for (const auto& s : set) {
+        m.noise += stat(s, "P", 10, "noise_rms");
+        m.peak += s["errors"]["P"]["first_peak_error_rel"].get<double>();
+        m.h1 += s["errors"]["H1"]["rmse"].get<double>();
+        m.h2 += s["errors"]["H2"]["rmse"].get<double>();
+    }
+    return m;
+}
+
 const Runs& runs() {
     static const Runs r;
     return r;
@@ -211,14 +227,9 @@ TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
     // bound fails if the remedy stops quieting (plain's noise is 3x the bound; without the PND
     // diffusion the noise is 4x plain's: 0.53 against 0.12 at l0 = 0.01 m, README) or if it
     // quiets by damping (the damped signal of (c), -0.695, fails the first-peak bound).
-    double noise_plain = 0, noise_remedy = 0, peak_remedy = 0;
-    for (std::size_t k = 0; k < runs().remedy35.size(); ++k) {
-        noise_plain += stat(runs().zhou35[k], "P", 10, "noise_rms");
-        noise_remedy += stat(runs().remedy35[k], "P", 10, "noise_rms");
-        peak_remedy += runs().remedy35[k]["errors"]["P"]["first_peak_error_rel"].get<double>();
-    }
-    EXPECT_LT(noise_remedy, noise_plain / 3);
-    EXPECT_LT(std::abs(peak_remedy / static_cast<double>(runs().remedy35.size())), 0.62);
+    const Sums plain = sums(runs().zhou35), remedy = sums(runs().remedy35);
+    EXPECT_LT(remedy.noise, plain.noise / 3);
+    EXPECT_LT(std::abs(remedy.peak / static_cast<double>(runs().remedy35.size())), 0.62);
 
     // (f) The balanced remedy (continuity 0.6, the walls' delta 1 + shifting 2 + corrected
     // gradient), which at l0 = 0.01 m wins on noise and on every accuracy measure against
@@ -228,23 +239,11 @@ TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
     // and H1 and H2 no worse than plain's within 10 % (measured 0.0148 / 0.0197 m against
     // 0.0153 / 0.0201, standard errors 0.0005 / 0.0003: the margin is two of them on H1; to
     // t = 1.2 s the depths hold the surge, not the reflected bore).
-    double noise_bal = 0, peak_bal = 0, peak_plain = 0, h1_bal = 0, h1_plain = 0, h2_bal = 0,
-           h2_plain = 0;
-    for (std::size_t k = 0; k < runs().balanced35.size(); ++k) {
-        const auto& b = runs().balanced35[k];
-        const auto& p = runs().zhou35[k];
-        noise_bal += stat(b, "P", 10, "noise_rms");
-        peak_bal += b["errors"]["P"]["first_peak_error_rel"].get<double>();
-        peak_plain += p["errors"]["P"]["first_peak_error_rel"].get<double>();
-        h1_bal += b["errors"]["H1"]["rmse"].get<double>();
-        h1_plain += p["errors"]["H1"]["rmse"].get<double>();
-        h2_bal += b["errors"]["H2"]["rmse"].get<double>();
-        h2_plain += p["errors"]["H2"]["rmse"].get<double>();
-    }
-    EXPECT_LT(noise_bal, noise_plain / 3);
-    EXPECT_LE(std::abs(peak_bal), std::abs(peak_plain));
-    EXPECT_LT(h1_bal, 1.1 * h1_plain);
-    EXPECT_LT(h2_bal, 1.1 * h2_plain);
+    const Sums bal = sums(runs().balanced35);
+    EXPECT_LT(bal.noise, plain.noise / 3);
+    EXPECT_LE(std::abs(bal.peak), std::abs(plain.peak));
+    EXPECT_LT(bal.h1, 1.1 * plain.h1);
+    EXPECT_LT(bal.h2, 1.1 * plain.h2);
 
     // (g) The Zhou case's default, the quiet preset (the balanced remedy with the corrected
     // gradient where det M > 0.9 of its lattice value, over the symmetric gradient), which at
@@ -255,20 +254,14 @@ TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
     // H1 and H2 no worse than plain's (measured 0.0142 / 0.0180 m against 0.0153 / 0.0201: a
     // margin of 7 and 10 %). A preset that stops quieting, damps the impact or slows the surge
     // fails.
-    double noise_q = 0, peak_q = 0, h1_q = 0, h2_q = 0;
-    for (const auto& q : runs().quiet35) {
-        noise_q += stat(q, "P", 10, "noise_rms");
-        peak_q += q["errors"]["P"]["first_peak_error_rel"].get<double>();
-        h1_q += q["errors"]["H1"]["rmse"].get<double>();
-        h2_q += q["errors"]["H2"]["rmse"].get<double>();
-    }
-    std::cout << "quiet preset, sums of five: noise " << noise_q << " (plain " << noise_plain
-              << "), first peak " << peak_q << " (" << peak_plain << "), H1 " << h1_q << " ("
-              << h1_plain << "), H2 " << h2_q << " (" << h2_plain << ")\n";
-    EXPECT_LT(noise_q, noise_plain / 3);
-    EXPECT_LE(std::abs(peak_q), std::abs(peak_plain));
-    EXPECT_LE(h1_q, h1_plain);
-    EXPECT_LE(h2_q, h2_plain);
+    const Sums q = sums(runs().quiet35);
+    std::cout << "quiet preset, sums of five: noise " << q.noise << " (plain " << plain.noise
+              << "), first peak " << q.peak << " (" << plain.peak << "), H1 " << q.h1 << " ("
+              << plain.h1 << "), H2 " << q.h2 << " (" << plain.h2 << ")\n";
+    EXPECT_LT(q.noise, plain.noise / 3);
+    EXPECT_LE(std::abs(q.peak), std::abs(plain.peak));
+    EXPECT_LE(q.h1, plain.h1);
+    EXPECT_LE(q.h2, plain.h2);
 }
 
 }  // namespace wcmps

@@ -149,12 +149,13 @@ StillTankResult still_tank(std::vector<std::string> keys) {
 }
 
 /// The bounds of the continuity-PND still tanks below (their comments give the measured
-/// values): RMS departure under 0.01 of rho0 g H, mean pressure within 2 %, the top row
-/// averaged over 1.0-1.5 s within 3/4 l0 of its start, no particle lost.
-void expect_continuity_hydrostatics(const StillTankResult& r) {
+/// values): RMS departure under rms_max of rho0 g H (0.01 for the continuity PND alone),
+/// mean pressure within 2 %, the top row averaged over 1.0-1.5 s within 3/4 l0 of its start,
+/// no particle lost.
+void expect_continuity_hydrostatics(const StillTankResult& r, Real rms_max = 0.01) {
     const Real H = 0.3, l0 = 0.01;
     ASSERT_GT(r.samples, 800);
-    EXPECT_LT(r.rms, 0.01) << "RMS departure from hydrostatics";
+    EXPECT_LT(r.rms, rms_max) << "RMS departure from hydrostatics";
     EXPECT_NEAR(r.ratio, 1.0, 0.02) << "mean pressure / hydrostatic";
     EXPECT_NEAR(r.top_mean, H - l0 / 2, 0.75 * l0) << "free surface drifted";
     EXPECT_EQ(r.fluid, 1200);
@@ -209,13 +210,7 @@ TEST(StillTank, WallsOwnPndDiffusionKeepsHydrostatics) {
 // the RMS departure is 0.026 in the case's own measure (plain 0.087) and the wall heights stay
 // at 0.286-0.291 m.
 TEST(StillTank, QuietPresetKeepsHydrostatics) {
-    const StillTankResult r = still_tank({"remedies.preset=quiet"});
-    const Real H = 0.3, l0 = 0.01;
-    ASSERT_GT(r.samples, 800);
-    EXPECT_LT(r.rms, 0.02) << "RMS departure from hydrostatics";
-    EXPECT_NEAR(r.ratio, 1.0, 0.02) << "mean pressure / hydrostatic";
-    EXPECT_NEAR(r.top_mean, H - l0 / 2, 0.75 * l0) << "free surface drifted";
-    EXPECT_EQ(r.fluid, 1200);
+    expect_continuity_hydrostatics(still_tank({"remedies.preset=quiet"}), 0.02);
 }
 
 // remedies.wall_pressure = "fluid": the wall layer reads the fluid's pressure (Shepard mean,
