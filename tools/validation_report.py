@@ -13,6 +13,7 @@ import json
 import math
 import os
 import sys
+import tomllib
 
 import matplotlib
 
@@ -238,7 +239,88 @@ def plot_profiles(runs, fam, out, fname, title):
     return fname
 
 
-def bore_delay(out, gate, instant, xs=(1.0, 1.5, 2.0)):
+def ritter_discharge(x, t, x0, h0, g):
+    """Ritter (1892) discharge per unit width q = h u at x, t for a dry-bed release of depth h0 at
+    x0 [m^2/s]: u = 2/3 (c0 + xi), h = (2 c0 - xi)^2 / (9 g), xi = (x - x0)/t, in the fan
+    -c0 < xi < 2 c0 (method.md; engine/shallow_water.cpp), 0 upstream of the fan's head."""
+    c0 = math.sqrt(g * h0)
+    xi = (x - x0) / t
+    if xi <= -c0:
+        return 0.0
+    xi = min(xi, 2 * c0)
+    return 2.0 / 3.0 * (c0 + xi) * (2 * c0 - xi) ** 2 / (9 * g)
+
+
+def gauge_discharge(run_dir):
+    """Discharge through the velocity gauge of a LaRocque run from a mass balance: the fluid
+    volume upstream of the gauge, N l0^2 per unit width (a particle's mass over rho0) in each
+    snapshot, and q = -dV/dt by central differences [m^2/s]. Independent of the velocity probe:
+    it checks that the probe's depth-averaged velocity deficit against Ritter is the flow's.
+    Returns (t, q, q_ritter, T = t sqrt(g/H)) or None without snapshots."""
+    with open(os.path.join(run_dir, "case.toml"), "rb") as f:
+        c = tomllib.load(f)
+    snaps = sorted(glob.glob(os.path.join(run_dir, "snapshots", "snap_*.h5")))
+    if len(snaps) < 3:
+        return None
+    xg = c["probes"]["velocity"]["x"]
+    x0 = c["water"]["reservoir"]["x_max"]
+    h0 = c["water"]["reservoir"]["y_max"] - c["water"]["reservoir"]["y_min"]
+    g = c["physics"]["gravity"]
+    l0 = c["particles"]["spacing"]
+    ts, vs = [], []
+    for s in snaps:
+        with h5py.File(s, "r") as h:
+            kind = h["kind"][:]
+            x = h["x"][:]
+            ts.append(float(h.attrs["time_s"]))
+            vs.append(np.count_nonzero((kind == 0) & (x < xg)) * l0 * l0)
+    ts, vs = np.array(ts), np.array(vs)
+    t = ts[1:-1]
+    q = -(vs[2:] - vs[:-2]) / (ts[2:] - ts[:-2])
+    qr = np.array([ritter_discharge(xg, tt, x0, h0, g) for tt in t])
+    return t, q, qr, t * math.sqrt(g / h0)
+
+
+def larocque_discharge(runs, out, fname):
+    """Table rows and a plot of the gauge discharge against Ritter for every LaRocque run."""
+    names = sorted((n for n in runs if split_family(family(n))[0].startswith("larocque")),
+                   key=lambda n: (family(n), -runs[n]["derived"]["l0_m"]))
+    series = {}
+    for n in names:
+        d = gauge_discharge(os.path.join(out, n))
+        if d is not None:
+            series[n] = d
+    if not series:
+        return None, []
+    rows = []
+    for n, (t, q, qr, _) in series.items():
+        case, m = split_family(family(n))
+        prof = runs[n].get("errors", {}).get("velocity", {}).get("times", [])
+        for tp in [p["t_s"] for p in prof]:
+            k = np.argmin(abs(t - tp))
+            if abs(t[k] - tp) < 1e-6 and qr[k] > 0:
+                rows.append(f"| {case} | {METHOD_NAMES.get(m, m)} | {runs[n]['derived']['l0_m']:.4g} "
+                            f"| {tp:g} | {q[k]:.4f} | {qr[k]:.4f} | {q[k] / qr[k] - 1:+.1%} |")
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for n, (t, q, qr, tt) in series.items():
+        case, m = split_family(family(n))
+        ok = qr > 0.5 * qr.max()  # not the fan's head, where q_Ritter -> 0
+        ax.plot(tt[ok], q[ok] / qr[ok], METHOD_STYLES.get(m, "-"), lw=1,
+                label=f"{case} {METHOD_NAMES.get(m, m)} l0 = {runs[n]['derived']['l0_m']:g}")
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.set_xlabel("T = t sqrt(g/H)")
+    ax.set_ylabel("q / q_Ritter at the velocity gauge")
+    ax.set_ylim(0.4, 1.2)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=6, ncol=2)
+    ax.set_title("LaRocque: discharge 30 cm upstream of the gate (mass balance)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, fname), dpi=110)
+    plt.close(fig)
+    return fname, rows
+
+
+def bore_delay(out, gate, instant, xs=(0.5, 0.6, 0.8, 1.0, 1.5, 2.0)):
     """Time by which the lifting gate delays the bore at positions xs [s]."""
     res = []
     for x in xs:
@@ -255,12 +337,11 @@ def bore_delay(out, gate, instant, xs=(1.0, 1.5, 2.0)):
 def plot_janosi(runs, out, fname):
     pairs = sorted({n.split("_l0_")[1] for n in runs if n.startswith("janosi_gate_l0_")},
                    key=float)
+    pairs = [l0 for l0 in pairs if f"janosi_instant_l0_{l0}" in runs]
     if not pairs:
-        return None, []
-    l0 = pairs[-1]
+        return None, {}
+    l0 = pairs[0]  # the finest resolution for the snapshots
     gate, inst = f"janosi_gate_l0_{l0}", f"janosi_instant_l0_{l0}"
-    if inst not in runs:
-        return None, []
     times = [0.1, 0.3, 0.6, 1.0]
     fig, axes = plt.subplots(len(times) + 1, 1, figsize=(11, 2.0 * len(times) + 3.5))
     for ax, t in zip(axes[:-1], times):
@@ -290,7 +371,8 @@ def plot_janosi(runs, out, fname):
     fig.tight_layout()
     fig.savefig(os.path.join(out, fname), dpi=110)
     plt.close(fig)
-    return fname, bore_delay(out, gate, inst)
+    return fname, {r: bore_delay(out, f"janosi_gate_l0_{r}", f"janosi_instant_l0_{r}")
+                   for r in pairs}
 
 
 def main():
@@ -419,18 +501,34 @@ def main():
         plot_profiles(runs, "larocque_h0.35", out, "larocque_h0.35.png",
                       "LaRocque et al. 2013, H = 0.35 m"),
     ]
+    dis, dis_rows = larocque_discharge(runs, out, "larocque_discharge.png")
+    figs.append(dis)
     jan, delay = plot_janosi(runs, out, "janosi.png")
     figs.append(jan)
     for f in figs:
         if f:
             lines += [f"![{f}]({f})", ""]
     if delay:
+        l0s = sorted(delay, key=float)
         lines += ["## Janosi 2004: the delay the lifting gate causes", "",
                   "Time by which the bore of the run with the gate lifted at 1.5 m/s reaches x later "
-                  "than with the gate removed at once (finest resolution):", "",
-                  "| x [m] | delay [s] |", "|---|---|"]
-        lines += [f"| {x:g} | {d:.3f} |" for x, d in delay]
+                  "than with the gate removed at once, at each resolution (the bore: where the "
+                  "depth crosses the mean of h1 and h2, probes.csv):", "",
+                  "| x [m] | " + " | ".join(f"delay [s], l0 = {r} m" for r in l0s) + " |",
+                  "|---|" + "---|" * len(l0s)]
+        for k, (x, _) in enumerate(delay[l0s[0]]):
+            lines.append(f"| {x:g} | " + " | ".join(f"{delay[r][k][1]:+.3f}" for r in l0s) + " |")
         lines.append("")
+    if dis_rows:
+        lines += ["## LaRocque 2013: the discharge at the velocity gauge", "",
+                  "Discharge per unit width through the velocity gauge (30 cm upstream of the "
+                  "gate) from a mass balance: the fluid volume upstream of the gauge in the "
+                  "snapshots (N l0^2 per unit width), q = -dV/dt by central differences over "
+                  "two snapshot intervals. It does not use the velocity probe. A deficit here against Ritter is "
+                  "the flow's, and it explains the velocity RMSE: Ritter's fan is hydrostatic "
+                  "from t = 0, the released column first accelerates vertically.", "",
+                  "| case | method | l0 [m] | t [s] | q [m^2/s] | q Ritter [m^2/s] | q / q_Ritter - 1 |",
+                  "|---|---|---|---|---|---|---|"] + dis_rows + [""]
     with open(os.path.join(out, "validation.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     return 1 if failed else 0

@@ -88,14 +88,16 @@ TEST(Zhou1999, CoarseGaugesAndWallPressure) {
     EXPECT_EQ(s["run"]["particles_lost"], 0);
 }
 
-// l0 = 0.02 m to t = 1 s, against Ritter where it holds. Measured: surface 0.0162 m and
-// 0.0129 m at 0.5 and 1 s; velocity 0.125 and 0.088 m/s (a 0.25 m column of 13 layers: the
-// first 0.5 s are far from shallow-water, the profile has 3-5 layers). Ceiling for the surface:
-// 0.1 H. The velocity at 1 s is the scatter of those few layers: with c0 changed by 1e-4 m/s
-// (other rounding) it is 0.041-0.088 m/s over four runs (mean 0.070), and 0.037-0.060 (mean
-// 0.052) with sps.nut_gradient = "all", the form before 2026-12-13 (more bed friction now:
-// kernels/viscous.hpp). Its ceiling is 1.5x that mean, 0.105 m/s, the rule of the other three
-// (steady to 3 %, 1.5x their single values); the largest of the four runs is 0.088.
+// l0 = 0.02 m to t = 1 s, against Ritter where it holds, with the case's quiet preset. Six runs
+// with c0 + 0, 1e-4 ... 5e-4 m/s (other rounding) measured: surface 0.0153 (0.0148-0.0156) m
+// and 0.0122 (0.0119-0.0124) m at 0.5 and 1 s; velocity 0.168 (0.165-0.170) m/s at 0.5 s (a
+// 0.25 m column of 13 layers: the first 0.5 s are far from shallow water, cases/larocque_2013
+// README, "Why the velocity departs from Ritter") and 0.054 (0.040-0.077) m/s at 1 s, where
+// the profile has 3-5 layers and scatters. Plain WC-MPS (remedies.preset = none) in the same
+// six: 0.0165 / 0.0125 m, 0.127 / 0.094 (0.080-0.113) m/s. Ceiling for the surface: 0.1 H. The
+// bounds are those set for plain (1.5x its errors), which the preset's runs keep with margin
+// except the velocity at 0.5 s (0.18 against at most 0.170, steady to 3 %): a doubled error
+// fails each of them (0.105 at 1 s is below twice the six runs' mean, 0.108).
 TEST(LaRocque2013, CoarseSurfaceAndVelocityAgainstRitter) {
     const auto s = run(case_file("larocque_2013/case.toml"),
                        {"particles.spacing=0.02", "time.end=1.0", "probes.surface.times=[0.5, 1.0]",
