@@ -260,9 +260,10 @@ def gauge_discharge(run_dir):
     with open(os.path.join(run_dir, "case.toml"), "rb") as f:
         c = tomllib.load(f)
     snaps = sorted(glob.glob(os.path.join(run_dir, "snapshots", "snap_*.h5")))
-    if len(snaps) < 3:
+    gauge = c.get("probes", {}).get("velocity", {})
+    if len(snaps) < 3 or gauge.get("kind") != "velocity_profile":
         return None
-    xg = c["probes"]["velocity"]["x"]
+    xg = gauge["x"]
     x0 = c["water"]["reservoir"]["x_max"]
     h0 = c["water"]["reservoir"]["y_max"] - c["water"]["reservoir"]["y_min"]
     g = c["physics"]["gravity"]
