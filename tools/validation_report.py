@@ -5,7 +5,10 @@ tools/run_validation.sh writes.
 Usage: tools/validation_report.py RUNS_DIR
 
 Every error is read from the runs' summary.json (computed by the engine, engine/validation.cpp);
-this script only tabulates, fits the observed order of convergence and plots. Units: SI.
+this script tabulates, fits the observed order of convergence and plots. One diagnostic is
+computed here, from the snapshots: the LaRocque discharge at the velocity gauge (a mass balance)
+against Ritter's, an analysis of why the velocity errors stay large, not an error the engine
+reports. Units: SI.
 """
 import argparse
 import glob
@@ -294,20 +297,19 @@ def larocque_discharge(runs, out, fname):
     if not series:
         return None, []
     rows = []
-    for n, (t, q, qr, _) in series.items():
-        case, m = split_family(family(n))
-        prof = runs[n].get("errors", {}).get("velocity", {}).get("times", [])
-        for tp in [p["t_s"] for p in prof]:
-            k = np.argmin(abs(t - tp))
-            if abs(t[k] - tp) < 1e-6 and qr[k] > 0:
-                rows.append(f"| {case} | {METHOD_NAMES.get(m, m)} | {runs[n]['derived']['l0_m']:.4g} "
-                            f"| {tp:g} | {q[k]:.4f} | {qr[k]:.4f} | {q[k] / qr[k] - 1:+.1%} |")
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for n, (t, q, qr, tt) in series.items():
         case, m = split_family(family(n))
+        l0 = runs[n]["derived"]["l0_m"]
+        # Table: the velocity probe's times that are snapshot times.
+        for p in runs[n].get("errors", {}).get("velocity", {}).get("times", []):
+            k = np.argmin(abs(t - p["t_s"]))
+            if abs(t[k] - p["t_s"]) < 1e-6 and qr[k] > 0:
+                rows.append(f"| {case} | {METHOD_NAMES.get(m, m)} | {l0:.4g} | {p['t_s']:g} "
+                            f"| {q[k]:.4f} | {qr[k]:.4f} | {q[k] / qr[k] - 1:+.1%} |")
         ok = qr > 0.5 * qr.max()  # not the fan's head, where q_Ritter -> 0
         ax.plot(tt[ok], q[ok] / qr[ok], METHOD_STYLES.get(m, "-"), lw=1,
-                label=f"{case} {METHOD_NAMES.get(m, m)} l0 = {runs[n]['derived']['l0_m']:g}")
+                label=f"{case} {METHOD_NAMES.get(m, m)} l0 = {l0:g}")
     ax.axhline(1.0, color="k", lw=0.8)
     ax.set_xlabel("T = t sqrt(g/H)")
     ax.set_ylabel("q / q_Ritter at the velocity gauge")
