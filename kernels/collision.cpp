@@ -29,11 +29,17 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
     const Real c_fluid = Real(0.5) * (1 + restitution);
     const Real c_wall = 1 + restitution;
     long long pairs = 0;
+    // Both loops add nothing beyond reach2 (hit needs r2 < dc2 <= reach2): with many targets
+    // the blocks beyond it are culled (for_each_candidate_culled; about 1 block in 8 lies
+    // within reach = l0 by default). The boxes cost an O(n) pass (0.35 ns per particle), which
+    // a few flagged targets (a real step) would not repay: then the plain loop.
+    const bool culled = static_cast<long long>(count_i) * 64 >= static_cast<long long>(n);
+    const detail::BlockBoxes* bbp = culled ? &detail::block_boxes(x, y, n) : nullptr;
     // The pair count is summed per thread and added atomically: a reduction clause on the
     // parallel loop keeps GCC 12 from vectorising the inner block loop.
 #pragma omp parallel default(none)                                                              \
     firstprivate(count_i, listed, targets, x, y, u, v, kind, wall_nx, wall_ny, cells, distance, \
-                 dc2, reach2, c_fluid, c_wall, restitution, du, dv) shared(pairs)
+                 dc2, reach2, c_fluid, c_wall, restitution, du, dv, culled, bbp) shared(pairs)
     {
         long long mine = 0;
 #pragma omp for schedule(static)
@@ -46,49 +52,53 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
             const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
             // All accumulators are Real: mixing int and double reductions defeats the vectoriser.
             detail::Acc sx, sy, wx, wy, wv, cnt, nw, near;
+            auto visit = [&](auto&& body) __attribute__((always_inline)) {
+                if (culled)
+                    detail::for_each_candidate_culled(cells, *bbp, i, xi, yi, reach2, body);
+                else
+                    detail::for_each_candidate(cells, i, body);
+            };
             // Two block loops, pairs then wall faces: GCC 12 does not if-convert the two in one.
             // The first also sums a measure of the wall-layer particles within the wall-face
             // reach, so that the second runs only next to a wall (it finds no face elsewhere).
-            detail::for_each_candidate(
-                cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                    // Every load and operation is unconditional, then selected: no control flow.
-                    const Real xj = x[j], yj = y[j], uj = u[j], vj = v[j];
-                    // The kind as a double: int32 and double masks mixed in one block defeat the
-                    // vectoriser's if-conversion (and an int32 load halves its vector width).
-                    const Real kj = kind[j];
-                    const Real dx = xj - xi, dy = yj - yi;
-                    const Real r2 = dx * dx + dy * dy;
-                    const Real approach = (uj - ui) * dx + (vj - vi) * dy;  // v_n r_ij
-                    const bool hit = (r2 > Real(0)) & (r2 < dc2) & (approach < Real(0));
-                    // The kinds as numbers, not selects (GCC 12 if-converts no more of them in
-                    // this loop): (1 - kj)(2 - kj)/2 is 1 for fluid, 0 for wall and dummy, and
-                    // kj (2 - kj) is 1 for a wall-layer particle, 0 for fluid and dummy.
-                    const Real fluid = Real(0.5) * (Real(1) - kj) * (Real(2) - kj);
-                    const Real c = c_wall + (c_fluid - c_wall) * fluid;
-                    const Real hitf = hit ? Real(1) : Real(0);
-                    const Real q = hitf * c * approach / std::max(r2, kTiny);
-                    sx.v[l] += q * dx;
-                    sy.v[l] += q * dy;
-                    cnt.v[l] += hitf;
-                    // Wall-layer neighbours within the wall-face reach.
-                    near.v[l] += kj * (Real(2) - kj) * std::max(Real(0), reach2 - r2);
-                });
+            visit([&](Index j, int l) __attribute__((always_inline)) {
+                // Every load and operation is unconditional, then selected: no control flow.
+                const Real xj = x[j], yj = y[j], uj = u[j], vj = v[j];
+                // The kind as a double: int32 and double masks mixed in one block defeat the
+                // vectoriser's if-conversion (and an int32 load halves its vector width).
+                const Real kj = kind[j];
+                const Real dx = xj - xi, dy = yj - yi;
+                const Real r2 = dx * dx + dy * dy;
+                const Real approach = (uj - ui) * dx + (vj - vi) * dy;  // v_n r_ij
+                const bool hit = (r2 > Real(0)) & (r2 < dc2) & (approach < Real(0));
+                // The kinds as numbers, not selects (GCC 12 if-converts no more of them in
+                // this loop): (1 - kj)(2 - kj)/2 is 1 for fluid, 0 for wall and dummy, and
+                // kj (2 - kj) is 1 for a wall-layer particle, 0 for fluid and dummy.
+                const Real fluid = Real(0.5) * (Real(1) - kj) * (Real(2) - kj);
+                const Real c = c_wall + (c_fluid - c_wall) * fluid;
+                const Real hitf = hit ? Real(1) : Real(0);
+                const Real q = hitf * c * approach / std::max(r2, kTiny);
+                sx.v[l] += q * dx;
+                sy.v[l] += q * dy;
+                cnt.v[l] += hitf;
+                // Wall-layer neighbours within the wall-face reach.
+                near.v[l] += kj * (Real(2) - kj) * std::max(Real(0), reach2 - r2);
+            });
             if (near.sum() > 0)
-                detail::for_each_candidate(
-                    cells, i, [&](Index j, int l) __attribute__((always_inline)) {
-                        // Wall-face test: signed distance of i beyond the wall-layer line of j.
-                        const Real nxj = wall_nx[j], nyj = wall_ny[j], uj = u[j], vj = v[j];
-                        const Real kj = kind[j];
-                        const Real dx = x[j] - xi, dy = y[j] - yi;
-                        const Real r2 = dx * dx + dy * dy;
-                        const Real sn = -(dx * nxj + dy * nyj);
-                        const bool face = (kj == Real(kWall)) & (r2 < reach2) & (sn > -distance);
-                        const Real fm = face ? Real(1) : Real(0);
-                        wx.v[l] += fm * nxj;
-                        wy.v[l] += fm * nyj;
-                        wv.v[l] += fm * (uj * nxj + vj * nyj);
-                        nw.v[l] += fm;
-                    });
+                visit([&](Index j, int l) __attribute__((always_inline)) {
+                    // Wall-face test: signed distance of i beyond the wall-layer line of j.
+                    const Real nxj = wall_nx[j], nyj = wall_ny[j], uj = u[j], vj = v[j];
+                    const Real kj = kind[j];
+                    const Real dx = x[j] - xi, dy = y[j] - yi;
+                    const Real r2 = dx * dx + dy * dy;
+                    const Real sn = -(dx * nxj + dy * nyj);
+                    const bool face = (kj == Real(kWall)) & (r2 < reach2) & (sn > -distance);
+                    const Real fm = face ? Real(1) : Real(0);
+                    wx.v[l] += fm * nxj;
+                    wy.v[l] += fm * nyj;
+                    wv.v[l] += fm * (uj * nxj + vj * nyj);
+                    nw.v[l] += fm;
+                });
             Real ax = sx.sum(), ay = sy.sum(), count = cnt.sum();
             const Real wnx = wx.sum(), wny = wy.sum(), wvn = wv.sum(), nwall = nw.sum();
             if (nwall > 0) {

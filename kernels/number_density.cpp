@@ -57,8 +57,9 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
     constexpr bool kRate = kExtra == MomentsExtra::Rate;
     const Real* WCMPS_RESTRICT u = out.u;
     const Real* WCMPS_RESTRICT v = out.v;
-#pragma omp parallel for default(none) firstprivate(n, x, y, kind, cells, w, n_out, out, u, v) \
-    schedule(static)
+    const detail::BlockBoxes* bbp = &detail::block_boxes(x, y, n);
+#pragma omp parallel for default(none) \
+    firstprivate(n, x, y, kind, cells, w, n_out, out, u, v, bbp) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             n_out[i] = density_sum(i, x, y, cells, w);
@@ -70,8 +71,9 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
         const Real ui = kExtra != MomentsExtra::None ? u[i] : Real(0);
         const Real vi = kExtra != MomentsExtra::None ? v[i] : Real(0);
         detail::Acc nn, gx, gy, sxx, sxy, gux, guy, gvx, gvy, rate;
-        detail::for_each_candidate(
-            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+        // Blocks beyond re add exactly 0 to every sum (t = 0 there).
+        detail::for_each_candidate_culled(
+            cells, *bbp, i, xi, yi, w.re2, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 // The self pair is taken (terms_with_self: no compare or select per candidate)
                 // and adds exactly 1 to nn, subtracted below, and exactly 0 to every other
@@ -142,6 +144,8 @@ void wall_pnd_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
                    const CellListView& cells, const Weight& w, Real hydro_coef,
                    const Real* WCMPS_RESTRICT lgx, const Real* WCMPS_RESTRICT lgy,
                    Real* WCMPS_RESTRICT rate, Real* WCMPS_RESTRICT diff) {
+    // The plain loop: culling blocks (for_each_candidate_culled) would build the boxes of
+    // every particle for the few wall targets.
 #pragma omp parallel for default(none) firstprivate(n, x, y, u, v, kind, nc, cells, w, hydro_coef, \
                                                     lgx, lgy, rate, diff) schedule(static)
     for (Index i = 0; i < n; ++i) {
@@ -186,8 +190,9 @@ void renormalised_gradient(Index n, const Real* WCMPS_RESTRICT x, const Real* WC
                            const CellListView& cells, const Weight& w, Real max_kind, Real n0,
                            Real* WCMPS_RESTRICT gx, Real* WCMPS_RESTRICT gy) {
     const Real tiny = w.tiny_r2(), inv_n0 = 1 / n0;
+    const detail::BlockBoxes* bbp = &detail::block_boxes(x, y, n);
 #pragma omp parallel for default(none) \
-    firstprivate(n, x, y, kind, f, cells, w, max_kind, inv_n0, gx, gy, tiny) schedule(static)
+    firstprivate(n, x, y, kind, f, cells, w, max_kind, inv_n0, gx, gy, tiny, bbp) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] > max_kind) {
             gx[i] = gy[i] = 0;
@@ -195,8 +200,8 @@ void renormalised_gradient(Index n, const Real* WCMPS_RESTRICT x, const Real* WC
         }
         const Real xi = x[i], yi = y[i], fi = f[i];
         detail::Acc sx, sy, mxx, mxy, myy;
-        detail::for_each_candidate(
-            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+        detail::for_each_candidate_culled(
+            cells, *bbp, i, xi, yi, w.re2, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real r2 = dx * dx + dy * dy;
                 // self pair kept: every term carries dx or dy (weight.hpp, masked_with_self)

@@ -222,9 +222,11 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
         for (Index i = 0; i < n; ++i)
             q[i] = p[i] / nd[i];
     }
+    // Blocks beyond re add nothing: w = 0, the minimum and the flag test r2 < re^2 themselves.
+    const detail::BlockBoxes* bbp = &detail::block_boxes(x, y, n);
 #pragma omp parallel for default(none)                                                           \
     firstprivate(n, x, y, p, h_in, nd, kind, cells, w, coef, gx, gy, tiny, min_re2, kInf, near2, \
-                 h_out, near_flag, q) schedule(static)
+                 h_out, near_flag, q, bbp) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             gx[i] = 0;
@@ -244,8 +246,8 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
         // loads: 2-5 Real per candidate; out-of-range pairs get w = 0. The self pair is kept
         // (weight.hpp, masked_with_self): e is finite there and every sum multiplies it by dx or
         // dy, which are 0; the collision flag and the minimum test r2 themselves.
-        detail::for_each_candidate(
-            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+        detail::for_each_candidate_culled(
+            cells, *bbp, i, xi, yi, w.re2, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi, pj = p[j];
                 const Real r2 = dx * dx + dy * dy;
                 const Real e = w.masked_with_self(r2) / (r2 + tiny);

@@ -32,9 +32,10 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
     // Largest kind that takes part in the diffusion and in grad nu_t (fluid 0, wall 1, dummy 2).
     const Real kdiff = out.diffusion_walls ? Real(kWall) : Real(kFluid);
     const Real knut = out.nut_fluid_only ? Real(kFluid) : Real(kDummy);
+    const detail::BlockBoxes* bbp = &detail::block_boxes(x, y, n);
 #pragma omp parallel for default(none)                                                             \
     firstprivate(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, tiny, lgx, lgy, nut, kr, \
-                 nc, hc, ca, kdiff, knut) schedule(static)
+                 nc, hc, ca, kdiff, knut, bbp) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             out.lap_u[i] = out.lap_v[i] = 0;
@@ -50,8 +51,8 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
         const Real lxi = kDiff == 2 ? lgx[i] : Real(0), lyi = kDiff == 2 ? lgy[i] : Real(0);
         detail::Acc lu, lv, gxx, gsh, gyy, nx, ny, df, ax, ay;
         // loads: 4-5 Real per candidate, 6-8 accumulators.
-        detail::for_each_candidate(
-            cells, i, [&](Index j, int l) __attribute__((always_inline)) {
+        detail::for_each_candidate_culled(
+            cells, *bbp, i, xi, yi, w.re2, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real r2 = dx * dx + dy * dy;
                 // The self pair is not masked out: every term below carries du, dv, dn or

@@ -5,7 +5,7 @@ Usage: tools/bench_report.py BENCH.json OUT_DIR
 
 Writes OUT_DIR/bench.md (one row per kernel and size: time per particle [ns], particles/s,
 neighbour pairs/s, the rate relative to the number-density pass at the same size and thread
-count, and the 2-thread speed-up), OUT_DIR/bench_cost.png (time per particle-step against N,
+count, 1 and 2 threads, and the 2-thread speed-up), OUT_DIR/bench_cost.png (time per particle-step against N,
 2 threads, log-x: a flat line means the cost per particle does not grow with N) and
 OUT_DIR/bench_speedup.png (2-thread over 1-thread speed-up per kernel and size). The flatness
 check (cost from 1e4 to 1e6 within +-20 % of its mean) is printed per kernel.
@@ -25,6 +25,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 REFERENCE = "NumberDensity"  # the simplest neighbour pass
+# A kernel that visits only some targets is compared with the simplest pass over the same
+# targets (the same candidates and pairs): the walls' continuity-PND pass visits the wall layer.
+REFERENCES = {"WallPndRateAndDiffusion": "NumberDensityOfWalls"}
 
 
 def load(path):
@@ -69,28 +72,33 @@ def main():
           f"{ctx.get('num_cpus', '?')} CPUs at {ctx.get('mhz_per_cpu', '?')} MHz, "
           f"build {ctx.get('library_build_type', '?')}). Time per particle is the wall time of "
           "one pass over all particles divided by N; `vs ND` is the pair rate relative to the "
-          "number-density pass (the simplest neighbour pass) at the same N and thread count; "
-          "speed-up is 1-thread time over 2-thread time.", "",
+          "number-density pass (the simplest neighbour pass) at the same N and thread count, "
+          "over the same targets (the walls' pass against the number density of the wall "
+          "layer, NumberDensityOfWalls); speed-up is 1-thread time over 2-thread time.", "",
           "| kernel | N | ns/particle (1 thr) | ns/particle (2 thr) | M particles/s (2 thr) "
-          "| G pairs/s (2 thr) | vs ND (2 thr) | speed-up |",
-          "|---|---|---|---|---|---|---|---|"]
+          "| G pairs/s (2 thr) | vs ND (1 thr) | vs ND (2 thr) | speed-up |",
+          "|---|---|---|---|---|---|---|---|---|"]
     flat = []
     for k in kernels:
         for n in sizes:
             r1, r2 = by.get((k, n, 1)), by.get((k, n, 2))
             if not (r1 or r2):
                 continue
-            ref = by.get((REFERENCE, n, 2))
-            vs = ""
-            if r2 and ref and r2["pairs_per_s"] == r2["pairs_per_s"]:
-                vs = f"{r2['pairs_per_s'] / ref['pairs_per_s']:.2f}"
+            refk = REFERENCES.get(k.split(" [")[0], REFERENCE)
+
+            def vs_ref(r, threads):
+                ref = by.get((refk, n, threads))
+                if r and ref and r["pairs_per_s"] == r["pairs_per_s"]:
+                    return f"{r['pairs_per_s'] / ref['pairs_per_s']:.2f}"
+                return ""
+            vs1, vs = vs_ref(r1, 1), vs_ref(r2, 2)
             fmt = lambda r, key, s=1.0, p=2: f"{r[key] * s:.{p}f}" if r else ""  # noqa: E731
             sp = f"{r1['t'] / r2['t']:.2f}" if (r1 and r2) else ""
             pairs = fmt(r2, "pairs_per_s", 1e-9) if r2 and r2["pairs_per_s"] == r2[
                 "pairs_per_s"] else ""
             md.append(f"| {k} | {n:.0e} | {fmt(r1, 'ns_per_particle', 1, 1)} | "
                       f"{fmt(r2, 'ns_per_particle', 1, 1)} | {fmt(r2, 'particles_per_s', 1e-6)} | "
-                      f"{pairs} | {vs} | {sp} |")
+                      f"{pairs} | {vs1} | {vs} | {sp} |")
         costs = [by[(k, n, 2)]["ns_per_particle"] for n in sizes
                  if 1e4 <= n <= 1e6 and (k, n, 2) in by]
         if len(costs) >= 2:

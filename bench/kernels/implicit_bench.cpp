@@ -75,13 +75,16 @@ static void BM_PpeSolve(benchmark::State& state) {
 }
 
 static void BM_IisphJacobiSweep(benchmark::State& state) {
-    Block b(static_cast<Index>(state.range(0)), Order::Morton);
+    // Cells of the support 2h = 2 l0 plus the skin 0.1 l0, as the engine builds them for IISPH
+    // (Simulation: re = 2h, cell = re + 0.1 l0); cells of 4.2 l0 would give each particle 4x
+    // the candidates it has in a run.
+    Block b(static_cast<Index>(state.range(0)), Order::Morton, 2.1);
     Threads t(static_cast<int>(state.range(1)));
     const kernels::iisph::CubicSpline2D w(b.l0);
     kernels::iisph::Params prm;
     prm.mass = kernels::iisph::calibrated_mass(b.l0, b.l0, 1000);
     prm.dt = 1e-3;
-    prm.cell_size = 4.2 * b.l0;
+    prm.cell_size = 2.1 * b.l0;
     prm.boundary_force_factor = 2;
     const auto n = static_cast<std::size_t>(b.size());
     std::vector<Real> vb(n), rho(n), dx(n), dy(n), radv(n), aii(n), sx(n), sy(n), err(n), p(n),

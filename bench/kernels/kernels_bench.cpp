@@ -3,6 +3,7 @@
 // threads (issue 5). The number-density pass is the reference: the simplest neighbour pass.
 #include "bench/support/fixtures.hpp"
 #include "kernels/collision.hpp"
+#include "kernels/detail/neighbor_blocks.hpp"
 #include "kernels/kinds.hpp"
 #include "kernels/number_density.hpp"
 #include "kernels/pressure.hpp"
@@ -36,6 +37,57 @@ static void BM_NumberDensity(benchmark::State& state) {
         benchmark::ClobberMemory();
     }
     set_rates(state, b.size(), b.pairs());
+}
+
+static void BM_NumberDensityOfWalls(benchmark::State& state) {
+    // The simplest pass over the wall targets only: the reference of the walls' continuity
+    // PND pass (BM_WallPndRateAndDiffusion visits the same targets and candidates).
+    Block& b = block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    for (auto _ : state) {
+        kernels::number_density_of_kind(b.size(), b.x(), b.y(), b.kind(), kWall, b.cells.view(),
+                                        b.w, b.out_a.data());
+        benchmark::ClobberMemory();
+    }
+    set_rates(state, static_cast<double>(std::count(b.kind(), b.kind() + b.size(), kWall)),
+              b.pairs(kWall));
+}
+
+static void BM_CandidateBlocks(benchmark::State& state) {
+    // Not a timing: what the culled block loop (kernels/detail/neighbor_blocks.hpp) can skip.
+    // Per particle, the 8-candidate blocks of its stencil, the share of them with no lane
+    // within re, and the share that the bounding-box test keeps.
+    Block& b = block(state);
+    const CellListView v = b.cells.view();
+    const kernels::detail::BlockBoxes& bb = kernels::detail::block_boxes(b.x(), b.y(), b.size());
+    double blocks = 0, empty = 0, kept = 0, candidates = 0, within = 0;
+    for (Index i = 0; i < b.size(); ++i) {
+        const Real xi = b.x()[i], yi = b.y()[i];
+        for (const IndexRange r : v.stencil(i))
+            for (Index j0 = r.begin; j0 + 8 <= r.end; j0 += 8) {
+                int any = 0;
+                for (Index j = j0; j < j0 + 8; ++j) {
+                    const Real dx = b.x()[j] - xi, dy = b.y()[j] - yi;
+                    const bool in = dx * dx + dy * dy < b.w.re2;
+                    any |= in;
+                    within += in;
+                }
+                const auto k = static_cast<std::size_t>(j0 / 8);
+                const Real ex = std::max({bb.x0[k] - xi, xi - bb.x1[k], Real(0)});
+                const Real ey = std::max({bb.y0[k] - yi, yi - bb.y1[k], Real(0)});
+                kept += ex * ex + ey * ey < b.w.re2;
+                blocks += 1;
+                empty += !any;
+                candidates += 8;
+            }
+    }
+    for (auto _ : state)
+        benchmark::DoNotOptimize(blocks);
+    state.counters["blocks_per_particle"] = blocks / b.size();
+    state.counters["candidates_per_particle"] = candidates / b.size();
+    state.counters["within_re_per_particle"] = within / b.size();
+    state.counters["empty_block_share"] = empty / blocks;
+    state.counters["box_kept_share"] = kept / blocks;
 }
 
 static void BM_NumberDensityMoments(benchmark::State& state) {
@@ -271,6 +323,8 @@ BENCHMARK(BM_NumberDensityMoments)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 WCMPS_KERNEL_BENCH(BM_RenormalisedGradient);
+WCMPS_KERNEL_BENCH(BM_NumberDensityOfWalls);
+BENCHMARK(BM_CandidateBlocks)->Arg(100000)->Iterations(1);
 WCMPS_KERNEL_BENCH(BM_WallPndRateAndDiffusion);
 BENCHMARK(BM_PressureGradient)
     ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1, 2, 3, 4, 5}})

@@ -34,8 +34,9 @@ struct Block {
     CellList cells;
     std::vector<Real> out_a, out_b, out_c, out_d, out_e, out_f, out_g, out_h;
 
-    /// About n particles: a square block of fluid over 4 floor layers.
-    Block(Index n, Order order) {
+    /// About n particles: a square block of fluid over 4 floor layers, with cells of
+    /// `cell_over_l0` l0 (4.2: re = 4 l0 and a skin; the engine's WC-MPS cells are 4.1 l0).
+    Block(Index n, Order order, Real cell_over_l0 = 4.2) {
         const auto side = static_cast<Index>(std::sqrt(static_cast<double>(n)));
         const Index ny = side, nx = std::max<Index>(1, n / side);
         std::mt19937 rng(12345);
@@ -58,7 +59,7 @@ struct Block {
         const auto lat = kernels::square_lattice_constants(w, l0);
         n0 = lat.n0;
         lambda = lat.lambda;
-        grid = CellGrid(-l0, -5 * l0, (nx + 1) * l0, (ny + 1) * l0, 4.2 * l0,
+        grid = CellGrid(-l0, -5 * l0, (nx + 1) * l0, (ny + 1) * l0, cell_over_l0 * l0,
                         order == Order::RowMajor ? CellOrder::RowMajor : CellOrder::Morton);
         if (order == Order::Random) {
             // Shuffle, then build cell ranges without sorting: the "unsorted" baseline keeps

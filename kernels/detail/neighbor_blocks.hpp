@@ -10,6 +10,15 @@
 #include "engine/cell_list.hpp"
 #include "engine/types.hpp"
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace wcmps::kernels::detail {
 
 inline constexpr int kLanes = static_cast<int>(kRangeAlignment);
@@ -40,6 +49,111 @@ inline __attribute__((always_inline)) void for_each_candidate(const CellListView
         for (Index j = j0; j < r.end; ++j)
             body(j, 0);
     }
+}
+
+/// Bounding boxes of the blocks [kLanes b, kLanes b + kLanes) of consecutive particles [m],
+/// for for_each_candidate_culled.
+struct BlockBoxes {
+    std::vector<Real> x0, x1, y0, y1;
+    std::uint64_t generation = 0;  ///< unique per build (the stencil caches key on it)
+    void build(const Real* x, const Real* y, Index n);
+};
+
+/// The boxes of x, y (n particles) in a scratch of the calling thread, rebuilt at every call:
+/// a kernel computes them from the very positions it is given (an O(n) pass, about 1 % of a
+/// neighbour pass), so they can never be stale.
+const BlockBoxes& block_boxes(const Real* x, const Real* y, Index n);
+
+/// The whole blocks of one cell's stencil with their boxes packed contiguously, and the
+/// leftovers at the array end: shared by the targets of that cell (they are consecutive in
+/// the sorted order), one per thread.
+struct StencilBlocks {
+    std::uint64_t generation = 0;
+    Index cell = -1;
+    int nblocks = 0;
+    std::vector<Index> block;            ///< first particle of each whole block, ascending
+    std::vector<Real> x0, x1, y0, y1;    ///< their boxes
+    std::vector<Index> kept;             ///< scratch: the kept blocks of one target
+    Index tail_begin = 0, tail_end = 0;  ///< leftover candidates (end of the arrays)
+    void load(const CellListView& cells, const BlockBoxes& bb, Index c);
+};
+
+/// As for_each_candidate, but the body runs only for the blocks whose bounding box comes
+/// within sqrt(reach2) of (xi, yi): a block beyond cannot hold a neighbour within the reach.
+///
+/// Why: a 3 x 3 stencil of cells of 4.2 l0 holds about 186 candidates (23 blocks) per
+/// particle, of which 47 lie within re = 4 l0; 49 % of the blocks have no lane within re and
+/// their boxes put 39 % of them beyond (bench fixture, 10^5 particles). The test takes one
+/// vector pass per 8 blocks of the cell's packed stencil (4 loads, a distance, a compare and
+/// a compress of the block indices). That pays for a body of 20-40 vector operations
+/// (viscous, SPS, gradients, moments), not for the number density's 12: its plain loop stays
+/// faster (bench/README.md).
+///
+/// Results are bit-identical to for_each_candidate for bodies that add exactly 0 beyond the
+/// reach (every kernel's weight is 0 there): a skipped block added +0 or -0 to each lane,
+/// which leaves a sum unchanged, and the kept blocks keep their order. A NaN target keeps
+/// every block (the unordered compare), so its sums stay NaN.
+template <class Body>
+inline __attribute__((always_inline)) void for_each_candidate_culled(const CellListView& cells,
+                                                                     const BlockBoxes& bb, Index i,
+                                                                     Real xi, Real yi, Real reach2,
+                                                                     Body&& body) {
+    static thread_local StencilBlocks sb;
+    const Index c = cells.cell_of[i];
+    if (c != sb.cell || sb.generation != bb.generation) sb.load(cells, bb, c);
+    const Real* WCMPS_RESTRICT bx0 = sb.x0.data();
+    const Real* WCMPS_RESTRICT bx1 = sb.x1.data();
+    const Real* WCMPS_RESTRICT by0 = sb.y0.data();
+    const Real* WCMPS_RESTRICT by1 = sb.y1.data();
+    const Index* WCMPS_RESTRICT blk = sb.block.data();
+    Index* WCMPS_RESTRICT lst = sb.kept.data();
+    const int nb = sb.nblocks;
+    int cnt = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    // Eight boxes at once; the indices of the kept blocks are packed to the front of lst + cnt
+    // (a register compress: the memory form is slow on AMD Zen 4).
+    const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vr = _mm512_set1_pd(reach2);
+    const __m512d zero = _mm512_setzero_pd();
+    const __mmask8 all = 0xFF;  // maskz forms: GCC 12's unmasked max warns (maybe-uninitialized)
+    for (int b = 0; b < nb; b += kLanes) {
+        const int m = std::min(kLanes, nb - b);
+        const auto lm = static_cast<__mmask8>((1u << m) - 1u);
+        const __m512d ex =
+            _mm512_maskz_max_pd(all, _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, bx0 + b), vx),
+                                _mm512_sub_pd(vx, _mm512_maskz_loadu_pd(lm, bx1 + b)));
+        const __m512d ey =
+            _mm512_maskz_max_pd(all, _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, by0 + b), vy),
+                                _mm512_sub_pd(vy, _mm512_maskz_loadu_pd(lm, by1 + b)));
+        // max(0, e), in this order: vmaxpd returns its second operand if either is NaN (a
+        // NaN target or box), which the unordered compare below then keeps.
+        const __m512d dx = _mm512_maskz_max_pd(all, zero, ex);
+        const __m512d dy = _mm512_maskz_max_pd(all, zero, ey);
+        const __m512d d2 = _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx));
+        const __mmask8 k = _mm512_mask_cmp_pd_mask(lm, d2, vr, _CMP_NGE_UQ);
+        const __m256i idx = _mm256_maskz_loadu_epi32(lm, blk + b);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(lst + cnt),
+                            _mm256_maskz_compress_epi32(k, idx));
+        cnt += __builtin_popcount(static_cast<unsigned>(k));
+    }
+#else
+    for (int b = 0; b < nb; ++b) {
+        const Real ex = std::max(bx0[b] - xi, xi - bx1[b]);
+        const Real ey = std::max(by0[b] - yi, yi - by1[b]);
+        const Real dx = ex < 0 ? Real(0) : ex, dy = ey < 0 ? Real(0) : ey;  // NaN kept
+        lst[cnt] = blk[b];
+        cnt += !(dx * dx + dy * dy >= reach2) ? 1 : 0;
+    }
+#endif
+    for (int q = 0; q < cnt; ++q) {
+        const Index j0 = lst[q];
+#pragma omp simd
+        for (int l = 0; l < kLanes; ++l)
+            body(j0 + l, l);
+    }
+    // Leftovers at the end of the arrays, after every block as in for_each_candidate (they
+    // can only end the last range).
+    for (Index j = sb.tail_begin; j < sb.tail_end; ++j)
+        body(j, 0);
 }
 
 }  // namespace wcmps::kernels::detail

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 namespace wcmps::kernels {
@@ -147,6 +148,40 @@ TEST(Collision, ConservesMomentumOfARandomCloud) {
     }
     EXPECT_NEAR(sx, 0.0, 1e-12);
     EXPECT_NEAR(sy, 0.0, 1e-12);
+}
+
+TEST(Collision, CulledPassOverEveryParticleEqualsThePlainPassBitForBit) {
+    // Every particle as target takes the culled block loop (count * 64 >= n); a list of one
+    // target takes the plain one. The two must agree to the last bit for every particle, walls
+    // included (a floor of wall-layer particles under a random cloud, approaching it).
+    Pair p;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<Real> px(-0.2, 0.2), py(0.0, 0.1), vel(-1, 1);
+    for (int i = 0; i < 80; ++i) {
+        const Index k = p.s.append(Kind::Wall, -0.2 + 0.005 * i, -0.0025, 0);
+        p.s.data(RealField::WallNy)[k] = 1;
+    }
+    for (int i = 0; i < 1500; ++i) {
+        const Index k = p.s.append(Kind::Fluid, px(rng), py(rng), -1);
+        p.s.data(RealField::U)[k] = vel(rng);
+        p.s.data(RealField::V)[k] = vel(rng) - 0.5;
+    }
+    p.sort();
+    std::vector<Real> du, dv;
+    const long long all = p.run(0.004, 0.2, du, dv);
+    EXPECT_GT(all, 100);
+    long long sum = 0;
+    std::vector<Real> da(du.size(), 7), db(du.size(), 7);
+    for (Index i = 0; i < p.s.size(); ++i) {
+        sum += collision(p.s.size(), p.s.data(RealField::X), p.s.data(RealField::Y),
+                         p.s.data(RealField::U), p.s.data(RealField::V), p.s.data(RealField::KindR),
+                         p.s.data(RealField::WallNx), p.s.data(RealField::WallNy), p.cl.view(),
+                         0.004, 0.2, da.data(), db.data(), &i, 1);
+        const auto k = static_cast<std::size_t>(i);
+        ASSERT_EQ(std::memcmp(&da[k], &du[k], sizeof(Real)), 0) << i;
+        ASSERT_EQ(std::memcmp(&db[k], &dv[k], sizeof(Real)), 0) << i;
+    }
+    EXPECT_EQ(sum, all);
 }
 
 namespace {

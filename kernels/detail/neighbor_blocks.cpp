@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+#include "kernels/detail/neighbor_blocks.hpp"
+
+#include <atomic>
+
+namespace wcmps::kernels::detail {
+
+namespace {
+std::atomic<std::uint64_t> g_generation{0};
+}  // namespace
+
+// GCC 12's AVX-512 reduce intrinsics start from _mm512_undefined_pd (a false
+// maybe-uninitialized warning at every use).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+void BlockBoxes::build(const Real* x, const Real* y, Index n) {
+    const Index nb = (n + kLanes - 1) / kLanes;
+    const auto sz = static_cast<std::size_t>(nb);
+    x0.resize(sz), x1.resize(sz), y0.resize(sz), y1.resize(sz);
+    generation = ++g_generation;
+    Real* WCMPS_RESTRICT a = x0.data();
+    Real* WCMPS_RESTRICT b = x1.data();
+    Real* WCMPS_RESTRICT c = y0.data();
+    Real* WCMPS_RESTRICT d = y1.data();
+#pragma omp parallel for default(none) firstprivate(x, y, n, nb, a, b, c, d) schedule(static)
+    for (Index k = 0; k < nb; ++k) {
+        constexpr Index kL = kRangeAlignment;  // kLanes (default(none) does not see it)
+        const Index j0 = k * kL, m = std::min<Index>(kL, n - j0);
+        const Real q = std::numeric_limits<Real>::quiet_NaN();
+#if defined(__AVX512F__)
+        // A NaN coordinate makes its box NaN, and every target keeps a NaN box
+        // (for_each_candidate_culled). Lanes past the array end repeat the first particle.
+        const auto lm = static_cast<__mmask8>((1u << m) - 1u);
+        const __m512d vx = _mm512_mask_loadu_pd(_mm512_set1_pd(x[j0]), lm, x + j0);
+        const __m512d vy = _mm512_mask_loadu_pd(_mm512_set1_pd(y[j0]), lm, y + j0);
+        const bool nan = (_mm512_cmp_pd_mask(vx, vx, _CMP_UNORD_Q) |
+                          _mm512_cmp_pd_mask(vy, vy, _CMP_UNORD_Q)) != 0;
+        a[k] = nan ? q : _mm512_reduce_min_pd(vx), b[k] = nan ? q : _mm512_reduce_max_pd(vx);
+        c[k] = nan ? q : _mm512_reduce_min_pd(vy), d[k] = nan ? q : _mm512_reduce_max_pd(vy);
+#else
+        Real lx = x[j0], hx = x[j0], ly = y[j0], hy = y[j0];
+        bool nan = false;
+        for (Index j = j0; j < j0 + m; ++j) {
+            nan |= x[j] != x[j] || y[j] != y[j];
+            lx = std::min(lx, x[j]), hx = std::max(hx, x[j]);
+            ly = std::min(ly, y[j]), hy = std::max(hy, y[j]);
+        }
+        a[k] = nan ? q : lx, b[k] = nan ? q : hx, c[k] = nan ? q : ly, d[k] = nan ? q : hy;
+#endif
+    }
+}
+
+#pragma GCC diagnostic pop
+
+void StencilBlocks::load(const CellListView& cells, const BlockBoxes& bb, Index c) {
+    generation = bb.generation;
+    cell = c;
+    tail_begin = tail_end = 0;
+    const IndexRange* rs = cells.ranges + static_cast<std::ptrdiff_t>(c) * kMaxRangesPerCell;
+    const int nr = cells.nranges[c];
+    std::size_t total = 0;
+    for (int q = 0; q < nr; ++q)
+        total += static_cast<std::size_t>((rs[q].end - rs[q].begin) / kLanes);
+    if (block.size() < total) {
+        block.resize(total), x0.resize(total), x1.resize(total), y0.resize(total), y1.resize(total);
+        kept.resize(total + kLanes);  // a compress writes 8 slots past the last kept one
+    }
+    std::size_t m = 0;
+    for (int q = 0; q < nr; ++q) {
+        const IndexRange r = rs[q];
+        const Index nbr = (r.end - r.begin) / kLanes;  // whole blocks of this range
+        const auto k0 = static_cast<std::size_t>(r.begin / kLanes);
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+        // Eight boxes per masked copy (a range holds about 2-3 blocks).
+        const __m256i iota = _mm256_setr_epi32(0, 8, 16, 24, 32, 40, 48, 56);
+        for (Index b = 0; b < nbr; b += kLanes) {
+            const auto lm = static_cast<__mmask8>((1u << std::min<Index>(kLanes, nbr - b)) - 1u);
+            const std::size_t src = k0 + static_cast<std::size_t>(b),
+                              dst = m + static_cast<std::size_t>(b);
+            _mm512_mask_storeu_pd(x0.data() + dst, lm,
+                                  _mm512_maskz_loadu_pd(lm, bb.x0.data() + src));
+            _mm512_mask_storeu_pd(x1.data() + dst, lm,
+                                  _mm512_maskz_loadu_pd(lm, bb.x1.data() + src));
+            _mm512_mask_storeu_pd(y0.data() + dst, lm,
+                                  _mm512_maskz_loadu_pd(lm, bb.y0.data() + src));
+            _mm512_mask_storeu_pd(y1.data() + dst, lm,
+                                  _mm512_maskz_loadu_pd(lm, bb.y1.data() + src));
+            _mm256_mask_storeu_epi32(
+                block.data() + dst, lm,
+                _mm256_add_epi32(_mm256_set1_epi32(r.begin + b * kLanes), iota));
+        }
+#else
+        for (Index b = 0; b < nbr; ++b) {
+            const std::size_t src = k0 + static_cast<std::size_t>(b),
+                              dst = m + static_cast<std::size_t>(b);
+            block[dst] = r.begin + b * kLanes;
+            x0[dst] = bb.x0[src], x1[dst] = bb.x1[src], y0[dst] = bb.y0[src], y1[dst] = bb.y1[src];
+        }
+#endif
+        m += static_cast<std::size_t>(nbr);
+        if (r.begin + nbr * kLanes < r.end) tail_begin = r.begin + nbr * kLanes, tail_end = r.end;
+    }
+    nblocks = static_cast<int>(m);
+}
+
+const BlockBoxes& block_boxes(const Real* x, const Real* y, Index n) {
+    static thread_local BlockBoxes boxes;
+    boxes.build(x, y, n);
+    return boxes;
+}
+
+}  // namespace wcmps::kernels::detail
