@@ -45,8 +45,9 @@ struct CellListView {
 
     /// Contiguous ranges of particles that include every particle within one cell size of
     /// particle i (and some farther ones), aligned to kRangeAlignment, ascending, disjoint.
-    std::span<const IndexRange> stencil(Index i) const {
-        const Index c = cell_of[i];
+    std::span<const IndexRange> stencil(Index i) const { return cell_stencil(cell_of[i]); }
+    /// The same ranges for every particle of cell rank c.
+    std::span<const IndexRange> cell_stencil(Index c) const {
         return {ranges + static_cast<std::ptrdiff_t>(c) * kMaxRangesPerCell,
                 static_cast<std::size_t>(nranges[c])};
     }

@@ -72,14 +72,14 @@ static void BM_CandidateBlocks(benchmark::State& state) {
                     any |= in;
                     within += in;
                 }
-                const auto k = static_cast<std::size_t>(j0 / 8);
-                const Real ex = std::max({bb.x0[k] - xi, xi - bb.x1[k], Real(0)});
-                const Real ey = std::max({bb.y0[k] - yi, yi - bb.y1[k], Real(0)});
-                kept += ex * ex + ey * ey < b.w.re2;
                 blocks += 1;
                 empty += !any;
                 candidates += 8;
             }
+        // The blocks the culled loop itself keeps: lane 0 of each whole block it visits.
+        kernels::detail::for_each_candidate_culled(v, bb, i, xi, yi, b.w.re2, [&](Index j, int l) {
+            kept += (l == 0 && j % 8 == 0 && j + 8 <= b.size()) ? 1 : 0;
+        });
     }
     for (auto _ : state)
         benchmark::DoNotOptimize(blocks);
