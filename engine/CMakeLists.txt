@@ -8,6 +8,12 @@ add_library(wcmps_engine
   simulation.cpp
   probes.cpp
   run.cpp
+  run_report.cpp
+  restart.cpp
+  output_folder.cpp
+  probe_recorder.cpp
+  resources.cpp
+  stop.cpp
   signal.cpp
   shallow_water.cpp
   validation.cpp

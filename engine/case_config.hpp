@@ -173,6 +173,7 @@ struct CaseConfig {
     long checkpoint_steps = 0;            ///< steps between checkpoints (0: off)
     Real checkpoint_wall_interval = 600;  ///< wall time between checkpoints [s] (0: off)
 
+    std::optional<Real> max_memory;  ///< memory the run may use [B] (default: what is available)
     Real max_density_error = 0.2;
     int max_lost_particles = 0;
 

@@ -527,6 +527,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.checkpoint_wall_interval = real_at(t, "output.checkpoint_wall_interval");
     c.snapshot_interval = real_at(t, "output.snapshot_interval");
     c.probe_interval = real_at(t, "output.probe_interval");
+    if (auto v = t.at_path("limits.max_memory").value<double>()) c.max_memory = *v;
     c.max_density_error = real_at(t, "limits.max_density_error");
     c.max_lost_particles = static_cast<int>(int_at(t, "limits.max_lost_particles"));
     c.reference_time_origin = real_at(t, "reference.time_origin");

@@ -105,9 +105,10 @@ constexpr std::array kSchema{
     KeySpec{"output.snapshot_interval", T::Number, "s", "0.05", 0, kInf, true, "", "simulated time between snapshots"},
     KeySpec{"output.checkpoint_steps", T::Integer, "1", "0", 0, 1000000000, false, "", "write checkpoint.h5 (the whole state, for --restart) every this many steps (0: off); one is written at the end, and on SIGINT or SIGTERM, in any case"},
     KeySpec{"output.checkpoint_wall_interval", T::Number, "s", "600.0", 0, kInf, false, "", "also write checkpoint.h5 every this many seconds of wall time (0: off)"},
-    KeySpec{"output.probe_interval", T::Number, "s", "2.0e-4", 0, kInf, true, "", "uniform sampling interval of probes.csv (linear interpolation between steps)"},
+    KeySpec{"output.probe_interval", T::Number, "s", "2.0e-4", 1e-6, kInf, false, "", "uniform sampling interval of probes.csv (linear interpolation between steps); at least 1e-6 s, the resolution of its t_s column (7 decimals)"},
 
     KeySpec{"limits.max_density_error", T::Number, "1", "0.2", 0, kInf, true, "", "blow-up bound on max |n*/n0 - 1| over interior fluid particles"},
+    KeySpec{"limits.max_memory", T::Number, "B", "-", 0, kInf, true, "", "memory the run may use, in bytes (e.g. 8.0e9); the estimate of the peak memory (printed in the banner) must fit. Default: what the process may use (the least of MemAvailable, the cgroup's memory.max and the ulimits)"},
     KeySpec{"limits.max_lost_particles", T::Integer, "1", "0", 0, kInf, false, "", "particles that may escape the tank (removed and reported) before the run stops"},
 
     KeySpec{"reference.t_max", T::Number, "s", "-", 0, kInf, true, "", "errors against the references are computed on [0, t_max] (default: time.end)"},

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 /// \file
-/// \brief Runs a case to its end time with probes, snapshots, a progress line and a summary;
-/// the output folder appears only when the run is complete, so a failed run never destroys an
-/// earlier result (it is kept beside it as <out>.failed).
+/// \brief Runs a case to its end time with probes, snapshots, a progress line and a summary.
+/// The output folder appears only when the run is complete; a failed run is kept beside it as
+/// <out>.failed and an interrupted one as <out>.interrupted, so neither destroys an earlier
+/// result (engine/output_folder.hpp has the rule of what may be replaced).
 #pragma once
 
 #include "engine/case_config.hpp"
@@ -22,9 +23,9 @@ struct RunOptions {
 
 enum ExitCode : int {
     kExitOk = 0,
-    kExitBadInput = 2,     ///< malformed or impossible case (CaseError)
-    kExitBlowUp = 3,       ///< the run stopped: blow-up or escaping particles
-    kExitIoError = 4,      ///< could not write the results
+    kExitBadInput = 2,     ///< malformed or impossible case, refused --out or --restart
+    kExitBlowUp = 3,       ///< the run stopped: blow-up, escaping particles, out of memory
+    kExitIoError = 4,      ///< could not write the results (the message names path and error)
     kExitInterrupted = 5,  ///< SIGINT or SIGTERM: stopped cleanly after a checkpoint
 };
 
@@ -34,6 +35,13 @@ struct RunResult {
     std::string message;  ///< failure message, empty on success
 };
 
+/// Runs the case. Returns the exit status with a one-line message (empty when it is 0). Throws
+/// CaseError (bad case, refused restart, resources that do not fit: exit 2), OutputRefused
+/// (--out names a place it may not write: exit 2) and OutputError (exit 4).
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt);
+
+/// A duration as the progress line prints it: "mm:ss", "h:mm:ss", "d d hh:mm:ss", or
+/// "> 100 days"; "--:--" when unknown (never negative).
+std::string duration_text(double seconds);
 
 }  // namespace wcmps

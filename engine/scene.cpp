@@ -2,6 +2,7 @@
 #include "engine/scene.hpp"
 
 #include "engine/shallow_water.hpp"
+#include "engine/stop.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -40,14 +41,9 @@ Real hydrostatic_row_height(Real eta, Real depth, Real a, Real gamma) {
     return (std::pow(u0, 1 - k) - std::pow(u, 1 - k)) / (a * (1 - k));
 }
 
-SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
-                      ParticleStore& store) {
-    const Real t_end = c.t_end;
-    SceneInfo s;
-    const Real l0 = c.spacing;
-    const int layers = derived_wall_layers(re, l0, c.wall_layers);
-    s.wall_layers = layers;
-
+namespace {
+/// The reservoir's depth H, the dam position x0 and a downstream layer's depth (wet bed).
+void reservoir(const CaseConfig& c, SceneInfo& s) {
     // Tallest water column (the reservoir), the dam position x0 (its right face, or the gate)
     // and the depth of a downstream layer (wet bed) if a block starts at or beyond x0.
     const WaterBlock* tallest = &c.water.front();
@@ -58,7 +54,12 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
     for (const WaterBlock& b : c.water)
         if (&b != tallest && b.x_min >= s.dam_x - 1e-9 && b.y_min <= 1e-12)
             s.downstream_depth = std::max(s.downstream_depth, b.y_max);
+}
 
+/// The modelled length of the channel (s.length, s.truncated, s.truncation_note).
+void channel(const CaseConfig& c, Real re, SceneInfo& s) {
+    const Real t_end = c.t_end;
+    const Real l0 = c.spacing;
     // Model no more than the scene needs: no signal of the shallow-water dam break outruns its
     // front, the Ritter (1892) dry-bed front at 2 sqrt(g H) or the Stoker (1957) bore on a wet
     // bed. 20 % and 2 re of margin cover the non-hydrostatic start and the kernel support.
@@ -80,6 +81,22 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
             s.truncation_note = os.str();
         }
     }
+}
+}  // namespace
+
+SceneInfo scene_extent(const CaseConfig& c, Real re) {
+    SceneInfo s;
+    s.wall_layers = derived_wall_layers(re, c.spacing, c.wall_layers);
+    reservoir(c, s);
+    channel(c, re, s);
+    return s;
+}
+
+SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
+                      ParticleStore& store) {
+    SceneInfo s = scene_extent(c, re);
+    const Real l0 = c.spacing;
+    const int layers = s.wall_layers;
     const Real L = s.length;
     const Real H = c.tank.height;
     const bool right_wall = c.tank.right == EndKind::Wall;
@@ -107,7 +124,8 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
         const Index ny = lattice_count(b.y_max - b.y_min, l0);
         const Real depth = b.y_max - b.y_min;
         const Real a = c.hydrostatic_init ? c.rho0 * c.g / stiffness : Real(0);
-        for (Index j = 0; j < ny; ++j)
+        for (Index j = 0; j < ny; ++j) {
+            poll_stop("the set-up (scene)");  // a large scene takes seconds to build
             for (Index i = 0; i < nx; ++i) {
                 const Real x = b.x_min + (i + Real(0.5)) * l0;
                 const Real y = b.y_min + hydrostatic_row_height((j + Real(0.5)) * l0, depth, a,
@@ -121,6 +139,7 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
                 }
                 if (!dup) add(Kind::Fluid, x, y, -1);
             }
+        }
     }
     s.fluid_area = s.n_fluid * l0 * l0;
 

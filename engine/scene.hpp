@@ -36,6 +36,10 @@ int derived_wall_layers(Real re, Real l0, int requested);
 /// Tallest water column of the case [m].
 Real water_height(const CaseConfig& c);
 
+/// The scene's extent without its particles: wall layers, reservoir depth, dam position,
+/// downstream depth and the modelled channel length (tank.truncate), as build_scene finds them.
+SceneInfo scene_extent(const CaseConfig& c, Real re);
+
 /// Fill `store` (cleared first) with the particles of the case. `re` is the effective radius,
 /// `stiffness` the Tait B [Pa] used for the hydrostatic initial compression.
 /// `kappa` is the lattice's compression exponent (kernels::lattice_compression_exponent).

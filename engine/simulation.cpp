@@ -2,6 +2,7 @@
 #include "engine/simulation.hpp"
 
 #include "engine/step_internal.hpp"
+#include "engine/stop.hpp"
 #include "kernels/collision.hpp"
 #include "kernels/kinds.hpp"
 #include "kernels/lattice.hpp"
@@ -62,6 +63,7 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
     eos_.dummy_pressure = cfg_.dummy_pressure == DummyPressure::Eos;
     eos_.walls_continuity = cfg_.pnd_walls;  // the loader requires continuity + kernel rate
 
+    poll_stop("the set-up");
     const SceneInfo& s = d_.scene;
     grid_ = CellGrid(s.grid_x0, s.grid_y0, s.grid_x1, s.grid_y1, d_.cell_size, CellOrder::Morton);
     // Initial pressure: from the lattice number density (zero inside, as the lattice is n0).
@@ -94,7 +96,7 @@ void Simulation::derive() {
         // method.md §3.1: w = re/r - 1 with re = 2.1 l0 for n, grad and the sources, 4.0 l0 for
         // the Laplacian (Poisson equation and viscosity); or the WC-MPS weight (1 - r/re)^3
         // (implicit_mps.weight = "cubic"), finite at r = 0.
-        d_.re = cfg_.mps_re_density * d_.l0;
+        d_.re = effective_radius(cfg_);
         wd_ = kernels::KoshizukaWeight(d_.re);
         wl_ = kernels::KoshizukaWeight(cfg_.mps_re_laplacian * d_.l0);
         wdc_ = kernels::CubicWeight(d_.re);
@@ -115,8 +117,7 @@ void Simulation::derive() {
         // WC-MPS: the (1 - r/re)^3 weight (method.md §1.1). IISPH: its cubic spline has support
         // 2h; the viscous Laplacian (the MPS one, shared by the methods) uses re = 2h so that
         // the one cell list serves both.
-        d_.re = cfg_.method == Method::Iisph ? 2 * cfg_.iisph_h * d_.l0
-                                             : cfg_.re_over_l0 * cfg_.spacing;
+        d_.re = effective_radius(cfg_);
         w_ = kernels::CubicWeight(d_.re);
         const auto lat = kernels::square_lattice_constants(w_, d_.l0);
         d_.n0 = lat.n0;
@@ -128,14 +129,8 @@ void Simulation::derive() {
         reach = d_.re;
     }
 
-    const Real H = water_height(cfg_);
-    if (cfg_.sound_speed) {
-        d_.c0 = *cfg_.sound_speed;
-    } else {
-        // method.md §1.8 [Rec]: c0 = max(10 u_max, 10 sqrt(g H)) with u_max = 2 sqrt(g H).
-        d_.c0 = std::max(10 * 2 * std::sqrt(cfg_.g * H), 10 * std::sqrt(cfg_.g * H));
-        d_.c0_derived = true;
-    }
+    d_.c0 = sound_speed(cfg_);
+    d_.c0_derived = !cfg_.sound_speed;
     d_.stiffness = cfg_.rho0 * d_.c0 * d_.c0 / cfg_.gamma;
     d_.hydro_pnd = d_.n0 * cfg_.g / (d_.c0 * d_.c0);
     d_.kappa = kernels::lattice_compression_exponent(w_, d_.l0);
@@ -149,10 +144,47 @@ void Simulation::derive() {
     d_.skin = Real(0.1) * d_.l0;
     d_.cell_size = reach + d_.skin;
     // The implicit methods have no acoustic limit (method.md §3.1, §5: CFL on u_max only).
-    d_.dt_acoustic = cfg_.method == Method::Wcmps ? cfg_.courant * d_.l0 / d_.c0
-                                                  : std::numeric_limits<Real>::infinity();
-    d_.dt_body =
-        cfg_.g > 0 ? Real(0.25) * std::sqrt(d_.l0 / cfg_.g) : std::numeric_limits<Real>::infinity();
+    d_.dt_acoustic = acoustic_dt(cfg_);
+    d_.dt_body = body_force_dt(cfg_);
+}
+
+Real effective_radius(const CaseConfig& c) {
+    // method.md §1.1 (WC-MPS: re = mps.re l0), §3.1 (implicit MPS: the number density's radius),
+    // §5 (IISPH: the cubic spline's support 2h, which the shared viscous Laplacian also uses).
+    switch (c.method) {
+        case Method::Mps:
+            return c.mps_re_density * c.spacing;
+        case Method::Iisph:
+            return 2 * c.iisph_h * c.spacing;
+        case Method::Wcmps:
+            break;
+    }
+    return c.re_over_l0 * c.spacing;
+}
+
+Real sound_speed(const CaseConfig& c) {
+    if (c.sound_speed) return *c.sound_speed;
+    // method.md §1.8 [Rec]: c0 = max(10 u_max, 10 sqrt(g H)) with u_max = 2 sqrt(g H).
+    const Real H = water_height(c);
+    return std::max(10 * 2 * std::sqrt(c.g * H), 10 * std::sqrt(c.g * H));
+}
+
+Real acoustic_dt(const CaseConfig& c) {
+    // The implicit methods have no acoustic limit (method.md §3.1, §5: CFL on u_max only).
+    return c.method == Method::Wcmps ? c.courant * c.spacing / sound_speed(c)
+                                     : std::numeric_limits<Real>::infinity();
+}
+
+Real body_force_dt(const CaseConfig& c) {
+    return c.g > 0 ? Real(0.25) * std::sqrt(c.spacing / c.g)
+                   : std::numeric_limits<Real>::infinity();
+}
+
+Real dt_upper_bound(const CaseConfig& c) {
+    // The limits of next_dt() that do not depend on the flow: the step can only be shorter.
+    Real dt = std::min({acoustic_dt(c), body_force_dt(c), c.dt_max});
+    if (c.nu > 0) dt = std::min(dt, Real(0.125) * c.spacing * c.spacing / c.nu);
+    return dt;
 }
 
 Index Simulation::count(Kind k) const {
@@ -211,6 +243,13 @@ void Simulation::restore_state(const ParticleStore& particles, const std::string
                                  std::to_string(nb) + " boundary) do not fit this case (" +
                                  std::to_string(nb_case) + " boundary)");
     store_.copy_state_from(particles);
+    restore_scalars(j);
+    backup_.copy_state_from(store_);
+    backup_time_ = t_;
+    backup_step_ = steps_;
+}
+
+void Simulation::restore_scalars(const nlohmann::json& j) {
     t_ = j.at("t").get<Real>();
     steps_ = j.at("steps").get<long>();
     dt_ = j.at("dt").get<Real>();
@@ -233,9 +272,6 @@ void Simulation::restore_state(const ParticleStore& particles, const std::string
     solver_ = {s[0].get<long>(),   s[1].get<long long>(), s[2].get<int>(),
                s[3].get<double>(), s[4].get<double>(),    s[5].get<long>(),
                s[6].get<long>(),   s[7].get<long>(),      s.size() > 8 ? s[8].get<long>() : 0};
-    backup_.copy_state_from(store_);
-    backup_time_ = t_;
-    backup_step_ = steps_;
 }
 
 Real Simulation::gate_velocity(Real t) const {
@@ -297,6 +333,29 @@ void Simulation::sort_cells(const Real* x, const Real* y, bool all_fields) {
 }
 
 void Simulation::step() {
+    if (!interruptible_) {
+        advance();
+        return;
+    }
+    // A long step may be stopped in the middle (engine/stop.hpp): its start is kept, and the
+    // particles and the scalar state return to it, so that the state is that of the last
+    // complete step (the one a checkpoint then holds).
+    step_start_.copy_state_from(store_);
+    const nlohmann::json start = nlohmann::json::parse(save_state());
+    try {
+        advance();
+    } catch (const StopRequested&) {
+        store_.copy_state_from(step_start_);
+        restore_scalars(start);
+        throw;
+    }
+}
+
+void Simulation::poll(const char* where) const {
+    if (interruptible_) poll_stop(where);
+}
+
+void Simulation::advance() {
     // The last good state is kept every kBackupInterval steps: a copy per step would cost 5 %
     // of a step at 10^4 particles, and a state a few steps old diagnoses a blow-up as well.
     if (keep_backup_ && steps_ % kBackupInterval == 0) {
@@ -498,6 +557,7 @@ template Real Simulation::predict<kernels::KoshizukaWeight>(Real, const kernels:
 
 void Simulation::step_wcmps(Real dt) {
     const Real disp2 = predict(dt, w_, cfg_.theta);
+    poll("the predictor");
     {
         ScopedTimer tm(times_.sort);
         resort_if_moved(disp2, RealField::Xs, RealField::Ys);
@@ -582,10 +642,12 @@ void Simulation::step_wcmps(Real dt) {
         }
     }
     {
+        poll("the number density");
         ScopedTimer tm(times_.eos);
         compute_pressure(xs, ys);
     }
     Real disp2b = 0, shift2 = 0;
+    poll("the equation of state");
     gradient_and_corrector(dt, w_, cfg_.theta, disp2b, shift2);
     // ---- Collision (step 6) at r^{n+1} ----
     if (cfg_.dpc > 0) {

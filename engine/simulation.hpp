@@ -15,6 +15,8 @@
 #include "kernels/pressure.hpp"
 #include "kernels/weight.hpp"
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -45,6 +47,18 @@ struct Derived {
     Real dt_body = 0;      ///< 0.25 sqrt(l0/g) [s]
     SceneInfo scene;
 };
+
+/// Effective radius re of the method's number density [m] (method.md §1.1, §3.1, §5).
+Real effective_radius(const CaseConfig& c);
+/// Sound speed c0 [m/s]: eos.sound_speed, else the rule of method.md §1.8.
+Real sound_speed(const CaseConfig& c);
+/// Acoustic time-step limit C l0 / c0 of WC-MPS [s] (infinite for the implicit methods).
+Real acoustic_dt(const CaseConfig& c);
+/// Body-force time-step limit 0.25 sqrt(l0 / g) [s].
+Real body_force_dt(const CaseConfig& c);
+/// Upper bound of every time step of the run, from the limits that do not depend on the flow
+/// (time.dt_max, acoustic, body force, laminar viscosity) [s].
+Real dt_upper_bound(const CaseConfig& c);
 
 struct LostParticle {
     std::int32_t id;
@@ -153,11 +167,21 @@ class Simulation {
     Real next_dt() const;
     /// Make the time step land exactly on `t` (a snapshot or profile time) if it would pass it.
     void set_stop(Real t) { stop_ = t; }
+    /// With `on`, step() keeps a copy of the state at its start and polls for a stop request
+    /// (engine/stop.hpp) between its stages and inside the implicit solvers' iterations; a stop
+    /// then rolls the step back and throws StopRequested. For steps that take long (the run
+    /// loop turns it on when a step takes more than a quarter of a second): the copy costs
+    /// about 5 % of a step at 10^4 particles.
+    void set_interruptible(bool on) { interruptible_ = on; }
+    bool interruptible() const { return interruptible_; }
 
   private:
     struct Implicit;  // state of the implicit solvers (Eigen system, SPH kernel), see .cpp
 
     void derive();
+    void advance();                      // the step itself
+    void poll(const char* where) const;  // poll_stop() when interruptible
+    void restore_scalars(const nlohmann::json& state);
     void step_wcmps(Real dt);
     void step_mps(Real dt);  // step_mps.cpp
     template <class Weight>
@@ -203,6 +227,8 @@ class Simulation {
     kernels::EosParams eos_;
     ParticleStore store_;
     ParticleStore backup_;
+    ParticleStore step_start_;  ///< the state at the start of an interruptible step
+    bool interruptible_ = false;
     Real backup_time_ = 0;
     long backup_step_ = 0;
     bool keep_backup_ = true;

@@ -4,6 +4,7 @@
 /// list and probes of the MPS methods: the wall and dummy layers are Akinci boundary particles.
 #include "engine/simulation.hpp"
 #include "engine/step_internal.hpp"
+#include "engine/stop.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -72,6 +73,7 @@ bool Simulation::step_iisph(Real dt, int attempt) {
     // Every IISPH pass is at r^n, so the cell list of the sort serves the whole step (the
     // predicted positions of predict() are not used for the fluid).
     predict(dt, w_, Real(1));
+    poll("the predictor");
     Implicit& im = *implicit_;
     kernels::iisph::Params& prm = im.iisph;
     prm.dt = dt;
@@ -151,8 +153,10 @@ bool Simulation::step_iisph(Real dt, int attempt) {
         ScopedTimer tm(times_.iisph_solve);
         const kernels::iisph::JacobiScratch scratch{
             store_.data(RealField::JSx), store_.data(RealField::JSy), store_.data(RealField::JErr)};
+        kernels::iisph::SolveControl control = im.control;
+        if (interruptible_) control.between_iterations = [] { poll_stop("the IISPH iteration"); };
         st = kernels::iisph::solve_pressure(n, x, y, kr, vb, rho, diix, diiy, rho_adv, aii, cl, w,
-                                            prm, im.control, scratch, ptmp, p);
+                                            prm, control, scratch, ptmp, p);
     }
     ++solver_.solves;
     solver_.iterations += st.iterations;

@@ -25,6 +25,7 @@ void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
     // ---- Step 1: predictor with gravity, viscosity and SPS; no pressure (theta = 1) ----
     // The Laplacian of the viscous term uses the Laplacian weight (method.md §3.1).
     const Real disp2 = predict(dt, wl, Real(1));
+    poll("the predictor");
     {
         ScopedTimer tm(times_.sort);
         resort_if_moved(disp2, RealField::Xs, RealField::Ys);
@@ -61,6 +62,7 @@ void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
         kernels::ppe::assemble(n, xs, ys, us, vs, nd, kind, surf, cl, wl, wd, prm, im.system);
         kernels::ppe::gather_guess(im.system, p, im.solution);  // warm start: p of the last step
     }
+    poll("the Poisson assembly");
     PpeSolveOptions opt;
     opt.incomplete_cholesky = cfg_.ppe_incomplete_cholesky;
     const PpeSolveStats st = solve_ppe(im.system.matrix, im.system.rhs, im.solution,
@@ -74,6 +76,7 @@ void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
     solver_.max_residual = std::max(solver_.max_residual, st.residual);
     solver_.fallbacks += st.attempts > 1 ? 1 : 0;
     solver_.rows = im.system.rows();
+    poll("the Poisson solve");
     if (!st.converged) {
         std::ostringstream os;
         os << "pressure Poisson solve did not reach implicit_mps.tolerance = " << cfg_.ppe_tolerance

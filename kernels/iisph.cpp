@@ -303,6 +303,7 @@ SolveStats solve_pressure(Index n, const Real* x, const Real* y, const Real* kin
                                                 cur, cells, w, prm, scratch, next);
         std::swap(cur, next);
         st.iterations = l;
+        if (ctl.between_iterations) ctl.between_iterations();
         // §5 step 8: stop when avg error <= eta and l >= min_iter, or when l = max_iter.
         if (l >= ctl.min_iter && st.avg_density_error <= ctl.eta) {
             st.converged = true;

@@ -36,6 +36,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <numbers>
 
 namespace wcmps::kernels::iisph {
@@ -205,6 +206,9 @@ struct SolveControl {
     int max_iter = 100;
     /// Warm start p^0 = warm_start p(t - dt), in [0, 1] (method.md §5 step 6: 0.5).
     Real warm_start = 0.5;
+    /// Called after every iteration, outside the parallel regions (may throw: the caller's
+    /// stop request; the kernels know nothing of it).
+    std::function<void()> between_iterations;
 };
 
 struct SolveStats {

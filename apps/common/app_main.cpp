@@ -4,13 +4,20 @@
 #include "engine/case_loader.hpp"
 #include "engine/case_schema.hpp"
 #include "engine/io/checkpoint.hpp"
+#include "engine/output_folder.hpp"
+#include "engine/resources.hpp"
 #include "engine/run.hpp"
+#include "engine/simulation.hpp"
 
 #include <CLI/CLI.hpp>
+#include <omp.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <spawn.h>
+#include <sstream>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -47,7 +54,35 @@ void draw_plots(const std::string& out_dir, bool quiet) {
 }
 }  // namespace
 
+/// The derived values the banner shows, as TOML comments (they are not keys).
+std::string derived_comment(const CaseConfig& c) {
+    const ResourceEstimate e = estimate_resources(c);
+    std::ostringstream os;
+    os.precision(4);
+    os << "# Derived from the keys above (not keys; the banner and summary.json show them too):\n"
+       << "#   c0 = " << sound_speed(c) << " m/s"
+       << (c.sound_speed ? "" : " (derived: 20 sqrt(gH))")
+       << ", Tait B = " << c.rho0 * sound_speed(c) * sound_speed(c) / c.gamma << " Pa\n"
+       << "#   re = " << effective_radius(c) << " m (" << effective_radius(c) / c.spacing
+       << " l0)\n"
+       << "#   dt <= " << e.dt_upper_s << " s (time.dt_max " << c.dt_max << " s, acoustic "
+       << acoustic_dt(c) << " s, body force " << body_force_dt(c) << " s); at least "
+       << std::llround(e.steps) << " steps to time.end\n"
+       << "#   about " << std::llround(e.fluid) << " fluid and " << std::llround(e.boundary)
+       << " wall/dummy particles; memory about " << format_bytes(e.memory_bytes)
+       << ", output about " << format_bytes(e.output_bytes) << "\n";
+    return os.str();
+}
+
+/// OMP_NUM_THREADS unset: as many threads as cores this process may run on (its affinity and
+/// cgroup quota), not the library's default (which counts the machine's).
+void default_threads() {
+    const char* env = std::getenv("OMP_NUM_THREADS");
+    if (!env || !*env) omp_set_num_threads(usable_cores());
+}
+
 int app_main(const AppInfo& info, int argc, char** argv) {
+    default_threads();
     CLI::App cli{std::string(info.description) +
                  "\nWith no --case, runs the embedded default case '" + info.default_name + "'."};
     cli.name(info.name);
@@ -107,7 +142,7 @@ int app_main(const AppInfo& info, int argc, char** argv) {
         return kExitBadInput;
     }
     if (print_case) {
-        std::cout << cfg.toml_text << "\n";
+        std::cout << cfg.toml_text << "\n" << derived_comment(cfg);
         return kExitOk;
     }
     if (out_dir.empty()) out_dir = "out/" + cfg.name;
@@ -120,12 +155,27 @@ int app_main(const AppInfo& info, int argc, char** argv) {
         opt.restart = restart;
         r = run_case(cfg, opt);
     } catch (const CaseError& e) {
-        std::cerr << info.name << ": bad case: " << e.what() << "\n";
+        std::cerr << info.name << ": " << e.what() << "\n";
         return kExitBadInput;
-    } catch (const std::exception& e) {
+    } catch (const OutputRefused& e) {
+        std::cerr << info.name << ": " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const OutputError& e) {
         std::cerr << info.name << ": cannot write the results: " << e.what() << "\n";
         return kExitIoError;
+    } catch (const std::filesystem::filesystem_error& e) {
+        std::cerr << info.name << ": cannot write the results: " << e.what() << "\n";
+        return kExitIoError;
+    } catch (const std::bad_alloc&) {
+        std::cerr << info.name
+                  << ": the run stopped: out of memory (the banner's estimate was exceeded; "
+                     "set limits.max_memory or coarsen particles.spacing)\n";
+        return kExitBlowUp;
+    } catch (const std::exception& e) {
+        std::cerr << info.name << ": the run stopped on an error: " << e.what() << "\n";
+        return kExitIoError;
     }
+    if (r.exit_code != kExitOk) std::cerr << info.name << ": " << r.message << "\n";
     if (r.exit_code == kExitOk && !no_plots) draw_plots(r.out_dir, quiet);
     return r.exit_code;
 }

@@ -5,6 +5,9 @@
 
 #include <hdf5.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <vector>
 
@@ -91,13 +94,46 @@ void get_array(hid_t file, const std::string& name, hid_t mem, void* data, hsize
         fail(path, "cannot read field " + name);
 }
 
+constexpr hsize_t kPiece = 1 << 20;  // bytes copied at a time
+
+/// The first `bytes` bytes of the file `src` as a 1-D byte dataset, copied in pieces.
+void put_text_file(hid_t file, const char* name, const std::string& src, std::uint64_t bytes,
+                   const std::string& path) {
+    hsize_t n = bytes;
+    Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+    Handle ds(H5Dcreate2(file, name, H5T_NATIVE_CHAR, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+              H5Dclose);
+    if (!ds.valid()) fail(path, std::string("cannot write ") + name);
+    if (n == 0) return;
+    std::FILE* in = std::fopen(src.c_str(), "rb");
+    if (!in) fail(path, "cannot read " + src + ": " + std::strerror(errno));
+    std::vector<char> buf(kPiece);
+    for (hsize_t at = 0; at < n;) {
+        const hsize_t len = std::min(kPiece, n - at);
+        if (std::fread(buf.data(), 1, len, in) != len) {
+            std::fclose(in);
+            fail(path, "cannot read " + src + " (shorter than " + std::to_string(n) + " bytes)");
+        }
+        Handle mem(H5Screate_simple(1, &len, nullptr), H5Sclose);
+        Handle sel(H5Dget_space(ds), H5Sclose);
+        H5Sselect_hyperslab(sel, H5S_SELECT_SET, &at, nullptr, &len, nullptr);
+        if (H5Dwrite(ds, H5T_NATIVE_CHAR, mem, sel, H5P_DEFAULT, buf.data()) < 0) {
+            std::fclose(in);
+            fail(path, std::string("cannot write ") + name + ": " + std::strerror(errno));
+        }
+        at += len;
+    }
+    std::fclose(in);
+}
+
 }  // namespace
 
 void write_checkpoint(const std::string& path, const Checkpoint& c) {
+    const QuietHdf5Errors quiet;
     const std::string tmp = path + ".tmp";
     {
         Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-        if (!file.valid()) fail(path, "cannot create " + tmp);
+        if (!file.valid()) fail(path, "cannot create " + tmp + ": " + std::strerror(errno));
         put_string(file, "engine", "wcmps", path);
         put_scalar(file, "checkpoint_version", H5T_NATIVE_INT, kCheckpointVersion, path);
         put_scalar(file, "time_s", H5T_NATIVE_DOUBLE, c.time, path);
@@ -122,7 +158,9 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
             if (kIntFieldInfo[f].role != FieldRole::Scratch)
                 put_array(file, "fields/" + std::string(kIntFieldInfo[f].name), H5T_NATIVE_INT32,
                           H5T_STD_I32LE, c.particles.data(static_cast<IntField>(f)), n, path);
-        if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) fail(path, "flush");
+        put_text_file(file, "probes_csv", c.probes_file, c.probes_bytes, path);
+        if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0)
+            fail(path, std::string("cannot write ") + tmp + ": " + std::strerror(errno));
     }
     std::filesystem::rename(tmp, path);
 }
@@ -130,15 +168,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
 Checkpoint read_checkpoint(const std::string& path) {
     if (!std::filesystem::is_regular_file(path)) fail(path, "no such file");
     // An HDF5 file that is not ours (or not HDF5) must give a message, not a library trace.
-    H5E_auto2_t old_func = nullptr;
-    void* old_data = nullptr;
-    H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    struct Restore {
-        H5E_auto2_t f;
-        void* d;
-        ~Restore() { H5Eset_auto2(H5E_DEFAULT, f, d); }
-    } restore{old_func, old_data};
+    const QuietHdf5Errors quiet;
 
     Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
     if (!file.valid()) fail(path, "not a readable HDF5 file");
@@ -160,6 +190,16 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.case_dir = get_string(file, "case_dir", path);
     c.sim_state = get_string(file, "simulation_state", path);
     c.run_state = get_string(file, "run_state", path);
+    if (H5Lexists(file, "probes_csv", H5P_DEFAULT) <= 0) fail(path, "no probes_csv");
+    {
+        Handle ds(H5Dopen2(file, "probes_csv", H5P_DEFAULT), H5Dclose);
+        Handle space(H5Dget_space(ds), H5Sclose);
+        hsize_t dims = 0;
+        if (!ds.valid() || H5Sget_simple_extent_ndims(space) != 1 ||
+            H5Sget_simple_extent_dims(space, &dims, nullptr) < 0)
+            fail(path, "cannot read probes_csv");
+        c.probes_bytes = dims;
+    }
     c.particles.resize(static_cast<Index>(n));
     for (int f = 0; f < kNumRealFields; ++f)
         if (kRealFieldInfo[f].role != FieldRole::Scratch)
@@ -170,6 +210,29 @@ Checkpoint read_checkpoint(const std::string& path) {
             get_array(file, "fields/" + std::string(kIntFieldInfo[f].name), H5T_NATIVE_INT32,
                       c.particles.data(static_cast<IntField>(f)), static_cast<hsize_t>(n), path);
     return c;
+}
+
+void read_checkpoint_probes(const std::string& path,
+                            const std::function<void(const char*, std::size_t)>& sink) {
+    const QuietHdf5Errors quiet;
+    Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    if (!file.valid()) fail(path, "not a readable HDF5 file");
+    Handle ds(H5Dopen2(file, "probes_csv", H5P_DEFAULT), H5Dclose);
+    Handle space(H5Dget_space(ds), H5Sclose);
+    hsize_t n = 0;
+    if (!ds.valid() || H5Sget_simple_extent_dims(space, &n, nullptr) < 0)
+        fail(path, "cannot read probes_csv");
+    std::vector<char> buf(kPiece);
+    for (hsize_t at = 0; at < n;) {
+        const hsize_t len = std::min(kPiece, n - at);
+        Handle mem(H5Screate_simple(1, &len, nullptr), H5Sclose);
+        Handle sel(H5Dget_space(ds), H5Sclose);
+        H5Sselect_hyperslab(sel, H5S_SELECT_SET, &at, nullptr, &len, nullptr);
+        if (H5Dread(ds, H5T_NATIVE_CHAR, mem, sel, H5P_DEFAULT, buf.data()) < 0)
+            fail(path, "cannot read probes_csv");
+        sink(buf.data(), static_cast<std::size_t>(len));
+        at += len;
+    }
 }
 
 }  // namespace wcmps::io

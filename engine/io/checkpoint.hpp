@@ -10,13 +10,16 @@
 
 #include "engine/particle_store.hpp"
 
+#include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
 namespace wcmps::io {
 
 /// Layout version of the file: a checkpoint of another version is refused.
-inline constexpr int kCheckpointVersion = 2;  // 2: probe rows end with the fluid energies
+// 2: probe rows end with the fluid energies; 3: probes.csv embedded as text, not JSON rows
+inline constexpr int kCheckpointVersion = 3;
 
 /// A checkpoint that cannot be used (unreadable, another version or field layout).
 struct CheckpointError : std::runtime_error {
@@ -32,11 +35,21 @@ struct Checkpoint {
     std::string sim_state;    ///< Simulation::save_state() (JSON)
     std::string run_state;    ///< run_case's own state (JSON)
     ParticleStore particles;  ///< every non-scratch field
+    /// probes.csv up to the checkpoint, embedded so that the checkpoint alone continues the
+    /// run with its whole history. Writing: the first `probes_bytes` bytes of `probes_file`
+    /// are copied in pieces (bounded memory); reading: `probes_bytes` is the embedded size and
+    /// read_checkpoint_probes() streams the text.
+    std::string probes_file;
+    std::uint64_t probes_bytes = 0;
 };
 
 void write_checkpoint(const std::string& path, const Checkpoint& c);
 
 /// Read a checkpoint; throws CheckpointError naming the problem.
 Checkpoint read_checkpoint(const std::string& path);
+
+/// The embedded probes.csv text of a checkpoint, handed to `sink` in pieces.
+void read_checkpoint_probes(const std::string& path,
+                            const std::function<void(const char*, std::size_t)>& sink);
 
 }  // namespace wcmps::io

@@ -25,4 +25,21 @@ class Handle {
     herr_t (*close_)(hid_t);
 };
 
+/// Silences HDF5's own error printing for its lifetime: the engine reports a failure itself, in
+/// one line that names the file and the system error.
+class QuietHdf5Errors {
+  public:
+    QuietHdf5Errors() {
+        H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
+    ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+    QuietHdf5Errors(const QuietHdf5Errors&) = delete;
+    QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
+
+  private:
+    H5E_auto2_t func_ = nullptr;
+    void* data_ = nullptr;
+};
+
 }  // namespace wcmps::io

@@ -2,10 +2,13 @@
 #include "engine/io/snapshot_writer.hpp"
 
 #include "engine/io/hdf5_handle.hpp"
+#include "engine/output_folder.hpp"
 
 #include <hdf5.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,7 +18,7 @@ namespace wcmps::io {
 
 namespace {
 void check(herr_t status, const std::string& what) {
-    if (status < 0) throw std::runtime_error("HDF5: " + what);
+    if (status < 0) throw OutputError("HDF5: cannot write " + what + ": " + std::strerror(errno));
 }
 hid_t checked(hid_t id, const std::string& what) {
     if (id < 0) throw std::runtime_error("HDF5: " + what);
@@ -53,12 +56,20 @@ void dataset(hid_t file, const std::string& name, hid_t mem_type, hid_t file_typ
 }
 }  // namespace
 
-void write_snapshot(const std::string& path, const ParticleStore& s, double time, long step) {
+RealFieldMask all_output_fields() {
+    RealFieldMask m{};
+    for (int f = 0; f < kNumRealFields; ++f)
+        m[static_cast<std::size_t>(f)] = kRealFieldInfo[f].role != FieldRole::Scratch;
+    return m;
+}
+
+void write_snapshot(const std::string& path, const ParticleStore& s, double time, long step,
+                    const RealFieldMask& fields) {
+    const QuietHdf5Errors quiet;
     const std::string tmp = path + ".tmp";
     {
-        Handle file(checked(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                            "cannot create " + tmp),
-                    H5Fclose);
+        Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+        if (!file.valid()) throw OutputError("cannot create " + tmp + ": " + std::strerror(errno));
         scalar_attribute(file, "time_s", H5T_NATIVE_DOUBLE, time);
         scalar_attribute(file, "step", H5T_NATIVE_LONG, step);
         scalar_attribute(file, "count", H5T_NATIVE_INT, static_cast<int>(s.size()));
@@ -66,7 +77,7 @@ void write_snapshot(const std::string& path, const ParticleStore& s, double time
         const auto n = static_cast<hsize_t>(s.size());
         for (int f = 0; f < kNumRealFields; ++f) {
             const FieldInfo& fi = kRealFieldInfo[f];
-            if (fi.role == FieldRole::Scratch) continue;
+            if (fi.role == FieldRole::Scratch || !fields[static_cast<std::size_t>(f)]) continue;
             dataset(file, std::string(fi.name), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
                     s.data(static_cast<RealField>(f)), n, 1, std::string(fi.unit), "");
         }
@@ -88,12 +99,14 @@ void write_snapshot(const std::string& path, const ParticleStore& s, double time
         }
         dataset(file, "points", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, xyz.data(), n, 3, "m",
                 "particle positions (x, y, 0) for visualisation");
-        check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+        if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0)
+            throw OutputError("cannot write " + tmp + ": " + std::strerror(errno));
     }
     std::filesystem::rename(tmp, path);
 }
 
-void write_xdmf(const std::string& path, const std::vector<SnapshotEntry>& entries) {
+void write_xdmf(const std::string& path, const std::vector<SnapshotEntry>& entries,
+                const RealFieldMask& fields) {
     std::ostringstream os;
     os.precision(10);
     os << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
@@ -109,7 +122,7 @@ void write_xdmf(const std::string& path, const std::vector<SnapshotEntry>& entri
            << ":/points</DataItem>\n    </Geometry>\n";
         for (int f = 0; f < kNumRealFields; ++f) {
             const FieldInfo& fi = kRealFieldInfo[f];
-            if (fi.role == FieldRole::Scratch) continue;
+            if (fi.role == FieldRole::Scratch || !fields[static_cast<std::size_t>(f)]) continue;
             os << "    <Attribute Name=\"" << fi.name << " [" << fi.unit
                << "]\" AttributeType=\"Scalar\" Center=\"Node\">\n      <DataItem Dimensions=\""
                << e.count << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << e.file
@@ -131,7 +144,7 @@ void write_xdmf(const std::string& path, const std::vector<SnapshotEntry>& entri
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         out << os.str();
         out.flush();
-        if (!out) throw std::runtime_error("cannot write " + tmp);
+        if (!out) throw OutputError("cannot write " + tmp + ": " + std::strerror(errno));
     }
     std::filesystem::rename(tmp, path);
 }

@@ -6,10 +6,18 @@
 
 #include "engine/particle_store.hpp"
 
+#include <array>
 #include <string>
 #include <vector>
 
 namespace wcmps::io {
+
+/// The real fields a snapshot holds: every non-scratch field that the run computes. A field
+/// the method does not compute (rho of IISPH under WC-MPS, nu_t without SPS, the continuity
+/// PND without remedies.pnd = "continuity") is left out rather than written as zeros.
+using RealFieldMask = std::array<bool, kNumRealFields>;
+/// Every non-scratch field.
+RealFieldMask all_output_fields();
 
 struct SnapshotEntry {
     std::string file;  ///< relative to the output folder
@@ -20,10 +28,12 @@ struct SnapshotEntry {
 
 /// Write one snapshot. The file is written under a temporary name and renamed when complete,
 /// so a killed run never leaves a truncated snapshot under the final name. Throws on error.
-void write_snapshot(const std::string& path, const ParticleStore& s, double time, long step);
+void write_snapshot(const std::string& path, const ParticleStore& s, double time, long step,
+                    const RealFieldMask& fields = all_output_fields());
 
 /// Write the XDMF (v3) temporal collection of `entries` (same temp-and-rename rule).
-void write_xdmf(const std::string& path, const std::vector<SnapshotEntry>& entries);
+void write_xdmf(const std::string& path, const std::vector<SnapshotEntry>& entries,
+                const RealFieldMask& fields = all_output_fields());
 
 /// Read back the named real field of a snapshot (tests, restart).
 std::vector<double> read_snapshot_field(const std::string& path, const std::string& name);

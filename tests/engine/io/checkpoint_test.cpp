@@ -234,17 +234,21 @@ TEST(Restart, SigtermEndsTheRunCleanlyWithACheckpointThatContinuesIt) {
     const RunResult r = run_case(load_case_file(zhou_path(), s), o);
     killer.join();
     ASSERT_EQ(r.exit_code, kExitInterrupted) << r.message;
-    ASSERT_TRUE(fs::exists(out / "checkpoint.h5"));
-    ASSERT_TRUE(fs::exists(out / "summary.json"));
-    EXPECT_NE(read(out / "summary.json").find("\"interrupted\""), std::string::npos);
-    const io::Checkpoint c = io::read_checkpoint((out / "checkpoint.h5").string());
+    // The interrupted run goes beside the output folder, which it never created.
+    const fs::path kept = out.string() + ".interrupted";
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_EQ(r.out_dir, kept.string());
+    ASSERT_TRUE(fs::exists(kept / "checkpoint.h5"));
+    ASSERT_TRUE(fs::exists(kept / "summary.json"));
+    EXPECT_NE(read(kept / "summary.json").find("\"interrupted\""), std::string::npos);
+    const io::Checkpoint c = io::read_checkpoint((kept / "checkpoint.h5").string());
     EXPECT_GT(c.time, 0.0);
     EXPECT_LT(c.time, 20.0);
     // Continue to a little later than the interruption.
     std::vector<std::string> s2 = kCoarse;
     s2.push_back("time.end=" + std::to_string(c.time + 0.01));
     o.out_dir = cont.string();
-    o.restart = (out / "checkpoint.h5").string();
+    o.restart = (kept / "checkpoint.h5").string();
     EXPECT_EQ(run_case(load_case_file(zhou_path(), s2), o).exit_code, kExitOk);
 }
 
