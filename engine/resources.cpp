@@ -34,17 +34,21 @@ double field_bytes(bool with_points) {
         if (f.role != FieldRole::Scratch) b += sizeof(std::int32_t);
     return b;
 }
-// Stores alive at the peak: the particles, the last good state (Simulation::backup_) and the
-// copy a checkpoint writes; the sort's buffers, the cell list and the kernels' per-thread
-// caches add about 100 B per particle (measured against the peak resident size: see the test
-// Resources.EstimateBoundsTheMeasuredPeakMemory).
-constexpr double kStoresAtPeak = 3;
-constexpr double kListBytes = 100;
+// Stores alive at the peak: the particles, the last good state (Simulation::backup_), the copy a
+// checkpoint writes and, for steps longer than a quarter of a second, the start of the step
+// (Simulation::set_interruptible). The sort's buffers, the cell list, the kernels' per-thread
+// caches and the snapshot writer's points add about 400 B per particle. Measured peak resident
+// sizes (Zhou case, WC-MPS, 1 thread): 75.6 MB at 31,700 particles, 233 MB at 123,000 and
+// 1,022 MB at 476,000 (whose steps are interruptible), against 100, 296 and 1,052 MB estimated
+// (test DambreakDry.MemoryEstimateBoundsTheMeasuredPeak).
+constexpr double kStoresAtPeak = 4;
+constexpr double kListBytes = 400;
 // Implicit MPS: the sparse Poisson matrix (about 30 neighbours within 3.1 l0, a double and an
-// index each), its preconditioner and the Krylov vectors.
-constexpr double kPpeBytes = 1000;
+// index each), its preconditioner and the Krylov vectors: measured 1,150 B per particle more
+// than WC-MPS at 123,000 particles (375.5 against 233 MB).
+constexpr double kPpeBytes = 1200;
 // The process without particles: code, libraries (HDF5, OpenMP), stacks.
-constexpr double kBaseBytes = 48e6;
+constexpr double kBaseBytes = 32e6;
 // An HDF5 snapshot's own overhead (attributes, dataset headers) and the XDMF entry.
 constexpr double kSnapshotOverhead = 24e3;
 // A probes.csv row: "%.7f" time and ",%.7g" per value (at most 15 characters each).
@@ -131,7 +135,7 @@ ResourceEstimate estimate_resources(const CaseConfig& c) {
     e.analysis_bytes = e.probe_rows * cols * sizeof(double) * 3;
     const double per_particle =
         kStoresAtPeak * kStoreBytes + kListBytes + (c.method == Method::Mps ? kPpeBytes : 0);
-    e.memory_bytes = kBaseBytes + e.particles * per_particle + e.analysis_bytes + checkpoint;
+    e.memory_bytes = kBaseBytes + e.particles * per_particle + e.analysis_bytes;
     return e;
 }
 

@@ -188,6 +188,7 @@ class RunDriver {
     std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
     double next_progress_ = 0, next_flush_ = 1, next_checkpoint_ = 0;
     bool tty_;
+    std::string stopped_in_step_;  ///< where a stop request interrupted a step ("" if none)
 };
 
 void RunDriver::start() {
@@ -380,8 +381,9 @@ RunDriver::End RunDriver::loop(Failure& failure) {
             after_step(elapsed() - w0);
         }
         return End::Completed;
-    } catch (const StopRequested&) {
-        return End::Interrupted;  // the step was rolled back to its start
+    } catch (const StopRequested& e) {
+        stopped_in_step_ = e.what();  // the step was rolled back to its start
+        return End::Interrupted;
     } catch (const SimulationFailure& e) {
         failure = e.failure();
         return End::Failed;
@@ -429,6 +431,10 @@ RunResult RunDriver::finish(End end, const Failure* failure) {
     const char* status = failure ? "failed" : end == End::Interrupted ? "interrupted" : "completed";
     auto summary = summary_json(sim_, cfg_, wall, particle_steps_, status, failure,
                                 static_cast<int>(snaps_.size()));
+    if (end == End::Interrupted)
+        summary["run"]["stop"] = stopped_in_step_.empty()
+                                     ? "between two steps"
+                                     : stopped_in_step_ + "; the step was rolled back to its start";
     if (restart_)
         summary["run"]["restarted_from"] = {
             {"file", restart_->path}, {"t_s", restart_->ck.time}, {"step", restart_->ck.step}};

@@ -4,6 +4,7 @@
 #include "engine/case_loader.hpp"
 #include "engine/case_schema.hpp"
 #include "engine/io/checkpoint.hpp"
+#include "engine/io/snapshot_writer.hpp"
 #include "engine/output_folder.hpp"
 #include "engine/resources.hpp"
 #include "engine/run.hpp"
@@ -82,6 +83,7 @@ void default_threads() {
 }
 
 int app_main(const AppInfo& info, int argc, char** argv) {
+    io::skip_hdf5_exit_cleanup();
     default_threads();
     CLI::App cli{std::string(info.description) +
                  "\nWith no --case, runs the embedded default case '" + info.default_name + "'."};

@@ -56,6 +56,10 @@ void dataset(hid_t file, const std::string& name, hid_t mem_type, hid_t file_typ
 }
 }  // namespace
 
+void skip_hdf5_exit_cleanup() {
+    H5dont_atexit();
+}
+
 RealFieldMask all_output_fields() {
     RealFieldMask m{};
     for (int f = 0; f < kNumRealFields; ++f)

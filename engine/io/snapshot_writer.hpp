@@ -35,6 +35,12 @@ void write_snapshot(const std::string& path, const ParticleStore& s, double time
 void write_xdmf(const std::string& path, const std::vector<SnapshotEntry>& entries,
                 const RealFieldMask& fields = all_output_fields());
 
+/// Tells HDF5 not to close its files at process exit. A file whose write failed (a full disk, a
+/// file-size limit) stays open inside HDF5 1.10, and its closing at exit crashes the process
+/// after the error was reported; the engine closes every file it writes itself. Call before
+/// any other HDF5 function (the apps do, first thing).
+void skip_hdf5_exit_cleanup();
+
 /// Read back the named real field of a snapshot (tests, restart).
 std::vector<double> read_snapshot_field(const std::string& path, const std::string& name);
 /// Read a scalar attribute ("time_s", "step") of a snapshot.

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // apps/dambreak_dry as a user runs it: exit status, messages and outputs.
+#include "engine/case_loader.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/snapshot_writer.hpp"
+#include "engine/resources.hpp"
 #include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
@@ -11,8 +13,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sched.h>
+#include <set>
 #include <sstream>
 #include <string>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -215,4 +220,237 @@ TEST(DambreakDry, RestartFromSomethingElseIsRejectedWithExitStatus2) {
     r = run("--restart " + scratch("missing.h5").string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("no such file"), std::string::npos) << r.output;
+}
+
+namespace {
+/// Every path below `dir` (to see that nothing changed).
+std::set<std::string> listing(const fs::path& dir) {
+    std::set<std::string> s;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        s.insert(fs::relative(e.path(), dir).string());
+    return s;
+}
+
+/// The lines of a text.
+std::vector<std::string> lines(const std::string& text) {
+    std::vector<std::string> v;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);)
+        v.push_back(l);
+    return v;
+}
+}  // namespace
+
+TEST(DambreakDry, OutNamingAPlaceItDidNotWriteIsRefusedAndNothingChanges) {
+    const fs::path root = scratch("refuse_out");
+    fs::create_directories(root / "d");
+    std::ofstream(root / "d" / "keep") << "x\n";
+    std::ofstream(root / "file") << "y\n";
+    fs::create_directories(root / "mycase");
+    const std::string case_text = read(fs::path(WCMPS_SOURCE_DIR) / "cases/zhou_1999/case.toml");
+    std::ofstream(root / "mycase" / "case.toml") << case_text;
+    const auto before = listing(root);
+    const std::string mine = "--case " + (root / "mycase/case.toml").string() + " ";
+    struct Case {
+        std::string out, expect;
+    };
+    for (const Case& c : std::vector<Case>{
+             {(root / "d").string(), "was not written by wcmps"},
+             {(root / "file").string(), "is not a folder"},
+             {(root / "mycase").string(), "is the case folder"},
+             {root.string(), "contains the case folder"},
+             {"/", "is the root folder"},
+         }) {
+        const Result r = run(kFast + mine + "--set time.end=0.01 --out " + c.out);
+        EXPECT_EQ(r.status, 2) << c.out << "\n" << r.output;
+        EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.out << "\n" << r.output;
+        EXPECT_NE(r.output.find("nothing was changed"), std::string::npos) << r.output;
+    }
+    // "." and ".." from inside the scratch folder: the working folder and its parent.
+    for (const char* out : {".", "./", ".."}) {
+        const std::string cmd = "cd " + root.string() + " && " + WCMPS_DAMBREAK_DRY + " " + kFast +
+                                mine + "--set time.end=0.01 --out " + out + " 2>&1";
+        FILE* p = popen(cmd.c_str(), "r");
+        std::string text;
+        std::array<char, 512> buf{};
+        while (p && fgets(buf.data(), buf.size(), p))
+            text += buf.data();
+        EXPECT_EQ(WEXITSTATUS(pclose(p)), 2) << out << "\n" << text;
+        EXPECT_NE(text.find("working folder"), std::string::npos) << text;
+    }
+    EXPECT_EQ(listing(root), before);
+    EXPECT_EQ(read(root / "d" / "keep"), "x\n");
+    EXPECT_EQ(read(root / "mycase" / "case.toml"), case_text);
+}
+
+TEST(DambreakDry, AnInterruptedRunLeavesTheEarlierResultsAndGoesBesideThemWithItsCheckpoint) {
+    const fs::path out = scratch("interrupted");
+    ASSERT_EQ(run(kFast + "--set time.end=0.05 --out " + out.string()).status, 0);
+    const std::string before = read(out / "summary.json");
+    // A long run into the same folder, stopped by SIGTERM once its working folder has a
+    // checkpoint.
+    const std::string cmd =
+        std::string(WCMPS_DAMBREAK_DRY) + " " + kFast +
+        "--set time.end=20 --set tank.truncate=false --set output.checkpoint_steps=20 --out " +
+        out.string() + " > " + (out.parent_path() / "interrupted.log").string() +
+        " 2>&1 & p=$!; n=0; until ls " + out.parent_path().string() + "/." +
+        out.filename().string() +
+        ".partial-*/checkpoint.h5 >/dev/null 2>&1 || [ $n -gt 600 ]; do sleep 0.05; "
+        "n=$((n+1)); done; kill -TERM $p; wait $p; echo status=$?";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string text;
+    std::array<char, 512> buf{};
+    while (p && fgets(buf.data(), buf.size(), p))
+        text += buf.data();
+    pclose(p);
+    EXPECT_NE(text.find("status=5"), std::string::npos) << text;
+    const std::string log = read(out.parent_path() / "interrupted.log");
+    const fs::path kept = out.string() + ".interrupted";
+    EXPECT_NE(log.find("interrupted by signal 15"), std::string::npos) << log;
+    EXPECT_NE(log.find(kept.string()), std::string::npos) << log;
+    EXPECT_NE(log.find("are untouched"), std::string::npos) << log;
+    EXPECT_NE(log.find("--restart " + kept.string() + "/checkpoint.h5"), std::string::npos) << log;
+    EXPECT_EQ(read(out / "summary.json"), before) << "the interrupted run replaced the results";
+    ASSERT_TRUE(fs::exists(kept / "checkpoint.h5"));
+    const auto j = nlohmann::json::parse(read(kept / "summary.json"));
+    EXPECT_EQ(j["status"], "interrupted");
+    // Its checkpoint continues it, into the output folder.
+    const wcmps::io::Checkpoint c = wcmps::io::read_checkpoint((kept / "checkpoint.h5").string());
+    const Result r = run("--restart " + (kept / "checkpoint.h5").string() +
+                         " --no-plots --quiet --set time.end=" + std::to_string(c.time + 0.005) +
+                         " --out " + out.string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(read(out / "summary.json"), before);
+}
+
+TEST(DambreakDry, ResultsThatCannotBeWrittenExitWith4NamingThePathAndTheError) {
+    // A file-size limit of 64 kB (ulimit -f, SIGXFSZ ignored so that the write fails with EFBIG
+    // instead of killing the process): the first snapshot cannot be written.
+    const fs::path out = scratch("unwritable");
+    ASSERT_EQ(run(kFast + "--set time.end=0.02 --set output.snapshots=false --out " + out.string())
+                  .status,
+              0);
+    const std::string before = read(out / "summary.json");
+    const std::string cmd = "trap '' XFSZ; ulimit -f 64; exec " + std::string(WCMPS_DAMBREAK_DRY) +
+                            " " + kFast + "--set time.end=0.02 --out " + out.string() + " 2>&1";
+    FILE* p = popen(("sh -c \"" + cmd + "\"").c_str(), "r");
+    std::string text;
+    std::array<char, 512> buf{};
+    while (p && fgets(buf.data(), buf.size(), p))
+        text += buf.data();
+    EXPECT_EQ(WEXITSTATUS(pclose(p)), 4) << text;
+    EXPECT_NE(text.find("cannot write the results"), std::string::npos) << text;
+    EXPECT_NE(text.find("File too large"), std::string::npos) << text;
+    EXPECT_NE(text.find("snapshots/snap_00000.h5"), std::string::npos) << text;
+    EXPECT_EQ(lines(text).size(), 1u) << text;
+    EXPECT_EQ(read(out / "summary.json"), before);
+}
+
+TEST(DambreakDry, EveryFailingExitPrintsOneLineSayingWhy) {
+    const fs::path out = scratch("one_line");
+    // 2: a bad value; 3: a blow-up.
+    for (const auto& [args, status] : std::vector<std::pair<std::string, int>>{
+             {"--set time.end=-1", 2},
+             {"--set eos.sound_speed=1 --set time.end=2 --out " + out.string(), 3},
+         }) {
+        const Result r = run(kFast + args);
+        EXPECT_EQ(r.status, status) << args << "\n" << r.output;
+        const auto l = lines(r.output);
+        ASSERT_EQ(l.size(), 1u) << args << "\n" << r.output;
+        EXPECT_EQ(l[0].rfind("dambreak_dry: ", 0), 0u) << l[0];
+    }
+}
+
+TEST(DambreakDry, ImpossibleResourcesAreRefusedBeforeAnythingIsAllocated) {
+    // A water area of 1.2e10 particles (19.8 m x 19.8 m at l0 = 0.18 mm).
+    const fs::path big = scratch("big.toml");
+    std::ofstream(big) << "[case]\nname = \"big\"\n[tank]\nlength = 20.0\nheight = 20.0\n"
+                          "[water.w]\nx_min = 0.0\nx_max = 19.8\ny_max = 19.8\n"
+                          "[particles]\nspacing = 1.8e-4\n[time]\nend = 1e-4\n";
+    struct Case {
+        std::string args, key;
+    };
+    for (const Case& c : std::vector<Case>{
+             {"--case " + big.string(), "key 'particles.spacing'"},
+             {"--set time.end=1e9", "key 'time.end'"},
+             {"--set time.dt_max=1e-12", "key 'time.dt_max'"},
+             {"--set output.snapshot_interval=1e-9", "key 'output.snapshot_interval'"},
+             {"--set output.probe_interval=1e-12", "key 'output.probe_interval'"},
+             {"--set limits.max_memory=1e6", "limits.max_memory"},
+         }) {
+        const fs::path out = scratch("impossible");
+        const Result r = run("--no-plots --quiet " + c.args + " --out " + out.string());
+        EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+        EXPECT_NE(r.output.find(c.key), std::string::npos) << c.args << "\n" << r.output;
+        EXPECT_EQ(lines(r.output).size(), 1u) << r.output;
+        EXPECT_FALSE(fs::exists(out)) << c.args;
+    }
+}
+
+TEST(DambreakDry, TheBannerStatesTheEstimatesAndWarnsOfMoreThreadsThanCores) {
+    const std::string args =
+        " --no-plots --set particles.spacing=0.04 --set time.end=0.002 --out " +
+        scratch("banner").string() + " 2>&1";
+    auto output = [](const std::string& cmd) {
+        FILE* p = popen(cmd.c_str(), "r");
+        std::string text;
+        std::array<char, 512> buf{};
+        while (p && fgets(buf.data(), buf.size(), p))
+            text += buf.data();
+        EXPECT_EQ(WEXITSTATUS(pclose(p)), 0) << text;
+        return text;
+    };
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
+    const int cores = CPU_COUNT(&set);
+    std::string text = output("env -u OMP_NUM_THREADS " + std::string(WCMPS_DAMBREAK_DRY) + args);
+    EXPECT_NE(text.find("  " + std::to_string(cores) + (cores == 1 ? " thread" : " threads") +
+                        " (OMP_NUM_THREADS unset"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("memory: about "), std::string::npos) << text;
+    EXPECT_NE(text.find("output: about "), std::string::npos) << text;
+    EXPECT_NE(text.find(" free in "), std::string::npos) << text;
+    EXPECT_EQ(text.find("warning: more threads than cores"), std::string::npos) << text;
+    text = output("OMP_NUM_THREADS=" + std::to_string(4 * cores) + " " +
+                  std::string(WCMPS_DAMBREAK_DRY) + args);
+    EXPECT_NE(text.find("warning: more threads than cores"), std::string::npos) << text;
+    EXPECT_NE(text.find("set OMP_NUM_THREADS=" + std::to_string(cores)), std::string::npos) << text;
+}
+
+TEST(DambreakDry, MemoryEstimateBoundsTheMeasuredPeak) {
+    // The banner's estimate (engine/resources.cpp) against the peak resident size of the run
+    // (getrusage of the child): never below it, at most 1.5 times it (measured 1.32 x at
+    // 31,700 particles, where the process's own 32 MB weigh most; 1.03-1.27 x above 10^5).
+    for (const std::string& sets :
+         {std::string("--set particles.spacing=0.005"), std::string("--set particles.spacing=0.005 "
+                                                                    "--set solver.method=iisph")}) {
+        const fs::path out = scratch("memory");
+        const std::string args = "--no-plots --quiet " + sets +
+                                 " --set time.end=0.002 --set output.checkpoint_steps=2 --out " +
+                                 out.string();
+        const pid_t pid = fork();
+        ASSERT_GE(pid, 0);
+        if (pid == 0) {
+            execl("/bin/sh", "sh", "-c", (std::string(WCMPS_DAMBREAK_DRY) + " " + args).c_str(),
+                  static_cast<char*>(nullptr));
+            _exit(127);
+        }
+        int status = 0;
+        rusage ru{};
+        ASSERT_EQ(wait4(pid, &status, 0, &ru), pid);
+        ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << sets;
+        const double measured = static_cast<double>(ru.ru_maxrss) * 1024;
+        std::vector<std::string> kv;
+        std::istringstream in(sets);
+        for (std::string w; in >> w;)
+            if (w != "--set") kv.push_back(w);
+        kv.push_back("time.end=0.002");
+        const wcmps::CaseConfig cfg =
+            wcmps::load_case_file(std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml", kv);
+        const double estimate = wcmps::estimate_resources(cfg).memory_bytes;
+        EXPECT_GE(estimate, measured) << sets;
+        EXPECT_LE(estimate, 1.5 * measured) << sets;
+    }
 }
