@@ -19,6 +19,7 @@ namespace wcmps {
 struct WaterBlock {
     std::string name;
     Real x_min, x_max, y_min, y_max;  ///< [m]
+    bool operator==(const WaterBlock&) const = default;
 };
 
 enum class EndKind { Wall, Outflow };
@@ -35,6 +36,7 @@ struct TankConfig {
     Real height = 0;  ///< wall height [m], floor at y = 0
     EndKind right = EndKind::Wall;
     bool truncate = true;  ///< cut the channel where the water cannot reach before time.end
+    bool operator==(const TankConfig&) const = default;
 };
 
 struct GateConfig {
@@ -44,6 +46,7 @@ struct GateConfig {
     Real lift_start = 0;   ///< time the lift starts [s]
     Real height = 0;       ///< gate height [m]
     bool instant = false;  ///< removed at lift_start instead of lifted
+    bool operator==(const GateConfig&) const = default;
 };
 
 enum class ProbeKind {
@@ -80,6 +83,7 @@ struct ProbeConfig {
     bool is_profile() const {
         return kind == ProbeKind::SurfaceProfile || kind == ProbeKind::VelocityProfile;
     }
+    bool operator==(const ProbeConfig&) const = default;
 };
 
 /// Pressure solver (key solver.method).
@@ -186,6 +190,12 @@ struct CaseConfig {
     std::optional<Real> reference_t_max;  ///< end of the error window [s]
 
     std::string toml_text;  ///< the resolved case (every key, defaults filled) as TOML
+    /// Problems the loader tolerated (reference files of a case folder that is gone); the apps
+    /// print them.
+    std::vector<std::string> warnings;
+
+    /// Member-wise (a case printed by --print-case and loaded again must compare equal).
+    bool operator==(const CaseConfig&) const = default;
 };
 
 }  // namespace wcmps

@@ -2,16 +2,23 @@
 #include "engine/case_loader.hpp"
 
 #include "engine/case_schema.hpp"
+#include "engine/validation.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"
 
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 namespace wcmps {
@@ -96,8 +103,75 @@ std::string fmt_number(double v) {
     return os.str();
 }
 
-[[noreturn]] void fail(std::string_view source, std::string_view key, const std::string& what) {
-    throw CaseError(std::string(source) + ": key '" + std::string(key) + "': " + what);
+/// A positive number rounded down to 3 significant digits (a bound the message may quote: the
+/// printed value must still satisfy it).
+std::string fmt_floor(double v) {
+    if (!(v > 0)) return fmt_number(v);
+    const double unit = std::pow(10.0, std::floor(std::log10(v)) - 2);
+    return fmt_number(std::floor(v / unit * (1 + 1e-12)) * unit);
+}
+
+/// Where each value of a case came from, for the messages (issue 22): a `--set KEY=VALUE`, a
+/// line of the case text, or the case text as a whole (a default, a key that is missing).
+struct Origins {
+    std::string source;                       ///< the case file, <embedded ...>, <checkpoint ...>
+    std::map<std::string, long> lines;        ///< key or table path -> line in the case text
+    std::map<std::string, std::string> sets;  ///< key path -> the KEY=VALUE of its --set
+    std::set<std::string> preset;             ///< keys filled by remedies.preset
+
+    /// The origin of a problem that involves `keys` (the first names it): the --set that gave
+    /// one of them (a value from the command line is what made the case fail), else the line of
+    /// the first that the case text holds, else the line of the table that should hold the first
+    /// key (or the --set that made that table), else the case text.
+    std::string of(const std::vector<std::string>& keys) const {
+        for (const std::string& k : keys) {
+            if (const auto it = sets.find(k); it != sets.end()) return "--set " + it->second;
+            for (const auto& [path, spec] : sets)  // a key of a table the problem is about
+                if (path.starts_with(k + ".")) return "--set " + spec;
+        }
+        for (const std::string& k : keys)
+            if (preset.count(k))
+                return of({"remedies.preset"}) + " (remedies.preset filled " + k + ")";
+        for (const std::string& k : keys)
+            if (const auto it = lines.find(k); it != lines.end())
+                return source + ":" + std::to_string(it->second);
+        std::string parent = keys.empty() ? std::string() : keys.front();
+        for (std::size_t dot = parent.rfind('.'); dot != std::string::npos;
+             dot = parent.rfind('.')) {
+            parent.erase(dot);
+            if (const auto it = lines.find(parent); it != lines.end())
+                return source + ":" + std::to_string(it->second);
+            for (const auto& [k, spec] : sets)
+                if (k.starts_with(parent + ".")) return "--set " + spec;
+        }
+        return source;
+    }
+};
+
+/// A problem with `keys` (the first is named): "<origin>: key '<first>': <what>".
+/// The smallest water block and tallest column, in particle layers (build(): why).
+constexpr long long kMinBlockLayers = 4;
+constexpr long long kMinColumnLayers = 8;
+
+[[noreturn]] void fail_at(const std::string& at, std::string_view key, const std::string& what) {
+    throw CaseError(at + ": key '" + std::string(key) + "': " + what);
+}
+
+[[noreturn]] void fail(const Origins& o, const std::vector<std::string>& keys,
+                       const std::string& what) {
+    throw CaseError(o.of(keys) + ": key '" + keys.front() + "': " + what);
+}
+
+/// Record the line of every key and table of the case text (before --set and the defaults
+/// add nodes without one).
+void record_lines(const toml::table& t, const std::string& prefix, Origins& o) {
+    for (const auto& [k, node] : t) {
+        const std::string path =
+            prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+        const long line = static_cast<long>(node.source().begin.line);
+        if (line > 0) o.lines.emplace(path, line);
+        if (const toml::table* sub = node.as_table()) record_lines(*sub, path, o);
+    }
 }
 
 void check_leaves(const toml::table& t, std::vector<std::string>& segs, std::string_view source) {
@@ -145,7 +219,7 @@ toml::node_view<toml::node> parse_value(const std::string& text, toml::table& ho
     return holder["v"];
 }
 
-void apply_override(toml::table& root, const std::string& spec) {
+void apply_override(toml::table& root, const std::string& spec, Origins& o) {
     const std::size_t eq = spec.find('=');
     if (eq == std::string::npos || eq == 0)
         throw CaseError("--set '" + spec + "': expected KEY=VALUE, e.g. --set time.end=0.5");
@@ -174,6 +248,7 @@ void apply_override(toml::table& root, const std::string& spec) {
     toml::table holder;
     auto v = parse_value(text, holder);
     t->insert_or_assign(segs.back(), *v.node());
+    o.sets[join(segs)] = spec;  // the last --set of a key wins, and is the one to name
 }
 
 /// remedies.preset (issue 4): fill the keys of a tested combination of remedies where the case
@@ -182,13 +257,15 @@ void apply_override(toml::table& root, const std::string& spec) {
 /// remedies cure the weakly compressible scheme only: for the implicit solvers the preset
 /// fills nothing (the Zhou case, which sets it, also runs them). Values that are not strings
 /// are left for resolve() to report.
-void apply_preset(toml::table& root) {
+void apply_preset(toml::table& root, Origins& o) {
     const auto preset = root.at_path("remedies.preset").value<std::string>();
     if (!preset || *preset != "quiet") return;
     if (root.at_path("solver.method").value<std::string>().value_or("wcmps") != "wcmps") return;
     toml::table* r = root["remedies"].as_table();  // exists: it holds the preset
-    const auto fill = [](toml::table& t, const char* key, auto value) {
-        if (!t.contains(key)) t.insert(key, value);
+    const auto fill = [&o, r](toml::table& t, const char* key, auto value) {
+        if (t.contains(key)) return;
+        t.insert(key, value);
+        o.preset.insert(std::string(&t == r ? "remedies." : "mps.") + key);
     };
     // The ensembles behind these values: README, "The quiet preset". The continuity PND and
     // its walls (delta-MPS, method.md §4.2) carry the pressure; shifting (§4.3) keeps the
@@ -219,16 +296,16 @@ void apply_preset(toml::table& root) {
 /// Resolve one key: check type and range, or fill the default. Returns false when the key is
 /// optional and absent.
 bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& parent,
-                 const std::string& leaf, std::string_view source) {
+                 const std::string& leaf, const Origins& o) {
     toml::node* n = parent.get(leaf);
     if (!n) {
-        if (spec.def.empty()) fail(source, path, "is required but missing");
+        if (spec.def.empty()) fail(o, {path}, "is required but missing");
         if (spec.def == "-") return false;
         toml::table d = toml::parse("v = " + std::string(spec.def));
         parent.insert(leaf, *d.get("v"));
         return true;
     }
-    const std::string at = where(*n, source);
+    const std::string at = o.of({path});
     switch (spec.type) {
         case KeyType::Number: {
             double v = 0;
@@ -238,44 +315,44 @@ bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& pare
             } else if (auto* f = n->as_floating_point()) {
                 v = f->get();
             } else {
-                fail(at, path, "must be a number (unit: " + std::string(spec.unit) + ")");
+                fail_at(at, path, "must be a number (unit: " + std::string(spec.unit) + ")");
             }
-            if (!std::isfinite(v)) fail(at, path, "must be finite");
+            if (!std::isfinite(v)) fail_at(at, path, "must be finite");
             std::ostringstream got;
             got << v;
             if (spec.min_open ? !(v > spec.min) : !(v >= spec.min)) {
                 std::ostringstream lim;
                 lim << spec.min;
-                fail(at, path,
-                     std::string("must be ") + (spec.min_open ? "> " : ">= ") + lim.str() +
-                         " (got " + got.str() + ")");
+                fail_at(at, path,
+                        std::string("must be ") + (spec.min_open ? "> " : ">= ") + lim.str() +
+                            " (got " + got.str() + ")");
             }
             if (!(v <= spec.max)) {
                 std::ostringstream lim;
                 lim << spec.max;
-                fail(at, path, "must be <= " + lim.str() + " (got " + got.str() + ")");
+                fail_at(at, path, "must be <= " + lim.str() + " (got " + got.str() + ")");
             }
             break;
         }
         case KeyType::Integer: {
             auto* i = n->as_integer();
-            if (!i) fail(at, path, "must be an integer");
+            if (!i) fail_at(at, path, "must be an integer");
             const auto v = static_cast<double>(i->get());
             if (v < spec.min || v > spec.max) {
                 std::ostringstream os;
                 os << "must be in [" << spec.min << ", " << spec.max << "] (got " << i->get()
                    << ")";
-                fail(at, path, os.str());
+                fail_at(at, path, os.str());
             }
             break;
         }
         case KeyType::Boolean:
-            if (!n->is_boolean()) fail(at, path, "must be true or false");
+            if (!n->is_boolean()) fail_at(at, path, "must be true or false");
             break;
         case KeyType::NumberList: {
             toml::array* arr = n->as_array();
-            if (!arr) fail(at, path, "must be a list of numbers, e.g. [0.5, 1.0]");
-            if (arr->size() > 1000) fail(at, path, "has more than 1000 entries");
+            if (!arr) fail_at(at, path, "must be a list of numbers, e.g. [0.5, 1.0]");
+            if (arr->size() > 1000) fail_at(at, path, "has more than 1000 entries");
             toml::array values;
             for (const toml::node& e : *arr) {
                 double v = 0;
@@ -284,11 +361,11 @@ bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& pare
                 else if (auto* f = e.as_floating_point())
                     v = f->get();
                 else
-                    fail(at, path, "must be a list of numbers, e.g. [0.5, 1.0]");
+                    fail_at(at, path, "must be a list of numbers, e.g. [0.5, 1.0]");
                 if (!std::isfinite(v) || v < spec.min || v > spec.max) {
                     std::ostringstream os;
                     os << "entries must be finite and >= " << spec.min << " (got " << v << ")";
-                    fail(at, path, os.str());
+                    fail_at(at, path, os.str());
                 }
                 values.push_back(v);
             }
@@ -297,7 +374,7 @@ bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& pare
         }
         case KeyType::Text: {
             auto* s = n->as_string();
-            if (!s) fail(at, path, "must be a string");
+            if (!s) fail_at(at, path, "must be a string");
             if (!spec.choices.empty()) {
                 std::string choices(spec.choices);
                 std::vector<std::string> list;
@@ -308,7 +385,7 @@ bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& pare
                     std::string allowed;
                     for (const auto& c : list)
                         allowed += (allowed.empty() ? "" : ", ") + c;
-                    fail(at, path, "'" + s->get() + "' is not one of: " + allowed);
+                    fail_at(at, path, "'" + s->get() + "' is not one of: " + allowed);
                 }
             }
             break;
@@ -317,7 +394,39 @@ bool resolve_key(const KeySpec& spec, const std::string& path, toml::table& pare
     return true;
 }
 
-void resolve(toml::table& root, std::string_view source) {
+/// Whether probes.<name>.<leaf> (table `t`, path `path`) is resolved for the probe's kind: the
+/// kinds that do not use it refuse it (probe_key_uses()), those that need it require it.
+bool probe_key_applies(const ProbeKeyUse& use, const toml::table& t, const std::string& probe,
+                       const std::string& path, const Origins& o) {
+    // kind and reference come first in the schema, so they are resolved (and checked) here.
+    const std::string kind = t["kind"].value<std::string>().value_or("");
+    const bool present = t.contains(use.key);
+    const std::string users = std::string(use.required) +
+                              (use.required.empty() || use.optional.empty() ? "" : "|") +
+                              std::string(use.optional);
+    if (!kind_in(users, kind)) {
+        if (present)
+            fail(o, {path, probe + ".kind"},
+                 "has no effect on a " + kind + " probe (only " + kind_list(users) +
+                     " probes use it): remove it");
+        return false;
+    }
+    if (use.csv_reference_only) {
+        const std::string ref = t["reference"].value<std::string>().value_or("");
+        if (ref.empty() || ref == "shallow_water") {
+            if (present)
+                fail(o, {path, probe + ".reference"},
+                     "scales the columns of a CSV reference, and " + probe +
+                         ".reference names none: remove it");
+            return false;
+        }
+    }
+    if (!present && kind_in(use.required, kind))
+        fail(o, {path, probe + ".kind"}, "is required for a " + kind + " probe");
+    return true;
+}
+
+void resolve(toml::table& root, const Origins& o) {
     for (const KeySpec& spec : case_schema()) {
         const auto segs = split_path(spec.path);
         // Walk to the parent tables; a '*' segment expands over every named sub-table.
@@ -330,8 +439,7 @@ void resolve(toml::table& root, std::string_view source) {
                         if (!node.is_table()) {
                             auto ns = names;
                             ns.emplace_back(k.str());
-                            fail(where(node, source), join(ns),
-                                 "must be a table, e.g. [" + join(ns) + "]");
+                            fail(o, {join(ns)}, "must be a table, e.g. [" + join(ns) + "]");
                         }
                         auto ns = names;
                         ns.emplace_back(k.str());
@@ -351,17 +459,19 @@ void resolve(toml::table& root, std::string_view source) {
                         n = t->get(segs[i]);
                     }
                     if (!n->is_table())
-                        fail(where(*n, source), join(ns),
-                             "must be a table, e.g. [" + join(ns) + "]");
+                        fail(o, {join(ns)}, "must be a table, e.g. [" + join(ns) + "]");
                     next.emplace_back(n->as_table(), ns);
                 }
             }
             parents = std::move(next);
         }
+        const ProbeKeyUse* use =
+            segs.size() == 3 && segs[0] == "probes" ? probe_key_use(segs[2]) : nullptr;
         for (auto& [t, names] : parents) {
             auto full = names;
             full.push_back(segs.back());
-            resolve_key(spec, join(full), *t, segs.back(), source);
+            if (use && !probe_key_applies(*use, *t, join(names), join(full), o)) continue;
+            resolve_key(spec, join(full), *t, segs.back(), o);
         }
     }
 }
@@ -379,11 +489,11 @@ std::int64_t int_at(const toml::table& t, std::string_view path) {
     return t.at_path(path).value<std::int64_t>().value();
 }
 
-CaseConfig build(const toml::table& t, std::string_view source) {
+CaseConfig build(const toml::table& t, const Origins& o) {
     CaseConfig c;
     c.name = str_at(t, "case.name");
     if (c.name.empty() || c.name.find_first_of("/\\ ") != std::string::npos)
-        fail(source, "case.name", "must be a non-empty name without '/', '\\' or spaces");
+        fail(o, {"case.name"}, "must be a non-empty name without '/', '\\' or spaces");
     c.description = str_at(t, "case.description");
     c.tank.length = real_at(t, "tank.length");
     c.tank.height = real_at(t, "tank.height");
@@ -421,20 +531,21 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.pnd_diffusion_gradient = str_at(t, "remedies.pnd_diffusion_correction") == "gradient";
     c.pnd_walls = bool_at(t, "remedies.pnd_walls");
     if (c.pnd_walls && (!c.pnd_continuity || !c.pnd_kernel_rate))
-        fail(source, "remedies.pnd_walls",
+        fail(o, {"remedies.pnd_walls", "remedies.pnd", "remedies.pnd_rate"},
              "needs remedies.pnd = \"continuity\" and remedies.pnd_rate = \"kernel\"");
     c.wall_pressure_fluid = str_at(t, "remedies.wall_pressure") == "fluid";
     if (c.wall_pressure_fluid && c.pnd_walls)
-        fail(source, "remedies.wall_pressure",
+        fail(o, {"remedies.wall_pressure", "remedies.pnd_walls"},
              "\"fluid\" replaces the wall-layer pressure that remedies.pnd_walls = true gives; "
              "choose one");
     c.pnd_diffusion = real_at(t, "remedies.pnd_diffusion");
     c.pnd_diffusion_walls = c.pnd_diffusion;
     if (auto v = t.at_path("remedies.pnd_diffusion_walls").value<double>()) {
         if (!c.pnd_walls)
-            fail(source, "remedies.pnd_diffusion_walls", "needs remedies.pnd_walls = true");
+            fail(o, {"remedies.pnd_diffusion_walls", "remedies.pnd_walls"},
+                 "needs remedies.pnd_walls = true");
         if (c.pnd_diffusion <= 0 && *v > 0)
-            fail(source, "remedies.pnd_diffusion_walls",
+            fail(o, {"remedies.pnd_diffusion_walls", "remedies.pnd_diffusion"},
                  "needs remedies.pnd_diffusion > 0 (the walls' diffusion sum is computed with the "
                  "fluid's)");
         c.pnd_diffusion_walls = *v;
@@ -461,7 +572,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.mps_re_density = real_at(t, "implicit_mps.re_density");
     c.mps_re_laplacian = real_at(t, "implicit_mps.re_laplacian");
     if (c.mps_re_laplacian < c.mps_re_density)
-        fail(source, "implicit_mps.re_laplacian",
+        fail(o, {"implicit_mps.re_laplacian", "implicit_mps.re_density"},
              "must be at least implicit_mps.re_density (the cell list is sized for the larger)");
     c.ppe_tolerance = real_at(t, "implicit_mps.tolerance");
     c.ppe_max_iterations = static_cast<int>(int_at(t, "implicit_mps.max_iterations"));
@@ -477,7 +588,8 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     c.iisph_max_iterations = static_cast<int>(int_at(t, "iisph.max_iterations"));
     c.iisph_retries = static_cast<int>(int_at(t, "iisph.retries"));
     if (c.iisph_min_iterations > c.iisph_max_iterations)
-        fail(source, "iisph.min_iterations", "must not exceed iisph.max_iterations");
+        fail(o, {"iisph.min_iterations", "iisph.max_iterations"},
+             "must not exceed iisph.max_iterations");
     c.iisph_h = real_at(t, "iisph.smoothing_length");
     c.iisph_lattice_volume = str_at(t, "iisph.boundary_volume") == "lattice";
     if (c.method != Method::Wcmps) {
@@ -493,7 +605,8 @@ CaseConfig build(const toml::table& t, std::string_view source) {
                          : c.wall_pressure_fluid      ? "remedies.wall_pressure"
                                                       : nullptr;
         if (on)
-            fail(source, on, "applies to solver.method = \"wcmps\" only (set it to its default)");
+            fail(o, {on, "solver.method"},
+                 "applies to solver.method = \"wcmps\" only (set it to its default)");
     }
     c.sps = bool_at(t, "sps.enabled");
     c.cs = real_at(t, "sps.cs");
@@ -514,7 +627,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
              {std::pair<const char*, double>{"remedies.pnd_diffusion", c.pnd_diffusion},
               {"remedies.pnd_diffusion_walls", c.pnd_walls ? c.pnd_diffusion_walls : 0.0}})
             if (delta * per_delta > 1)
-                fail(source, key,
+                fail(o, {key, "time.courant"},
                      "= " + fmt_number(delta) +
                          " makes the explicit PND diffusion unstable at "
                          "time.courant = " +
@@ -536,10 +649,10 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     for (const toml::node& e : *t.at_path("oscillation.window").as_array())
         c.osc_window.push_back(e.value<double>().value());
     if (!c.osc_window.empty() && (c.osc_window.size() != 2 || !(c.osc_window[1] > c.osc_window[0])))
-        fail(source, "oscillation.window", "must be empty or [t0, t1] with t1 > t0");
+        fail(o, {"oscillation.window"}, "must be empty or [t0, t1] with t1 > t0");
     for (const double fc : c.osc_cutoffs_hz)
         if (!(fc > 0) || !(fc < 0.45 / c.probe_interval))
-            fail(source, "oscillation.cutoffs_hz",
+            fail(o, {"oscillation.cutoffs_hz", "output.probe_interval"},
                  "entries must lie in (0, 0.45 / output.probe_interval) Hz (sampling of the "
                  "probes)");
     c.osc_spatial = bool_at(t, "oscillation.spatial");
@@ -550,7 +663,7 @@ CaseConfig build(const toml::table& t, std::string_view source) {
     const Real L = c.tank.length, H = c.tank.height;
     auto ratio_check = [&](Real extent, std::string_view key) {
         if (extent / l0 > 2.0e5)
-            fail(source, key,
+            fail(o, {std::string(key), "particles.spacing"},
                  "is more than 200000 particle spacings: reduce it or coarsen "
                  "particles.spacing");
     };
@@ -563,33 +676,101 @@ CaseConfig build(const toml::table& t, std::string_view source) {
             const std::string key = "water." + std::string(k.str());
             WaterBlock blk{std::string(k.str()), real_at(b, "x_min"), real_at(b, "x_max"),
                            real_at(b, "y_min"), real_at(b, "y_max")};
-            if (!(blk.x_max > blk.x_min)) fail(source, key + ".x_max", "must exceed x_min");
-            if (!(blk.y_max > blk.y_min)) fail(source, key + ".y_max", "must exceed y_min");
+            if (!(blk.x_max > blk.x_min))
+                fail(o, {key + ".x_max", key + ".x_min"}, "must exceed x_min");
+            if (!(blk.y_max > blk.y_min))
+                fail(o, {key + ".y_max", key + ".y_min"}, "must exceed y_min");
             if (blk.x_max > L + 1e-12)
-                fail(source, key + ".x_max",
-                     "lies outside the tank (tank.length = " + std::to_string(L) + " m)");
+                fail(o, {key + ".x_max", "tank.length"},
+                     "lies outside the tank (tank.length = " + fmt_number(L) + " m)");
             if (blk.y_max > H + 1e-12)
-                fail(source, key + ".y_max",
-                     "lies above the tank walls (tank.height = " + std::to_string(H) + " m)");
-            if (blk.x_max - blk.x_min < l0 || blk.y_max - blk.y_min < l0)
-                fail(source, key, "is thinner than one particle spacing");
+                fail(o, {key + ".y_max", "tank.height"},
+                     "lies above the tank walls (tank.height = " + fmt_number(H) + " m)");
+            // The scene gives a block round(extent / l0) lattice columns and rows. Below a free
+            // surface the number density of the two outer layers falls short of beta n0 (at
+            // re = 4 l0 on the lattice: 0.63 n0 and 0.91 n0, then 0.99 n0), so they are
+            // free-surface particles with p = 0, and only from the fourth layer (re/l0) on has
+            // a particle the full kernel support. A block of fewer layers is all surface: no
+            // pressure, no interior (a film of 2 layers slides as loose particles).
+            for (const bool across : {true, false}) {
+                const Real extent = across ? blk.x_max - blk.x_min : blk.y_max - blk.y_min;
+                const long long layers = std::llround(extent / l0);
+                if (layers >= kMinBlockLayers) continue;
+                const std::string lo = key + (across ? ".x_min" : ".y_min");
+                const std::string hi = key + (across ? ".x_max" : ".y_max");
+                fail(o, {key, hi, lo, "particles.spacing"},
+                     "is " + std::to_string(layers) + " particle spacings " +
+                         (across ? "wide" : "high") + " (" + fmt_number(extent) +
+                         " m at particles.spacing = " + fmt_number(l0) +
+                         " m); a water block needs at least 4 in x and in y, the kernel radius "
+                         "re = 4 l0: below a free surface the two outer layers are free-surface "
+                         "particles (n* < beta n0, p = 0), so a thinner block has no layer with "
+                         "the full kernel support. Use particles.spacing <= " +
+                         fmt_floor(extent / (kMinBlockLayers - 0.5)) + " m");
+            }
             c.water.push_back(blk);
         }
     }
-    if (c.water.empty()) fail(source, "water", "at least one [water.<name>] block is required");
+    if (c.water.empty()) fail(o, {"water"}, "at least one [water.<name>] block is required");
+    {
+        // The tallest column drives the flow (its height H sets the dam-break speed 2 sqrt(g H)
+        // and c0): at 8 layers (2 re) 5 of them have the full kernel support below the two
+        // free-surface layers and carry its hydrostatic pressure; a column of a handful of
+        // particles has no interior and its collapse is a heap of surface particles.
+        const WaterBlock* tallest = &c.water.front();
+        for (const WaterBlock& b : c.water)
+            if (b.y_max - b.y_min > tallest->y_max - tallest->y_min) tallest = &b;
+        const Real h = tallest->y_max - tallest->y_min;
+        const long long layers = std::llround(h / l0);
+        const std::string key = "water." + tallest->name;
+        if (layers < kMinColumnLayers)
+            fail(o, {key, key + ".y_max", key + ".y_min", "particles.spacing"},
+                 "is the tallest water column, " + std::to_string(layers) +
+                     " particle spacings high (" + fmt_number(h) +
+                     " m at particles.spacing = " + fmt_number(l0) +
+                     " m); the tallest column needs at least 8, twice the kernel radius re = "
+                     "4 l0, so that most of it lies below its two free-surface layers with the "
+                     "full kernel support and carries its hydrostatic pressure. Use "
+                     "particles.spacing <= " +
+                     fmt_floor(h / (kMinColumnLayers - 0.5)) + " m");
+    }
+    // Blocks may touch but not overlap (issue 22). The scene gives each block its own lattice,
+    // compressed for its own depth (particles.hydrostatic), and skips the points of a block that
+    // fall inside one whose name sorts before it (TOML tables are read in name order): in an
+    // overlap the rows of the two lattices meet at a seam 0.5 to 1.5 l0 apart, the hydrostatic
+    // start is that of the wrong depth, and a layer drawn under the reservoir is not read as
+    // the downstream layer of the shallow-water reference (which starts at the dam). Touching
+    // blocks (cases/janosi_2004: reservoir and downstream layer at x = 0.38 m) are the way to
+    // build such scenes.
+    for (std::size_t i = 0; i < c.water.size(); ++i)
+        for (std::size_t j = i + 1; j < c.water.size(); ++j) {
+            const WaterBlock& a = c.water[i];
+            const WaterBlock& b = c.water[j];
+            const Real x0 = std::max(a.x_min, b.x_min), x1 = std::min(a.x_max, b.x_max);
+            const Real y0 = std::max(a.y_min, b.y_min), y1 = std::min(a.y_max, b.y_max);
+            const Real tol = 1e-6 * l0;  // shared edges written as the same number agree
+            if (x1 - x0 > tol && y1 - y0 > tol)
+                fail(o, {"water." + b.name, "water." + a.name},
+                     "overlaps water." + a.name + " on x = " + fmt_number(x0) + ".." +
+                         fmt_number(x1) + " m, y = " + fmt_number(y0) + ".." + fmt_number(y1) +
+                         " m; water blocks may touch but not overlap (each is built on its own "
+                         "lattice, compressed for its own depth): let them share an edge, e.g. "
+                         "a downstream layer starting at the x_max of the reservoir");
+        }
 
     if (const toml::table* g = t["gate"].as_table()) {
         c.gate.enabled = true;
         for (const char* req : {"x", "height", "lift_speed"})
             if (!g->get(req))
-                fail(source, std::string("gate.") + req, "is required when [gate] is given");
+                fail(o, {std::string("gate.") + req}, "is required when [gate] is given");
         c.gate.x = real_at(*g, "x");
         c.gate.height = real_at(*g, "height");
         c.gate.lift_speed = real_at(*g, "lift_speed");
         c.gate.lift_start = real_at(*g, "lift_start");
         c.gate.instant = bool_at(*g, "instant");
-        if (c.gate.x >= L) fail(source, "gate.x", "lies outside the tank");
-        if (c.gate.height > H + 1e-12) fail(source, "gate.height", "exceeds tank.height");
+        if (c.gate.x >= L) fail(o, {"gate.x", "tank.length"}, "lies outside the tank");
+        if (c.gate.height > H + 1e-12)
+            fail(o, {"gate.height", "tank.height"}, "exceeds tank.height");
     }
 
     if (const toml::table* p = t["probes"].as_table()) {
@@ -613,52 +794,266 @@ CaseConfig build(const toml::table& t, std::string_view source) {
             if (auto v = b["x_min"].value<double>()) pc.x_min = *v;
             pc.x_max = b["x_max"].value<double>().value_or(-1.0);
             if (auto v = b["threshold"].value<double>()) pc.threshold = *v;
-            if (pc.is_profile() && pc.times.empty())
-                fail(source, key + ".times", "is required for a profile, e.g. times = [0.5, 1.0]");
-            if (!pc.is_profile() && !pc.times.empty())
-                fail(source, key + ".times", "applies to profiles only");
+            // Which keys a kind requires or refuses was settled by resolve() (probe_key_uses());
+            // a key the kind does not use is absent here, and keeps its ProbeConfig default.
             for (const double tk : pc.times)
-                if (tk > c.t_end) fail(source, key + ".times", "lies beyond time.end");
-            if (pc.kind == ProbeKind::Bore && !b.get("threshold"))
-                fail(source, key + ".threshold", "is required for a bore probe");
+                if (tk > c.t_end) fail(o, {key + ".times", "time.end"}, "lies beyond time.end");
             if (pc.kind == ProbeKind::VelocityProfile) {
-                if (!b.get("x")) fail(source, key + ".x", "is required for a velocity_profile");
                 pc.x = real_at(b, "x");
-                if (pc.x < 0 || pc.x > L) fail(source, key + ".x", "lies outside the tank");
+                if (pc.x < 0 || pc.x > L) fail(o, {key + ".x"}, "lies outside the tank");
             }
-            if (str_at(b, "reference") == "shallow_water" &&
+            const std::string reference = b["reference"].value_or(std::string());
+            if (reference == "shallow_water" &&
                 !(pc.kind == ProbeKind::Front || pc.kind == ProbeKind::Bore || pc.is_profile()))
-                fail(source, key + ".reference",
+                fail(o, {key + ".reference", key + ".kind"},
                      "\"shallow_water\" applies to front, bore and profile probes");
-            pc.width = real_at(b, "width");
-            pc.wall = str_at(b, "wall") == "left" ? WallSide::Left : WallSide::Right;
-            pc.method =
-                str_at(b, "method") == "surface" ? DepthMethod::Surface : DepthMethod::Volume;
-            pc.source =
-                str_at(b, "source") == "fluid" ? PressureSource::Fluid : PressureSource::Wall;
-            pc.reference = str_at(b, "reference");
-            pc.peer_file = str_at(b, "peer_file");
-            pc.reference_t_scale = real_at(b, "reference_t_scale");
-            pc.reference_value_scale = real_at(b, "reference_value_scale");
+            if (!reference.empty() && reference != "shallow_water" && pc.is_profile())
+                fail(o, {key + ".reference", key + ".kind"},
+                     "a " + kind +
+                         " is compared with \"shallow_water\" only (a CSV reference would not "
+                         "be read)");
+            pc.width = b["width"].value_or(0.0);
+            pc.wall =
+                b["wall"].value_or(std::string()) == "left" ? WallSide::Left : WallSide::Right;
+            pc.method = b["method"].value_or(std::string()) == "surface" ? DepthMethod::Surface
+                                                                         : DepthMethod::Volume;
+            pc.source = b["source"].value_or(std::string()) == "fluid" ? PressureSource::Fluid
+                                                                       : PressureSource::Wall;
+            pc.reference = reference;
+            pc.peer_file = b["peer_file"].value_or(std::string());
+            pc.reference_t_scale = b["reference_t_scale"].value_or(1.0);
+            pc.reference_value_scale = b["reference_value_scale"].value_or(1.0);
             if (pc.kind == ProbeKind::Depth) {
-                if (!b.get("x")) fail(source, key + ".x", "is required for a depth probe");
                 pc.x = real_at(b, "x");
-                if (pc.x < 0 || pc.x > L) fail(source, key + ".x", "lies outside the tank");
+                if (pc.x < 0 || pc.x > L) fail(o, {key + ".x"}, "lies outside the tank");
             }
             if (pc.kind == ProbeKind::WallPressure) {
-                if (!b.get("y")) fail(source, key + ".y", "is required for a wall_pressure probe");
-                if (!b.get("diameter"))
-                    fail(source, key + ".diameter", "is required for a wall_pressure probe");
                 pc.y = real_at(b, "y");
                 pc.diameter = real_at(b, "diameter");
-                if (pc.y < 0 || pc.y > H) fail(source, key + ".y", "lies outside the wall");
+                if (pc.y < 0 || pc.y > H) fail(o, {key + ".y"}, "lies outside the wall");
                 if (pc.wall == WallSide::Right && c.tank.right == EndKind::Outflow)
-                    fail(source, key + ".wall", "the right end is an outflow, not a wall");
+                    fail(o, {key + ".wall", "tank.right"},
+                         "the right end is an outflow, not a wall");
             }
             c.probes.push_back(pc);
         }
     }
     return c;
+}
+
+/// Cases resolved before issue 22 (a checkpoint's case, a run's case.toml, --print-case) list
+/// every probe key the resolver filled, at its default, whatever the probe's kind: times, width,
+/// wall, method, source, reference, peer_file and the two scales. A probe table that holds all
+/// nine is read as it was meant: of those, the keys its kind does not use and that still hold
+/// the value that resolver filled are dropped (any other such key is an error, as in any case).
+/// So checkpoints and resolved cases of that time still load, and restart_signature() finds
+/// them equal to their case file.
+void drop_legacy_probe_defaults(toml::table& root) {
+    toml::table* probes = root["probes"].as_table();
+    if (!probes) return;
+    static constexpr std::array<std::string_view, 9> kFilled{"times",
+                                                             "width",
+                                                             "wall",
+                                                             "method",
+                                                             "source",
+                                                             "reference",
+                                                             "peer_file",
+                                                             "reference_t_scale",
+                                                             "reference_value_scale"};
+    for (auto& [name, node] : *probes) {
+        toml::table* t = node.as_table();
+        if (!t || !std::all_of(kFilled.begin(), kFilled.end(),
+                               [t](std::string_view k) { return t->contains(k); }))
+            continue;
+        const auto kind = (*t)["kind"].value<std::string>();
+        if (!kind) continue;
+        const std::string ref = (*t)["reference"].value_or(std::string());
+        const bool csv = !ref.empty() && ref != "shallow_water";
+        const auto old_default = [t](std::string_view k) {
+            const toml::node& n = *t->get(k);
+            if (k == "times") return n.is_array() && n.as_array()->empty();
+            if (k == "width") return n.value<double>() == 0.0;
+            if (k == "wall") return n.value<std::string>() == "right";
+            if (k == "method") return n.value<std::string>() == "volume";
+            if (k == "source") return n.value<std::string>() == "wall";
+            if (k == "reference" || k == "peer_file") return n.value<std::string>() == "";
+            return n.value<double>() == 1.0;  // the scales
+        };
+        for (const std::string_view k : kFilled) {
+            const ProbeKeyUse& use = *probe_key_use(k);
+            const bool used = (kind_in(use.required, *kind) || kind_in(use.optional, *kind)) &&
+                              (!use.csv_reference_only || csv);
+            if (!used && old_default(k)) t->erase(k);
+        }
+    }
+}
+
+/// The reference files of the probes (issue 22), read at load with the reader of the errors
+/// (validation::read_reference: a header line, then time, value rows, at least two, time
+/// increasing strictly), so that a missing or malformed file is refused before the run, naming
+/// the file and its line, instead of becoming an "error" entry of summary.json after it. The
+/// peers' files of a probe (peers/*/<peer_file>, which tools/plot_run.py plots with
+/// np.loadtxt, t in s and the value in SI units) pass the same checks, and at least one must
+/// exist. When the case folder itself is gone (the folder a checkpoint or the embedded case
+/// names, moved or deleted since) nothing can be checked, and the run must still be able to
+/// continue: the loader then warns and drops those references, so that the probes get no
+/// errors and no reference in the plots.
+void check_references(CaseConfig& c, const Origins& o) {
+    namespace fs = std::filesystem;
+    const fs::path dir = c.case_dir.empty() ? fs::path(".") : fs::path(c.case_dir);
+    std::error_code ec;
+    const bool folder = fs::is_directory(dir, ec);
+    std::string dropped;
+    for (ProbeConfig& p : c.probes) {
+        const std::string key = "probes." + p.name;
+        const bool csv = !p.reference.empty() && p.reference != "shallow_water";
+        if (!folder) {
+            if (csv) dropped += (dropped.empty() ? "" : ", ") + key + ".reference";
+            if (!p.peer_file.empty()) dropped += (dropped.empty() ? "" : ", ") + key + ".peer_file";
+            if (csv) p.reference.clear();
+            p.peer_file.clear();
+            continue;
+        }
+        if (csv) {
+            try {
+                validation::read_reference((dir / p.reference).string(), p.reference_t_scale,
+                                           p.reference_value_scale, c.reference_time_origin);
+            } catch (const std::runtime_error& e) {
+                fail(o, {key + ".reference"}, e.what());
+            }
+        }
+        if (!p.peer_file.empty()) {
+            const fs::path peers = dir / "peers";
+            std::vector<fs::path> files;  // as plot_run.py's glob peers/*/<peer_file>
+            try {
+                if (fs::is_directory(peers, ec))
+                    for (const auto& e : fs::directory_iterator(peers, ec))
+                        if (e.is_directory(ec) && !e.path().filename().string().starts_with(".") &&
+                            fs::exists(e.path() / p.peer_file, ec))
+                            files.push_back(e.path() / p.peer_file);
+            } catch (const fs::filesystem_error& e) {
+                fail(o, {key + ".peer_file"}, e.what());
+            }
+            std::sort(files.begin(), files.end());
+            if (files.empty())
+                fail(o, {key + ".peer_file"},
+                     "no folder of " + peers.string() + " holds a file " + p.peer_file);
+            for (const fs::path& f : files) {
+                try {
+                    validation::read_reference(f.string(), 1, 1, 0);
+                } catch (const std::runtime_error& e) {
+                    fail(o, {key + ".peer_file"}, e.what());
+                }
+            }
+        }
+    }
+    if (!dropped.empty())
+        c.warnings.push_back(o.source + ": the case folder " + dir.string() +
+                             " no longer exists: " + dropped +
+                             " not read (those probes get no errors in summary.json and no "
+                             "reference in the plots; the run itself is not affected)");
+}
+
+// ---- The resolved case as TOML text -------------------------------------------------------
+// toml++ prints a double with 17 significant digits (0.05 as 0.050000000000000003); a case is
+// printed here with the shortest text that reads back to the same double (std::to_chars), in
+// toml++'s layout (tables in name order, a table's keys before its sub-tables).
+
+std::string toml_string(std::string_view s) {
+    std::string out = "\"";
+    for (const char ch : s) {
+        const auto u = static_cast<unsigned char>(ch);
+        switch (ch) {
+            case '"':
+                out += "\\\"";
+                break;
+            case '\\':
+                out += "\\\\";
+                break;
+            case '\b':
+                out += "\\b";
+                break;
+            case '\t':
+                out += "\\t";
+                break;
+            case '\n':
+                out += "\\n";
+                break;
+            case '\f':
+                out += "\\f";
+                break;
+            case '\r':
+                out += "\\r";
+                break;
+            default:
+                if (u < 0x20 || u == 0x7f) {
+                    char buf[8];
+                    std::snprintf(buf, sizeof buf, "\\u%04X", static_cast<unsigned>(u));
+                    out += buf;
+                } else {
+                    out += ch;  // UTF-8 passes as is (toml++ has checked it)
+                }
+        }
+    }
+    return out + "\"";
+}
+
+std::string toml_key(std::string_view k) {
+    const bool bare = !k.empty() && std::all_of(k.begin(), k.end(), [](char ch) {
+        return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+               ch == '_' || ch == '-';
+    });
+    return bare ? std::string(k) : toml_string(k);
+}
+
+/// The shortest text that reads back to `v`, as a TOML float (1000 is written 1000.0).
+std::string toml_float(double v) {
+    if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v < 0 ? "-inf" : "inf");
+    std::array<char, 64> buf{};
+    const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+    std::string s(buf.data(), r.ptr);
+    if (s.find_first_of(".e") == std::string::npos) s += ".0";
+    return s;
+}
+
+std::string toml_value(const toml::node& n) {
+    if (const auto* s = n.as_string()) return toml_string(s->get());
+    if (const auto* f = n.as_floating_point()) return toml_float(f->get());
+    if (const auto* i = n.as_integer()) return std::to_string(i->get());
+    if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+    if (const auto* a = n.as_array()) {
+        std::string out = "[";
+        for (std::size_t k = 0; k < a->size(); ++k)
+            out += (k ? ", " : "") + toml_value(*a->get(k));
+        return out + "]";
+    }
+    std::ostringstream os;  // no other type passes resolve(); print it as toml++ does
+    n.visit([&os](const auto& v) { os << v; });
+    return os.str();
+}
+
+void format_table(std::ostream& os, const toml::table& t, const std::string& path, bool& first) {
+    bool leaves = false, subs = false;
+    for (const auto& [k, n] : t)
+        (n.is_table() ? subs : leaves) = true;
+    if (leaves || (!subs && !path.empty())) {
+        if (!first) os << "\n";
+        first = false;
+        if (!path.empty()) os << "[" << path << "]\n";
+        for (const auto& [k, n] : t)
+            if (!n.is_table()) os << toml_key(k.str()) << " = " << toml_value(n) << "\n";
+    }
+    for (const auto& [k, n] : t)
+        if (const toml::table* sub = n.as_table())
+            format_table(os, *sub,
+                         path.empty() ? toml_key(k.str()) : path + "." + toml_key(k.str()), first);
+}
+
+std::string format_case(const toml::table& root) {
+    std::ostringstream os;
+    bool first = true;
+    format_table(os, root, "", first);
+    return os.str();
 }
 
 }  // namespace
@@ -676,16 +1071,19 @@ CaseConfig load_case_text(std::string_view text, std::string_view source, std::s
     }
     std::vector<std::string> segs;
     check_leaves(root, segs, source);
+    Origins o;
+    o.source = std::string(source);
+    record_lines(root, "", o);
+    drop_legacy_probe_defaults(root);
     for (const std::string& s : overrides)
-        apply_override(root, s);
-    apply_preset(root);
-    resolve(root, source);
-    CaseConfig c = build(root, source);
+        apply_override(root, s, o);
+    apply_preset(root, o);
+    resolve(root, o);
+    CaseConfig c = build(root, o);
     c.source_path = std::string(source);
     c.case_dir = std::move(case_dir);
-    std::ostringstream os;
-    os << root;
-    c.toml_text = os.str();
+    check_references(c, o);
+    c.toml_text = format_case(root);
     return c;
 }
 
@@ -700,9 +1098,7 @@ std::string restart_signature(const CaseConfig& c) {
     root.erase("oscillation");
     if (toml::table* cs = root["case"].as_table()) cs->erase("description");
     if (toml::table* tm = root["time"].as_table()) tm->erase("end");
-    std::ostringstream os;
-    os << root;
-    return os.str();
+    return format_case(root);
 }
 
 CaseConfig load_case_file(const std::string& path, const std::vector<std::string>& overrides) {
@@ -712,8 +1108,13 @@ CaseConfig load_case_file(const std::string& path, const std::vector<std::string
     os << in.rdbuf();
     const std::string text = os.str();
     if (text.size() > (1u << 22)) throw CaseError(path + ": case file larger than 4 MiB");
-    const std::filesystem::path p(path);
-    return load_case_text(text, path, p.parent_path().string(), overrides);
+    // The folder as an absolute path: it is stored in checkpoints and summary.json, and a
+    // restart or a plot from another working folder must find the references.
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path dir = fs::absolute(fs::path(path), ec).parent_path().lexically_normal();
+    if (ec) dir = fs::path(path).parent_path();
+    return load_case_text(text, path, dir.string(), overrides);
 }
 
 }  // namespace wcmps

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "engine/case_schema.hpp"
 
+#include <algorithm>
 #include <array>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace wcmps {
 
@@ -21,10 +23,10 @@ constexpr std::array kSchema{
     KeySpec{"tank.right", T::Text, "", "\"wall\"", -kInf, kInf, false, "wall|outflow", "right end: a wall, or an outflow that removes (and counts) the water leaving"},
     KeySpec{"tank.truncate", T::Boolean, "", "true", -kInf, kInf, false, "", "cut the channel (and downstream water) beyond the reach of the front at time.end: model no more than the scene needs"},
 
-    KeySpec{"water.*.x_min", T::Number, "m", "", 0, kInf, false, "", "left edge of a rectangular water block"},
+    KeySpec{"water.*.x_min", T::Number, "m", "", 0, kInf, false, "", "left edge of a rectangular water block. Blocks may touch (share an edge, e.g. a reservoir and a downstream layer) but not overlap: each is built on its own lattice, compressed for its own depth"},
     KeySpec{"water.*.x_max", T::Number, "m", "", 0, kInf, true, "", "right edge of the block"},
     KeySpec{"water.*.y_min", T::Number, "m", "0.0", 0, kInf, false, "", "bottom of the block"},
-    KeySpec{"water.*.y_max", T::Number, "m", "", 0, kInf, true, "", "top of the block (the still-water level)"},
+    KeySpec{"water.*.y_max", T::Number, "m", "", 0, kInf, true, "", "top of the block (the still-water level). Every block is at least 4 particle spacings wide and high (the kernel radius re = 4 l0: below a free surface the two outer layers are free-surface particles), the tallest at least 8 high"},
 
     KeySpec{"gate.x", T::Number, "m", "-", 0, kInf, true, "", "upstream face of a vertical gate (wall + dummy particles); omit the [gate] table for none"},
     KeySpec{"gate.height", T::Number, "m", "-", 0, kInf, true, "", "gate height above the floor"},
@@ -51,7 +53,7 @@ constexpr std::array kSchema{
     KeySpec{"mps.collision_distance", T::Number, "l0", "0.5", 0, 1, true, "", "collision distance, in units of l0"},
     KeySpec{"mps.collision_restitution", T::Number, "1", "0.2", 0, 1, false, "", "restitution coefficient of the collision step"},
 
-    KeySpec{"solver.method", T::Text, "", "\"wcmps\"", -kInf, kInf, false, "wcmps|mps|iisph", "pressure solver on the same particles, walls, neighbour search and probes: wcmps (weakly compressible MPS, Tait equation of state, method.md §1), mps (implicit MPS, a pressure Poisson equation, method.md §3) or iisph (implicit incompressible SPH, method.md §5)"},
+    KeySpec{"solver.method", T::Text, "", "\"wcmps\"", -kInf, kInf, false, "wcmps|mps|iisph", "pressure solver on the same particles, walls, neighbour search and probes: wcmps (weakly compressible MPS, Tait equation of state, method.md §1), mps (implicit MPS, a pressure Poisson equation, method.md §3) or iisph (implicit incompressible SPH, method.md §5). The keys of [implicit_mps] and [iisph] act with their method only: a case may set them for each method it is run with (--set solver.method=...), and the resolved case lists them all"},
     KeySpec{"implicit_mps.source", T::Text, "", "\"pnd\"", -kInf, kInf, false, "pnd|mixed|hs|hs_ecs", "source of the pressure Poisson equation (method.md §3.1, §3.3): pnd (Koshizuka-Oka), mixed (divergence plus gamma_r PND, Tanaka-Masunaga / Kondo-Koshizuka), hs (Khayyer-Gotoh 2009) or hs_ecs (hs plus the error-compensating source, Khayyer-Gotoh 2011)"},
     KeySpec{"implicit_mps.laplacian", T::Text, "", "\"standard\"", -kInf, kInf, false, "standard|hl", "Laplacian of the Poisson equation: standard (2d/(lambda n0) sum w) or hl (Khayyer-Gotoh 2010, 3 re / r^3)"},
     KeySpec{"implicit_mps.weight", T::Text, "", "\"cubic\"", -kInf, kInf, false, "koshizuka|cubic", "weight of implicit MPS: cubic ((1 - r/re)^3, the WC-MPS weight, finite at r = 0; the default: a still tank holds hydrostatics for 20 s) or koshizuka (re/r - 1 of method.md §3.1, singular at r = 0: unstable here, see README)"},
@@ -119,21 +121,51 @@ constexpr std::array kSchema{
     KeySpec{"reference.time_origin", T::Number, "s", "0.0", -kInf, kInf, false, "", "release instant in the clock of the experimental series (subtracted from their time)"},
 
     KeySpec{"probes.*.kind", T::Text, "", "", -kInf, kInf, false, "depth|wall_pressure|front|column_height|bore|surface_profile|velocity_profile", "depth: water depth at x; wall_pressure: wall pressure over a sensor; front: surge-front position (dry bed); column_height: residual column height at a wall; bore: position of a bore on a wet bed (depth above threshold); surface_profile: water depth along x at the given times; velocity_profile: horizontal velocity along y at x at the given times"},
-    KeySpec{"probes.*.times", T::NumberList, "s", "[]", 0, kInf, false, "", "profiles: the times at which they are taken (the time step lands on them exactly)"},
-    KeySpec{"probes.*.x_min", T::Number, "m", "-", 0, kInf, false, "", "surface_profile: start of the profile (default 0)"},
-    KeySpec{"probes.*.x_max", T::Number, "m", "-", 0, kInf, false, "", "surface_profile: end of the profile (default: the modelled tank length)"},
-    KeySpec{"probes.*.threshold", T::Number, "m", "-", 0, kInf, true, "", "bore: depth that marks the bore (e.g. halfway between the downstream and the plateau depth)"},
-    KeySpec{"probes.*.x", T::Number, "m", "-", -kInf, kInf, false, "", "gauge position (depth)"},
-    KeySpec{"probes.*.y", T::Number, "m", "-", -kInf, kInf, false, "", "sensor centre height (wall_pressure)"},
-    KeySpec{"probes.*.diameter", T::Number, "m", "-", 0, kInf, true, "", "sensor diameter (wall_pressure): the pressure is averaged over it"},
-    KeySpec{"probes.*.width", T::Number, "m", "0.0", 0, kInf, false, "", "strip width of depth and column_height gauges (0: 4 l0)"},
+    KeySpec{"probes.*.times", T::NumberList, "s", "-", 0, kInf, false, "", "times at which a profile is taken (the time step lands on them exactly)"},
+    KeySpec{"probes.*.x_min", T::Number, "m", "-", 0, kInf, false, "", "start of a surface profile (absent: 0)"},
+    KeySpec{"probes.*.x_max", T::Number, "m", "-", 0, kInf, false, "", "end of a surface profile (absent: the modelled tank length)"},
+    KeySpec{"probes.*.threshold", T::Number, "m", "-", 0, kInf, true, "", "depth that marks a bore (e.g. halfway between the downstream and the plateau depth)"},
+    KeySpec{"probes.*.x", T::Number, "m", "-", -kInf, kInf, false, "", "position of a depth gauge, or where a velocity profile is taken"},
+    KeySpec{"probes.*.y", T::Number, "m", "-", -kInf, kInf, false, "", "height of a wall-pressure sensor's centre above the floor"},
+    KeySpec{"probes.*.diameter", T::Number, "m", "-", 0, kInf, true, "", "diameter of a wall-pressure sensor: the pressure is averaged over it"},
+    KeySpec{"probes.*.width", T::Number, "m", "0.0", 0, kInf, false, "", "width of the strip a gauge reads (0: 4 l0): depth and column_height gauges count the water in it, bore and surface_profile probes bin the depth along x by it, a velocity_profile averages over it"},
     KeySpec{"probes.*.wall", T::Text, "", "\"right\"", -kInf, kInf, false, "left|right", "wall of a wall_pressure sensor or of a column_height gauge"},
-    KeySpec{"probes.*.method", T::Text, "", "\"volume\"", -kInf, kInf, false, "surface|volume", "depth: volume = water area in the strip / width (the wetted length a wire gauge measures; counts water above air pockets); surface = top of the water column connected to the floor (stops at the first gap, e.g. the cavity under a plunging breaker)"},
+    KeySpec{"probes.*.method", T::Text, "", "\"volume\"", -kInf, kInf, false, "surface|volume", "how a depth or column_height gauge reads the depth: volume = water area in the strip / width (the wetted length a wire gauge measures; counts water above air pockets); surface = top of the water column connected to the floor (stops at the first gap, e.g. the cavity under a plunging breaker)"},
     KeySpec{"probes.*.source", T::Text, "", "\"wall\"", -kInf, kInf, false, "wall|fluid", "wall_pressure: average over wall particles on the sensor, or over fluid particles within 2 l0 of it"},
-    KeySpec{"probes.*.reference", T::Text, "", "\"\"", -kInf, kInf, false, "", "CSV of the measured series (time, value), relative to the case folder; or \"shallow_water\": the Ritter (dry bed) or Stoker (wet bed) solution of the scene's dam break (front, bore, surface and velocity profiles)"},
-    KeySpec{"probes.*.peer_file", T::Text, "", "\"\"", -kInf, kInf, false, "", "file name of the same quantity computed by other solvers, in each folder of the case's peers/ (plotted beside ours)"},
-    KeySpec{"probes.*.reference_t_scale", T::Number, "s", "1.0", 0, kInf, true, "", "seconds per unit of the reference's time column"},
-    KeySpec{"probes.*.reference_value_scale", T::Number, "", "1.0", -kInf, kInf, false, "", "SI units per unit of the reference's value column"},
+    KeySpec{"probes.*.reference", T::Text, "", "\"\"", -kInf, kInf, false, "", "CSV of the measured series, relative to the case folder (time-series kinds): a header line, then rows time, value (at least two, time increasing), read and checked at load; or \"shallow_water\": the Ritter (dry bed) or Stoker (wet bed) solution of the scene's dam break (front, bore and the profiles, which take no CSV)"},
+    KeySpec{"probes.*.peer_file", T::Text, "", "\"\"", -kInf, kInf, false, "", "file name of the same quantity computed by other solvers, in each folder of the case's peers/ (plotted beside ours; t in s and the value in SI units, checked at load as a reference CSV)"},
+    KeySpec{"probes.*.reference_t_scale", T::Number, "s", "1.0", 0, kInf, true, "", "seconds per unit of the CSV reference's time column"},
+    KeySpec{"probes.*.reference_value_scale", T::Number, "", "1.0", -kInf, kInf, false, "", "SI units per unit of the CSV reference's value column"},
+};
+// clang-format on
+
+// The probe kinds by what they produce: a time series (a column of probes.csv, which a CSV
+// reference and the peers' files are compared or plotted with) or a profile.
+constexpr std::string_view kSeriesKinds = "depth|wall_pressure|front|column_height|bore";
+constexpr std::string_view kAllKinds =
+    "depth|wall_pressure|front|column_height|bore|surface_profile|velocity_profile";
+
+// Who reads what (engine/probes.cpp, ProbeSet; the references in run.cpp, the peers in
+// tools/plot_run.py): depth reads x, width, method; wall_pressure y, diameter, wall, source;
+// front nothing; column_height wall, width, method; bore threshold, width (volume depth);
+// surface_profile times, x_min, x_max, width; velocity_profile x, times, width.
+// clang-format off
+constexpr std::array kProbeKeyUses{
+    ProbeKeyUse{"times", "surface_profile|velocity_profile", ""},
+    ProbeKeyUse{"x_min", "", "surface_profile"},
+    ProbeKeyUse{"x_max", "", "surface_profile"},
+    ProbeKeyUse{"threshold", "bore", ""},
+    ProbeKeyUse{"x", "depth|velocity_profile", ""},
+    ProbeKeyUse{"y", "wall_pressure", ""},
+    ProbeKeyUse{"diameter", "wall_pressure", ""},
+    ProbeKeyUse{"width", "", "depth|column_height|bore|surface_profile|velocity_profile"},
+    ProbeKeyUse{"wall", "", "wall_pressure|column_height"},
+    ProbeKeyUse{"method", "", "depth|column_height"},
+    ProbeKeyUse{"source", "", "wall_pressure"},
+    ProbeKeyUse{"reference", "", kAllKinds},
+    ProbeKeyUse{"peer_file", "", kSeriesKinds},
+    ProbeKeyUse{"reference_t_scale", "", kSeriesKinds, true},
+    ProbeKeyUse{"reference_value_scale", "", kSeriesKinds, true},
 };
 // clang-format on
 
@@ -152,41 +184,163 @@ std::string type_name(KeyType t) {
     }
     return "?";
 }
+
+std::vector<std::string_view> split_kinds(std::string_view kinds) {
+    std::vector<std::string_view> out;
+    while (!kinds.empty()) {
+        const std::size_t bar = kinds.find('|');
+        out.push_back(kinds.substr(0, bar));
+        if (bar == std::string_view::npos) break;
+        kinds.remove_prefix(bar + 1);
+    }
+    return out;
+}
+
+/// The "allowed" column: choices, or the range of a number.
+std::string allowed_of(const KeySpec& k) {
+    if (!k.choices.empty()) {
+        std::string allowed(k.choices);
+        std::replace(allowed.begin(), allowed.end(), '|', ',');
+        return allowed;
+    }
+    if (k.type != KeyType::Number && k.type != KeyType::Integer && k.type != KeyType::NumberList)
+        return "";
+    std::ostringstream r;
+    const bool lo = k.min > -kInf, hi = k.max < kInf;
+    if (lo && hi)
+        r << (k.min_open ? "(" : "[") << k.min << ", " << k.max << "]";
+    else if (lo)
+        r << (k.min_open ? "> " : ">= ") << k.min;
+    else if (hi)
+        r << "<= " << k.max;
+    return r.str();
+}
+
+/// The "default" column: "required", "optional" (no default) or the default. For a probe key,
+/// from kProbeKeyUses: the kinds that require it, or its default and the kinds that take it
+/// (every other kind refuses it). `text`: for the terminal, "default X".
+std::string default_of(const KeySpec& k, bool text) {
+    const std::string_view prefix = "probes.*.";
+    const ProbeKeyUse* use =
+        k.path.starts_with(prefix) ? probe_key_use(k.path.substr(prefix.size())) : nullptr;
+    const std::string def = k.def.empty()  ? std::string("required")
+                            : k.def == "-" ? std::string("optional")
+                                           : (text ? "default " : "") + std::string(k.def);
+    if (!use) return def;
+    std::string out;
+    if (!use->required.empty()) out = "required for " + kind_list(use->required);
+    if (!use->optional.empty()) {
+        if (!out.empty()) out += "; ";
+        out += def + " for " +
+               (use->optional == kAllKinds ? std::string("every kind") : kind_list(use->optional));
+    }
+    if (use->csv_reference_only) out += ", with a CSV reference";
+    return out;
+}
+
+/// Markdown table cell text: a '|' would end the cell (GitHub's tables split on it even inside
+/// a code span), and outside a code span "<name" would open an HTML tag (a '<' before a letter;
+/// "n* < beta" is text). In a code span nothing else is escaped: an entity such as &lt; would
+/// show as written.
+std::string md_cell(std::string_view s, bool code) {
+    std::string out;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const char c = s[i];
+        const char next = i + 1 < s.size() ? s[i + 1] : ' ';
+        if (c == '|')
+            out += "\\|";
+        else if (c == '<' && !code &&
+                 ((next >= 'a' && next <= 'z') || (next >= 'A' && next <= 'Z') || next == '/' ||
+                  next == '!' || next == '?'))
+            out += "&lt;";
+        else
+            out += c;
+    }
+    return out;
+}
+
+/// A key path as the user writes it: `*` is a name they choose.
+std::string display_path(std::string_view path) {
+    std::string p(path);
+    for (std::size_t i = p.find('*'); i != std::string::npos; i = p.find('*'))
+        p.replace(i, 1, "<name>");
+    return p;
+}
+
+/// `text` wrapped at `width` columns, each line indented by `indent` spaces.
+std::string wrap(std::string_view text, std::size_t indent, std::size_t width) {
+    std::string out, line;
+    std::istringstream words{std::string(text)};
+    for (std::string w; words >> w;) {
+        if (!line.empty() && indent + line.size() + 1 + w.size() > width) {
+            out += std::string(indent, ' ') + line + "\n";
+            line.clear();
+        }
+        line += (line.empty() ? "" : " ") + w;
+    }
+    if (!line.empty()) out += std::string(indent, ' ') + line + "\n";
+    return out;
+}
 }  // namespace
 
 std::span<const KeySpec> case_schema() {
     return kSchema;
 }
 
+std::span<const ProbeKeyUse> probe_key_uses() {
+    return kProbeKeyUses;
+}
+
+const ProbeKeyUse* probe_key_use(std::string_view key) {
+    for (const ProbeKeyUse& u : kProbeKeyUses)
+        if (u.key == key) return &u;
+    return nullptr;
+}
+
+bool kind_in(std::string_view kinds, std::string_view kind) {
+    const auto list = split_kinds(kinds);
+    return std::find(list.begin(), list.end(), kind) != list.end();
+}
+
+std::string kind_list(std::string_view kinds) {
+    const auto list = split_kinds(kinds);
+    std::string out;
+    for (std::size_t i = 0; i < list.size(); ++i)
+        out += std::string(i == 0 ? "" : (i + 1 == list.size() ? " and " : ", ")) +
+               std::string(list[i]);
+    return out;
+}
+
 std::string schema_markdown() {
     std::ostringstream os;
     os << "| key | type | unit | default | allowed | meaning |\n";
     os << "|---|---|---|---|---|---|\n";
+    for (const KeySpec& k : kSchema)
+        os << "| `" << md_cell(display_path(k.path), true) << "` | " << type_name(k.type) << " | "
+           << md_cell(k.unit, false) << " | " << md_cell(default_of(k, false), false) << " | "
+           << md_cell(allowed_of(k), false) << " | " << md_cell(k.doc, false) << " |\n";
+    return os.str();
+}
+
+std::string schema_text() {
+    std::ostringstream os;
+    os << "Case file keys. Units are SI; l0 is a multiple of particles.spacing; <name> is a\n"
+          "name you choose ([water.column], [probes.H1]). Any key can be set on the command\n"
+          "line with --set KEY=VALUE. The same table in Markdown (cases/README.md):\n"
+          "--list-keys=markdown.\n";
     for (const KeySpec& k : kSchema) {
-        std::string path(k.path);
-        for (std::size_t p = path.find('*'); p != std::string::npos; p = path.find('*'))
-            path.replace(p, 1, "&lt;name&gt;");
-        std::string allowed;
-        if (!k.choices.empty()) {
-            allowed = std::string(k.choices);
-            for (auto& c : allowed)
-                if (c == '|') c = ',';
-        } else if (k.type == KeyType::Number || k.type == KeyType::Integer ||
-                   k.type == KeyType::NumberList) {
-            std::ostringstream r;
-            const bool lo = k.min > -kInf, hi = k.max < kInf;
-            if (lo && hi)
-                r << (k.min_open ? "(" : "[") << k.min << ", " << k.max << "]";
-            else if (lo)
-                r << (k.min_open ? "> " : ">= ") << k.min;
-            else if (hi)
-                r << "<= " << k.max;
-            allowed = r.str();
-        }
-        const std::string def =
-            k.def.empty() ? "required" : (k.def == "-" ? "optional" : std::string(k.def));
-        os << "| `" << path << "` | " << type_name(k.type) << " | " << k.unit << " | " << def
-           << " | " << allowed << " | " << k.doc << " |\n";
+        os << "\n" << display_path(k.path) << "  (" << type_name(k.type);
+        if (!k.unit.empty() && k.unit != "1") os << ", " << k.unit;
+        os << ")\n";
+        std::string line = default_of(k, true);
+        std::string allowed = allowed_of(k);
+        if (!k.choices.empty()) std::replace(allowed.begin(), allowed.end(), ',', ' ');
+        if (!allowed.empty()) line += (k.choices.empty() ? "; range " : "; one of: ") + allowed;
+        const std::string_view prefix = "probes.*.";
+        if (k.path.starts_with(prefix))
+            if (const ProbeKeyUse* use = probe_key_use(k.path.substr(prefix.size())))
+                if (use->optional != kAllKinds) line += "; any other kind refuses it";
+        os << wrap(line, 4, 100) << wrap(k.doc, 4, 100);
     }
     return os.str();
 }

@@ -9,6 +9,7 @@
 
 #include <limits>
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace wcmps {
@@ -29,7 +30,35 @@ struct KeySpec {
 
 std::span<const KeySpec> case_schema();
 
-/// The schema as a Markdown table (for cases/README.md and --list-keys).
+/// Which probe kinds use a key `probes.<name>.<key>` (from engine/probes.cpp, run.cpp and
+/// tools/plot_run.py). The loader requires the key for the kinds in `required`, fills its
+/// schema default for those in `optional`, and refuses it, like an unknown key, for every other
+/// kind: a key that would have no effect is a mistake the user should hear of. The key table
+/// (--list-keys, cases/README.md) is generated from the same rows. `kind` itself has no row.
+struct ProbeKeyUse {
+    std::string_view key;       ///< leaf name, e.g. "x"
+    std::string_view required;  ///< kinds that need it, "a|b" ("" none)
+    std::string_view optional;  ///< kinds that take it when given, "a|b" ("" none)
+    /// Used only with a CSV reference (probes.<name>.reference naming a file): the scales of
+    /// its columns.
+    bool csv_reference_only = false;
+};
+
+std::span<const ProbeKeyUse> probe_key_uses();
+
+/// The row of probes.<name>.`key`, or nullptr (kind, or not a probe key).
+const ProbeKeyUse* probe_key_use(std::string_view key);
+
+/// Whether `kind` is one of the '|'-separated `kinds`.
+bool kind_in(std::string_view kinds, std::string_view kind);
+
+/// The '|'-separated `kinds` as "a, b and c" (for messages and the key table).
+std::string kind_list(std::string_view kinds);
+
+/// The schema as a Markdown table (cases/README.md; `--list-keys=markdown`).
 std::string schema_markdown();
+
+/// The schema as plain text for a terminal (`--list-keys`).
+std::string schema_text();
 
 }  // namespace wcmps

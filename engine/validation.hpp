@@ -13,8 +13,10 @@
 namespace wcmps::validation {
 
 /// A reference series in simulation time and SI units: t = t_csv * t_scale - origin,
-/// v = v_csv * value_scale, sorted by t. Throws std::runtime_error naming the file when it is
-/// missing or malformed.
+/// v = v_csv * value_scale. The file has a header line, then rows "time, value" (comma or blank
+/// separated; further columns ignored; blank lines skipped): at least two, time increasing
+/// strictly. Throws std::runtime_error naming the file (and the line) when it is missing or
+/// malformed; the case loader calls it for every reference a case names.
 struct Series {
     std::vector<double> t, v;
 };

@@ -53,7 +53,8 @@ int app_main(const AppInfo& info, int argc, char** argv) {
     cli.name(info.name);
     std::string case_file, out_dir;
     std::vector<std::string> sets;
-    bool quiet = false, no_plots = false, list_keys = false, print_case = false;
+    bool quiet = false, no_plots = false, print_case = false;
+    std::string list_keys;
     cli.add_option("--case", case_file, "case file (TOML), see cases/README.md");
     cli.add_option("--set", sets,
                    "override any case key, KEY=VALUE (repeatable), e.g. --set time.end=0.5")
@@ -63,11 +64,21 @@ int app_main(const AppInfo& info, int argc, char** argv) {
     std::string restart;
     cli.add_option("--restart", restart,
                    "continue from a checkpoint (<out>/checkpoint.h5); without --case the "
-                   "checkpoint's own case is used, and --set may change time.end and output.*");
+                   "checkpoint's own case is used. Only time.end, case.description and the keys "
+                   "of [output], [reference] and [oscillation] may differ from the checkpoint's "
+                   "case (by --set or --case); any other difference is refused. If the "
+                   "checkpoint's case folder is gone, its reference files are not read and "
+                   "those probes get no errors (a warning says so)");
     cli.add_flag("--quiet", quiet, "no banner and no progress line");
     cli.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
-    cli.add_flag("--list-keys", list_keys,
-                 "print every case key (unit, default, meaning) and exit");
+    // Plain text for a terminal; the Markdown table is the one in cases/README.md, regenerated
+    // with tools/update_key_table.py (a test keeps the two identical).
+    cli.add_option("--list-keys", list_keys,
+                   "print every case key (type, unit, default, range, meaning) and exit; "
+                   "--list-keys=markdown prints the table of cases/README.md")
+        ->expected(0, 1)
+        ->default_str("text")
+        ->check(CLI::IsMember({"text", "markdown"}));
     cli.add_flag("--print-case", print_case,
                  "print the resolved case (all defaults filled) and exit");
     try {
@@ -78,8 +89,8 @@ int app_main(const AppInfo& info, int argc, char** argv) {
         std::cerr << info.name << ": " << e.what() << "\n(run " << info.name << " --help)\n";
         return kExitBadInput;
     }
-    if (list_keys) {
-        std::cout << schema_markdown();
+    if (!list_keys.empty()) {
+        std::cout << (list_keys == "markdown" ? schema_markdown() : schema_text());
         return kExitOk;
     }
 
@@ -106,6 +117,8 @@ int app_main(const AppInfo& info, int argc, char** argv) {
         std::cerr << info.name << ": bad case: " << e.what() << "\n";
         return kExitBadInput;
     }
+    for (const std::string& w : cfg.warnings)
+        std::cerr << info.name << ": warning: " << w << "\n";
     if (print_case) {
         std::cout << cfg.toml_text << "\n";
         return kExitOk;

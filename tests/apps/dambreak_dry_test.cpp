@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // apps/dambreak_dry as a user runs it: exit status, messages and outputs.
+#include "engine/fields.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/snapshot_writer.hpp"
 #include "tests/support/scratch.hpp"
@@ -64,11 +65,26 @@ TEST(DambreakDry, BadInputIsRejectedWithExitStatus2AndANamedProblem) {
         {"--case " + bad.string(), "malformed case file"},
         {"--case " + unknown.string(), "unknown key 'sps.css' (did you mean 'sps.cs'?)"},
         {"--case /no/such/case.toml", "cannot open the case file"},
-        {"--set particles.spacing=-0.01", "key 'particles.spacing': must be > 0"},
+        {"--set particles.spacing=-0.01",
+         "bad case: --set particles.spacing=-0.01: key 'particles.spacing': must be > 0"},
+        {"--case " + (fs::path(WCMPS_SOURCE_DIR) / "cases/zhou_1999/case.toml").string() +
+             " --set particles.spacing=-0.01",
+         "bad case: --set particles.spacing=-0.01: key 'particles.spacing': must be > 0"},
         {"--set water.column.x_max=4.0", "key 'water.column.x_max': lies outside the tank"},
         {"--set time.courant=2.5", "key 'time.courant': must be <= 2"},
         {"--set eos.sound_speed=fast", "key 'eos.sound_speed': must be a number"},
         {"--set time.edn=1", "unknown key 'time.edn' (did you mean 'time.end'?)"},
+        // Issue 22: a block of a few particles, a probe key the kind does not use, overlapping
+        // blocks, a reference file that is not there.
+        {"--set particles.spacing=0.3",
+         "--set particles.spacing=0.3: key 'water.column': is 2 particle spacings high"},
+        {"--set probes.H1.wall=left", "key 'probes.H1.wall': has no effect on a depth probe"},
+        {"--set water.bed.x_min=0 --set water.bed.x_max=3.22 --set water.bed.y_max=0.2",
+         "key 'water.column': overlaps water.bed on x = 0..1.2 m, y = 0..0.2 m"},
+        {"--set probes.H1.reference=reference/missing.csv",
+         "key 'probes.H1.reference': " WCMPS_SOURCE_DIR
+         "/cases/zhou_1999/reference/missing.csv: cannot open"},
+        {"--list-keys=html", "html not in {text,markdown}"},
         {"--bogus-option", "bogus"},
     };
     for (const Case& c : cases) {
@@ -122,12 +138,112 @@ TEST(DambreakDry, BlowUpStopsWithAMessageKeepsTheLastGoodStateAndEarlierResults)
     EXPECT_EQ(j["failure"]["kind"], "density");
 }
 
-TEST(DambreakDry, ListKeysDocumentsEveryKey) {
+// Issue 22, item 6: --list-keys is plain text for a terminal; --list-keys=markdown is the table
+// of cases/README.md.
+TEST(DambreakDry, ListKeysPrintsPlainTextAndTheMarkdownTableOnRequest) {
     const Result r = run("--list-keys");
     EXPECT_EQ(r.status, 0);
-    EXPECT_NE(r.output.find("`particles.spacing` | number | m | required"), std::string::npos);
-    EXPECT_NE(r.output.find("`eos.sound_speed`"), std::string::npos);
-    EXPECT_NE(r.output.find("`time.end`"), std::string::npos);
+    EXPECT_NE(r.output.find("\nparticles.spacing  (number, m)\n    required; range > 0\n"),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("\nprobes.<name>.y  (number, m)\n    required for wall_pressure"),
+              std::string::npos);
+    EXPECT_EQ(r.output.find("&lt;"), std::string::npos);
+    EXPECT_EQ(r.output.find("| `"), std::string::npos);
+    const Result md = run("--list-keys=markdown");
+    EXPECT_EQ(md.status, 0);
+    EXPECT_NE(md.output.find("| `particles.spacing` | number | m | required |"), std::string::npos);
+    EXPECT_NE(read(fs::path(WCMPS_SOURCE_DIR) / "cases/README.md").find(md.output),
+              std::string::npos)
+        << "cases/README.md is out of date: run tools/update_key_table.py";
+}
+
+// Issue 22, item 8: --print-case prints the shortest text of every number, and the printed case,
+// run again from the case folder, prints the same.
+TEST(DambreakDry, PrintCaseIsShortAndReadsBackTheSame) {
+    const Result r = run("--print-case");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("\nxsph = 0.05\n"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("\nx = 2.725\n"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("0000000"), std::string::npos) << r.output;
+    // The references are relative to the case folder: the printed case goes into a copy of it.
+    const fs::path dir = scratch("printed_case");
+    fs::remove_all(dir);
+    fs::copy(fs::path(WCMPS_SOURCE_DIR) / "cases/zhou_1999", dir, fs::copy_options::recursive);
+    std::ofstream(dir / "printed.toml") << r.output;
+    const Result again = run("--case " + (dir / "printed.toml").string() + " --print-case");
+    EXPECT_EQ(again.status, 0) << again.output;
+    EXPECT_EQ(again.output, r.output);
+}
+
+// Issue 22, item 9: --help names the keys a restart may change, as restart_signature() does.
+TEST(DambreakDry, HelpStatesWhichKeysARestartMayChange) {
+    const Result r = run("--help");
+    EXPECT_EQ(r.status, 0);
+    std::string flat;  // CLI11 wraps the option texts
+    for (const char c : r.output)
+        if (c != '\n' && !(c == ' ' && !flat.empty() && flat.back() == ' ')) flat += c;
+    EXPECT_NE(flat.find("Only time.end, case.description and the keys of [output], [reference] "
+                        "and [oscillation] may differ from the checkpoint's case"),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(flat.find("--list-keys=markdown"), std::string::npos) << r.output;
+}
+
+// Issue 22, item 9: docs/outputs.md documents every field a snapshot holds, with its unit.
+TEST(DambreakDry, OutputsDocumentsEverySnapshotField) {
+    const std::string doc = read(fs::path(WCMPS_SOURCE_DIR) / "docs/outputs.md");
+    ASSERT_FALSE(doc.empty()) << "docs/outputs.md missing";
+    const auto documented = [&doc](const wcmps::FieldInfo& f) {
+        return doc.find("| `" + std::string(f.name) + "` | " + std::string(f.unit) + " |") !=
+               std::string::npos;
+    };
+    int fields = 0;
+    for (const wcmps::FieldInfo& f : wcmps::kRealFieldInfo) {
+        if (f.role == wcmps::FieldRole::Scratch) continue;  // not written (io/snapshot_writer)
+        EXPECT_TRUE(documented(f)) << f.name;
+        ++fields;
+    }
+    for (const wcmps::FieldInfo& f : wcmps::kIntFieldInfo) {
+        if (f.role == wcmps::FieldRole::Scratch) continue;
+        EXPECT_TRUE(documented(f)) << f.name;
+        ++fields;
+    }
+    EXPECT_GE(fields, 19);
+    EXPECT_NE(doc.find("| `points` | m |"), std::string::npos);
+}
+
+// Issue 22, item 4: a checkpoint whose case folder has gone still continues the run; the
+// references it named are dropped with a warning.
+TEST(DambreakDry, RestartWhoseCaseFolderIsGoneContinuesWithAWarning) {
+    const fs::path dir = scratch("mm_case");
+    fs::remove_all(dir);
+    fs::copy(fs::path(WCMPS_SOURCE_DIR) / "cases/martin_moyce_1952", dir,
+             fs::copy_options::recursive);
+    const fs::path out = scratch("mm_first"), cont = scratch("mm_cont");
+    const std::string coarse =
+        "--no-plots --quiet --set particles.spacing=0.005715 --set tank.truncate=false "
+        "--set output.snapshots=false ";
+    Result r = run(coarse + "--case " + (dir / "case.toml").string() +
+                   " --set time.end=0.02 --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(nlohmann::json::parse(read(out / "summary.json"))["errors"].contains("front"));
+    fs::remove_all(dir);
+    r = run("--no-plots --quiet --restart " + (out / "checkpoint.h5").string() +
+            " --set time.end=0.04 --out " + cont.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(
+        r.output.find("dambreak_dry: warning: <checkpoint " + (out / "checkpoint.h5").string() +
+                      ">: the case folder " + dir.string() +
+                      " no longer exists: probes.front.reference, "
+                      "probes.height.reference not read"),
+        std::string::npos)
+        << r.output;
+    const auto j = nlohmann::json::parse(read(cont / "summary.json"));
+    EXPECT_EQ(j["status"], "completed");
+    EXPECT_NEAR(j["run"]["simulated_time_s"].get<double>(), 0.04, 1e-12);
+    EXPECT_FALSE(j["errors"].contains("front"));
+    EXPECT_FALSE(j["errors"].contains("height"));
 }
 
 TEST(DambreakWet, RunsTheJanosiCaseByDefaultAndRejectsBadInput) {

@@ -2,10 +2,17 @@
 #include "engine/case_loader.hpp"
 
 #include "engine/case_schema.hpp"
+#include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -30,6 +37,28 @@ end = 0.1
 
 CaseConfig load(const std::string& text, std::vector<std::string> sets = {}) {
     return load_case_text(text, "test.toml", ".", sets);
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream os;
+    os << in.rdbuf();
+    return os.str();
+}
+
+std::string source_dir() {
+    return WCMPS_SOURCE_DIR;
+}
+
+/// Every shipped case file, cases/*/*.toml.
+std::vector<std::string> shipped_cases() {
+    std::vector<std::string> out;
+    for (const auto& d : std::filesystem::directory_iterator(source_dir() + "/cases"))
+        if (d.is_directory())
+            for (const auto& f : std::filesystem::directory_iterator(d.path()))
+                if (f.path().extension() == ".toml") out.push_back(f.path().string());
+    std::sort(out.begin(), out.end());
+    return out;
 }
 
 /// The CaseError message for `text` (fails the test if it loads).
@@ -265,13 +294,547 @@ TEST(CaseLoader, ShippedZhouCaseLoads) {
     EXPECT_EQ(c.probes.size(), 4u);
 }
 
-TEST(CaseSchema, CasesReadmeDocumentsEveryKey) {
-    // cases/README.md carries the generated key table verbatim (`dambreak_dry --list-keys`).
-    std::ifstream in(std::string(WCMPS_SOURCE_DIR) + "/cases/README.md");
-    ASSERT_TRUE(in) << "cases/README.md missing";
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    EXPECT_NE(text.find(schema_markdown()), std::string::npos)
-        << "cases/README.md is out of date: paste the output of `dambreak_dry --list-keys`";
+TEST(CaseSchema, CasesReadmeHoldsTheGeneratedKeyTable) {
+    // cases/README.md carries the generated table verbatim between its two marker lines
+    // (tools/update_key_table.py writes it from `dambreak_dry --list-keys=markdown`).
+    const std::string text = read_file(source_dir() + "/cases/README.md");
+    const std::string begin =
+        "<!-- key table: generated from engine/case_schema.cpp by tools/update_key_table.py -->\n";
+    const std::string end = "<!-- end of the generated key table -->";
+    const auto b = text.find(begin), e = text.find(end);
+    ASSERT_NE(b, std::string::npos) << "cases/README.md lacks the key table's first marker";
+    ASSERT_NE(e, std::string::npos) << "cases/README.md lacks the key table's last marker";
+    EXPECT_EQ(text.substr(b + begin.size(), e - b - begin.size()), schema_markdown())
+        << "cases/README.md is out of date: run tools/update_key_table.py";
+}
+
+// Issue 22, item 7: the default column says which kinds require a probe key (it said
+// "optional"), and which take it.
+TEST(CaseSchema, KeyTableNamesTheProbeKindsThatRequireOrTakeEachKey) {
+    const std::string md = schema_markdown();
+    const auto row = [&md](const std::string& key) {
+        const auto b = md.find("| `probes.<name>." + key + "` |");
+        return b == std::string::npos ? std::string() : md.substr(b, md.find('\n', b) - b);
+    };
+    EXPECT_NE(row("x").find("| required for depth and velocity_profile |"), std::string::npos)
+        << row("x");
+    EXPECT_NE(row("y").find("| required for wall_pressure |"), std::string::npos) << row("y");
+    EXPECT_NE(row("diameter").find("| required for wall_pressure |"), std::string::npos);
+    EXPECT_NE(row("threshold").find("| required for bore |"), std::string::npos);
+    EXPECT_NE(row("times").find("| required for surface_profile and velocity_profile |"),
+              std::string::npos);
+    EXPECT_NE(row("wall").find("| \"right\" for wall_pressure and column_height |"),
+              std::string::npos);
+    EXPECT_NE(row("reference_t_scale").find("with a CSV reference"), std::string::npos);
+    // Every probe key's row names each kind its rule names (the loader's table, item 2).
+    for (const ProbeKeyUse& u : probe_key_uses()) {
+        const std::string r = row(std::string(u.key));
+        ASSERT_FALSE(r.empty()) << u.key;
+        EXPECT_EQ(r.find("| optional |"), std::string::npos) << r;
+        for (const std::string_view kinds : {u.required, u.optional}) {
+            if (kinds.empty()) continue;
+            EXPECT_TRUE(r.find(kind_list(kinds)) != std::string::npos ||
+                        r.find("for every kind") != std::string::npos)
+                << r;
+        }
+    }
+    // The table and the schema name the same probe keys.
+    std::size_t probe_keys = 0;
+    for (const KeySpec& k : case_schema())
+        if (k.path.starts_with("probes.*.") && k.path != "probes.*.kind") {
+            ++probe_keys;
+            EXPECT_NE(probe_key_use(k.path.substr(9)), nullptr) << k.path;
+        }
+    EXPECT_EQ(probe_keys, probe_key_uses().size());
+}
+
+// Item 6: `--list-keys` is for a terminal: no Markdown, no HTML escapes.
+TEST(CaseSchema, PlainTextListHasNoMarkupAndEveryKey) {
+    const std::string t = schema_text();
+    EXPECT_EQ(t.find("&lt;"), std::string::npos);
+    EXPECT_EQ(t.find("| `"), std::string::npos);
+    EXPECT_EQ(t.find('`'), std::string::npos);
+    for (const KeySpec& k : case_schema()) {
+        std::string p(k.path);
+        for (auto i = p.find('*'); i != std::string::npos; i = p.find('*'))
+            p.replace(i, 1, "<name>");
+        EXPECT_NE(t.find("\n" + p + "  ("), std::string::npos) << p;
+    }
+    EXPECT_NE(t.find("probes.<name>.x  (number, m)\n    required for depth and velocity_profile; "
+                     "any other kind refuses it\n"),
+              std::string::npos);
+}
+
+// Item 1: a block of a few particles is all free surface; the loader used to take anything
+// wider than one spacing (the Zhou case at l0 = 0.3 m "completed" with one fluid particle).
+TEST(CaseLoader, WaterBlockOfFewerThanFourSpacingsIsRefusedWithTheMinimumAndTheReason) {
+    // 0.2 m at 0.06 m: 3 layers.
+    std::string m = error_of(kMinimal, {"particles.spacing=0.06"});
+    EXPECT_NE(m.find("key 'water.a': is 3 particle spacings high"), std::string::npos) << m;
+    EXPECT_NE(m.find("at least 4 in x and in y"), std::string::npos) << m;
+    EXPECT_NE(m.find("re = 4 l0"), std::string::npos) << m;
+    EXPECT_NE(m.find("particles.spacing <= 0.0571 m"), std::string::npos) << m;
+    // A thin second block (a 3-layer film) is refused, a 4-layer one loads.
+    const std::vector<std::string> film{"water.b.x_min=0.3", "water.b.x_max=0.9"};
+    auto thin = film, four = film;
+    thin.push_back("water.b.y_max=0.03");
+    four.push_back("water.b.y_max=0.04");
+    m = error_of(kMinimal, thin);
+    EXPECT_NE(m.find("key 'water.b': is 3 particle spacings high"), std::string::npos) << m;
+    EXPECT_EQ(load(kMinimal, four).water.size(), 2u);
+    // Narrow in x.
+    m = error_of(kMinimal, {"water.a.x_max=0.02"});
+    EXPECT_NE(m.find("key 'water.a': is 2 particle spacings wide"), std::string::npos) << m;
+    // The shipped Zhou case at l0 = 0.3 m.
+    try {
+        load_case_file(source_dir() + "/cases/zhou_1999/case.toml", {"particles.spacing=0.3"});
+        ADD_FAILURE() << "the Zhou case at l0 = 0.3 m loaded";
+    } catch (const CaseError& e) {
+        EXPECT_NE(std::string(e.what()).find("key 'water.column': is 2 particle spacings high"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(CaseLoader, TallestColumnOfFewerThanEightSpacingsIsRefused) {
+    // 0.2 m at 0.03 m: 7 layers (each block has at least 4).
+    const std::string m = error_of(kMinimal, {"particles.spacing=0.03"});
+    EXPECT_NE(m.find("key 'water.a': is the tallest water column, 7 particle spacings high"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("at least 8, twice the kernel radius re = 4 l0"), std::string::npos) << m;
+    EXPECT_NE(m.find("particles.spacing <= 0.0266 m"), std::string::npos) << m;
+    EXPECT_NO_THROW(load(kMinimal, {"particles.spacing=0.025"}));  // 8 layers
+}
+
+// Item 3: blocks may touch, not overlap (the scene would fill the overlap from the block whose
+// name sorts first, on two lattices compressed for different depths).
+TEST(CaseLoader, OverlappingWaterBlocksAreRefusedAndTouchingOnesLoad) {
+    // A downstream layer drawn under the reservoir: [0, 1] x [0, 0.05] against [0, 0.3] x [0, 0.2].
+    const std::vector<std::string> under{"water.bed.x_min=0", "water.bed.x_max=1.0",
+                                         "water.bed.y_max=0.05"};
+    const std::string m = error_of(kMinimal, under);
+    EXPECT_NE(m.find("key 'water.bed': overlaps water.a on x = 0..0.3 m, y = 0..0.05 m"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("may touch but not overlap"), std::string::npos) << m;
+    // The same layer starting where the reservoir ends, and a block on top of another.
+    const CaseConfig c =
+        load(kMinimal, {"water.bed.x_min=0.3", "water.bed.x_max=1.0", "water.bed.y_max=0.05",
+                        "water.top.x_min=0", "water.top.x_max=0.3", "water.top.y_min=0.2",
+                        "water.top.y_max=0.3"});
+    EXPECT_EQ(c.water.size(), 3u);
+    // The shipped wet-bed case is built that way.
+    EXPECT_EQ(load_case_file(source_dir() + "/cases/janosi_2004/case.toml").water.size(), 2u);
+}
+
+namespace {
+/// kMinimal with one probe [probes.p] of `kind`, holding the keys its kind requires.
+std::vector<std::string> probe_of(const std::string& kind) {
+    std::vector<std::string> s{"probes.p.kind=" + kind};
+    if (kind == "depth" || kind == "velocity_profile") s.push_back("probes.p.x=0.5");
+    if (kind == "wall_pressure") {
+        s.push_back("probes.p.y=0.1");
+        s.push_back("probes.p.diameter=0.05");
+    }
+    if (kind == "bore") s.push_back("probes.p.threshold=0.05");
+    if (kind == "surface_profile" || kind == "velocity_profile")
+        s.push_back("probes.p.times=[0.05]");
+    return s;
+}
+}  // namespace
+
+// Item 2: a probe key its kind does not use is refused like an unknown key (it would do
+// nothing). The cases of issue 22 first, written out.
+TEST(CaseLoader, ProbeKeysTheKindDoesNotUseAreRefused) {
+    struct Case {
+        std::string kind, set, key;
+    };
+    const std::vector<Case> cases{
+        {"depth", "probes.p.y=0.1", "y"},
+        {"depth", "probes.p.diameter=0.05", "diameter"},
+        {"wall_pressure", "probes.p.x=0.5", "x"},
+        {"front", "probes.p.x=0.5", "x"},
+        {"wall_pressure", "probes.p.method=surface", "method"},
+        {"depth", "probes.p.threshold=0.05", "threshold"},
+        {"surface_profile", "probes.p.threshold=0.05", "threshold"},
+        {"depth", "probes.p.times=[0.05]", "times"},
+        {"velocity_profile", "probes.p.x_min=0.1", "x_min"},
+        {"depth", "probes.p.x_max=0.5", "x_max"},
+        {"depth", "probes.p.wall=left", "wall"},
+        {"bore", "probes.p.wall=left", "wall"},
+        {"front", "probes.p.width=0.04", "width"},
+        {"wall_pressure", "probes.p.width=0.04", "width"},
+        {"depth", "probes.p.source=fluid", "source"},
+        {"column_height", "probes.p.source=fluid", "source"},
+        {"surface_profile", "probes.p.peer_file=x.csv", "peer_file"},
+        {"front", "probes.p.reference_t_scale=2", "reference_t_scale"},
+        {"bore", "probes.p.reference_value_scale=2", "reference_value_scale"},
+    };
+    for (const Case& c : cases) {
+        auto sets = probe_of(c.kind);
+        sets.push_back(c.set);
+        const std::string m = error_of(kMinimal, sets);
+        EXPECT_EQ(m.find("--set " + c.set + ": key 'probes.p." + c.key + "': "), 0u) << m;
+        if (c.key.starts_with("reference_"))
+            EXPECT_NE(m.find("scales the columns of a CSV reference"), std::string::npos) << m;
+        else
+            EXPECT_NE(m.find("has no effect on a " + c.kind + " probe"), std::string::npos) << m;
+    }
+    // With a reference = "shallow_water" the scales do nothing either.
+    auto sw = probe_of("front");
+    sw.push_back("probes.p.reference=shallow_water");
+    sw.push_back("probes.p.reference_t_scale=2");
+    EXPECT_NE(error_of(kMinimal, sw).find("scales the columns of a CSV reference"),
+              std::string::npos);
+    // A CSV reference on a profile would not be read.
+    auto csv = probe_of("surface_profile");
+    csv.push_back("probes.p.reference=profile.csv");
+    EXPECT_NE(error_of(kMinimal, csv).find("is compared with \"shallow_water\" only"),
+              std::string::npos);
+}
+
+// Item 2, every row of the table: each kind takes the keys it uses and refuses the others.
+TEST(CaseLoader, EveryProbeKindTakesTheKeysItUsesAndRefusesTheRest) {
+    const auto value = [](std::string_view key) -> std::string {
+        if (key == "times") return "[0.05]";
+        if (key == "wall") return "left";
+        if (key == "method") return "surface";
+        if (key == "source") return "fluid";
+        if (key == "reference") return "shallow_water";
+        if (key == "peer_file") return "x.csv";
+        if (key == "x" || key == "x_max") return "0.5";
+        return "0.05";  // x_min, threshold, y, diameter, width, the scales
+    };
+    const KeySpec* kind_spec = nullptr;
+    for (const KeySpec& k : case_schema())
+        if (k.path == "probes.*.kind") kind_spec = &k;
+    ASSERT_NE(kind_spec, nullptr);
+    std::stringstream kinds{std::string(kind_spec->choices)};
+    for (std::string kind; std::getline(kinds, kind, '|');) {
+        EXPECT_NO_THROW(load(kMinimal, probe_of(kind))) << kind;
+        for (const ProbeKeyUse& u : probe_key_uses()) {
+            const std::string key(u.key);
+            const bool uses = kind_in(u.required, kind) || kind_in(u.optional, kind);
+            if (kind_in(u.required, kind)) continue;  // probe_of sets it
+            auto sets = probe_of(kind);
+            sets.push_back("probes.p." + key + "=" + value(key));
+            if (!uses) {
+                const std::string m = error_of(kMinimal, sets);
+                EXPECT_NE(m.find("key 'probes.p." + key + "': has no effect on a " + kind),
+                          std::string::npos)
+                    << m;
+            } else if (!u.csv_reference_only && key != "peer_file" &&
+                       !(key == "reference" &&
+                         (kind == "depth" || kind == "wall_pressure" || kind == "column_height"))) {
+                EXPECT_NO_THROW(load(kMinimal, sets)) << kind << " " << key;
+            }
+        }
+    }
+}
+
+// Item 2: the resolved case lists only the keys each probe's kind uses, so that it loads again.
+TEST(CaseLoader, ResolvedCaseListsOnlyTheProbeKeysOfEachKind) {
+    const CaseConfig c = load_case_file(source_dir() + "/cases/zhou_1999/case.toml");
+    const toml::table t = toml::parse(c.toml_text);
+    std::vector<std::string> front;
+    for (const auto& [k, v] : *t.at_path("probes.front").as_table())
+        front.emplace_back(k.str());
+    EXPECT_EQ(front, (std::vector<std::string>{"kind", "peer_file", "reference"}));
+    const toml::table& h1 = *t.at_path("probes.H1").as_table();
+    for (const char* k : {"wall", "source", "times", "y", "diameter", "threshold"})
+        EXPECT_FALSE(h1.contains(k)) << k;
+    for (const char* k : {"x", "width", "method", "reference", "reference_t_scale"})
+        EXPECT_TRUE(h1.contains(k)) << k;
+}
+
+// Item 2: [implicit_mps] and [iisph] keys are not refused with another solver.method: the
+// resolved case lists every solver's keys (so a run's case.toml, --print-case and a checkpoint's
+// case load again), and one case file runs every method with --set solver.method=... .
+TEST(CaseLoader, OtherSolversKeysAreKeptNotRefused) {
+    const std::string tuned = kMinimal + "[implicit_mps]\nsource = \"hs\"\n[iisph]\neta = 1e-3\n";
+    for (const char* m : {"wcmps", "mps", "iisph"}) {
+        const CaseConfig c = load(tuned, {std::string("solver.method=") + m});
+        EXPECT_EQ(c.ppe_source, PpeSource::Hs) << m;
+        EXPECT_DOUBLE_EQ(c.iisph_eta, 1e-3) << m;
+    }
+}
+
+// Item 2: every shipped case loads with every method, and so does every run of the sweeps
+// (tools/sweeps/*.toml, as tools/sweep.py runs them: the app's embedded case or --case, and the
+// --set arguments of the spec and of the run).
+TEST(CaseLoader, EveryShippedCaseLoadsWithEveryMethod) {
+    const auto cases = shipped_cases();
+    EXPECT_GE(cases.size(), 6u);
+    for (const std::string& f : cases)
+        for (const char* m : {"wcmps", "mps", "iisph"})
+            EXPECT_NO_THROW(load_case_file(f, {std::string("solver.method=") + m}))
+                << f << " with " << m;
+}
+
+TEST(CaseLoader, EverySweepRunLoads) {
+    // tools/sweep.py runs spec args + [[run]] args; tools/stability_map.py runs spec args +
+    // [[map]] args + --set <x.key>=<x value> --set <y.key>=<y value> over the grid.
+    const auto args_of = [](const toml::node_view<const toml::node>& v) {
+        std::vector<std::string> a;
+        if (const toml::array* arr = v.as_array())
+            for (const toml::node& n : *arr)
+                a.push_back(n.value_or(std::string()));
+        return a;
+    };
+    const auto text_of = [](const toml::node& n) {  // as Python's f"{value}" prints it
+        if (const auto* i = n.as_integer()) return std::to_string(i->get());
+        std::array<char, 32> buf{};
+        const double v = n.value_or(0.0);
+        return std::string(buf.data(), std::to_chars(buf.data(), buf.data() + buf.size(), v).ptr);
+    };
+    int runs = 0;
+    for (const auto& e : std::filesystem::directory_iterator(source_dir() + "/tools/sweeps")) {
+        if (e.path().extension() != ".toml") continue;
+        const toml::table spec = toml::parse_file(e.path().string());
+        const std::string app = spec["app"].value_or(std::string("dambreak_dry"));
+        const std::string embedded = app == "dambreak_wet" ? "janosi_2004" : "zhou_1999";
+        std::vector<std::pair<std::string, std::vector<std::string>>> list;  // label, args
+        if (const toml::array* rs = spec["run"].as_array())
+            for (const toml::node& r : *rs) {
+                const toml::table& rt = *r.as_table();
+                auto a = args_of(spec["args"]);
+                const auto more = args_of(rt["args"]);
+                a.insert(a.end(), more.begin(), more.end());
+                list.emplace_back(rt["label"].value_or(std::string("?")), a);
+            }
+        if (const toml::array* ms = spec["map"].as_array())
+            for (const toml::node& m : *ms) {
+                const toml::table& mt = *m.as_table();
+                const std::string xk = mt.at_path("x.key").value_or(std::string());
+                const std::string yk = mt.at_path("y.key").value_or(std::string());
+                for (const toml::node& xv : *mt.at_path("x.values").as_array())
+                    for (const toml::node& yv : *mt.at_path("y.values").as_array()) {
+                        auto a = args_of(spec["args"]);
+                        const auto more = args_of(mt["args"]);
+                        a.insert(a.end(), more.begin(), more.end());
+                        a.insert(a.end(), {"--set", xk + "=" + text_of(xv), "--set",
+                                           yk + "=" + text_of(yv)});
+                        list.emplace_back(mt["name"].value_or(std::string("?")) + " " +
+                                              a[a.size() - 3] + " " + a.back(),
+                                          a);
+                    }
+            }
+        EXPECT_FALSE(list.empty()) << e.path() << " has no [[run]] or [[map]]";
+        for (const auto& [label, args] : list) {
+            std::string file = source_dir() + "/cases/" + embedded + "/case.toml";
+            std::vector<std::string> sets;
+            for (std::size_t k = 0; k + 1 < args.size(); ++k) {
+                if (args[k] == "--set")
+                    sets.push_back(args[++k]);
+                else if (args[k] == "--case")
+                    file = source_dir() + "/" + args[++k];
+            }
+            try {
+                load_case_file(file, sets);
+            } catch (const CaseError& ex) {
+                ADD_FAILURE() << e.path().filename() << ": " << label << ": " << ex.what();
+            }
+            ++runs;
+        }
+    }
+    EXPECT_GT(runs, 100);
+}
+
+// Item 5: a value from --set that fails a check is reported as the --set, also for the checks
+// of several keys (after the schema's), and a value of the file by its line.
+TEST(CaseLoader, ProblemsAreReportedWhereTheValueCameFrom) {
+    EXPECT_EQ(error_of(kMinimal, {"particles.spacing=-0.01"}),
+              "--set particles.spacing=-0.01: key 'particles.spacing': must be > 0 (got -0.01)");
+    EXPECT_EQ(error_of(kMinimal, {"water.a.x_min=0.4"}),
+              "--set water.a.x_min=0.4: key 'water.a.x_max': must exceed x_min");
+    EXPECT_EQ(error_of(kMinimal, {"eos.sound_speed=fast"}),
+              "--set eos.sound_speed=fast: key 'eos.sound_speed': must be a number (unit: m/s)");
+    // Values of the file: its line, for the schema's checks and for the later ones.
+    std::string t = kMinimal;
+    t.replace(t.find("spacing = 0.01"), 14, "spacing = -0.01");
+    EXPECT_EQ(error_of(t).find("test.toml:12: key 'particles.spacing': must be > 0"), 0u)
+        << error_of(t);
+    t = kMinimal;
+    t.replace(t.find("x_min = 0.0"), 11, "x_min = 0.4");
+    EXPECT_EQ(error_of(t), "test.toml:9: key 'water.a.x_max': must exceed x_min");
+    // A key filled by its default is named with the file; a missing key of a table made by
+    // --set with that --set.
+    EXPECT_EQ(error_of(kMinimal, {"probes.g.kind=depth"}),
+              "--set probes.g.kind=depth: key 'probes.g.x': is required for a depth probe");
+    // The preset's values with the line of remedies.preset.
+    const std::string preset = kMinimal + "[remedies]\npreset = \"quiet\"\n";
+    EXPECT_EQ(error_of(preset, {"remedies.pnd_diffusion=3", "time.courant=0.4"})
+                  .find("--set remedies.pnd_diffusion=3: key 'remedies.pnd_diffusion': = 3 makes"),
+              0u);
+}
+
+// Item 8: --print-case (the resolved text) prints the shortest text that reads back to each
+// double, and the printed case loads to the identical configuration, for every shipped case.
+TEST(CaseLoader, PrintedCaseIsShortAndLoadsToTheIdenticalConfig) {
+    const CaseConfig m = load(kMinimal);
+    EXPECT_NE(m.toml_text.find("xsph = 0.05\n"), std::string::npos) << m.toml_text;
+    EXPECT_NE(m.toml_text.find("viscosity = 1e-06\n"), std::string::npos) << m.toml_text;
+    EXPECT_NE(m.toml_text.find("density = 1000.0\n"), std::string::npos) << m.toml_text;
+    for (const char* digits : {"0000000", "9999999"})
+        EXPECT_EQ(m.toml_text.find(digits), std::string::npos) << m.toml_text;
+    for (const std::string& f : shipped_cases())
+        for (const char* method : {"wcmps", "mps"}) {
+            const CaseConfig c = load_case_file(f, {std::string("solver.method=") + method});
+            CaseConfig again = load_case_text(c.toml_text, "<printed>", c.case_dir);
+            EXPECT_EQ(again.toml_text, c.toml_text) << f;
+            again.source_path = c.source_path;
+            EXPECT_TRUE(again == c) << f << " with " << method;
+        }
+    // Names and strings that need quoting and escapes read back too.
+    const CaseConfig q =
+        load(kMinimal + "[water.\"lower block\"]\nx_min = 0.3\nx_max = 0.9\ny_max = 0.05\n" +
+                 "[probes.\"gauge 1\"]\nkind = \"front\"\n",
+             {"case.description=\"a \\\"quoted\\\" \\\\ tab\\t é\""});
+    const CaseConfig q2 = load(q.toml_text);
+    EXPECT_EQ(q2.description, "a \"quoted\" \\ tab\t é");
+    EXPECT_EQ(q2.water[0].name, "a");
+    EXPECT_EQ(q2.water[1].name, "lower block");
+    EXPECT_EQ(q2.probes.at(0).name, "gauge 1");
+    EXPECT_EQ(q2.toml_text, q.toml_text);
+}
+
+// The keys --help says a restart may change are those restart_signature() leaves out.
+TEST(CaseLoader, RestartSignatureIgnoresExactlyTimeEndDescriptionOutputReferenceOscillation) {
+    const std::string zhou = source_dir() + "/cases/zhou_1999/case.toml";
+    const std::string base = restart_signature(load_case_file(zhou));
+    for (const char* s : {"time.end=3", "case.description=other", "output.snapshot_interval=0.1",
+                          "output.checkpoint_steps=7", "reference.lowpass_hz=10",
+                          "reference.time_origin=3.3", "oscillation.spatial=false"})
+        EXPECT_EQ(restart_signature(load_case_file(zhou, {s})), base) << s;
+    for (const char* s : {"particles.spacing=0.02", "probes.H1.x=2.7", "solver.method=mps",
+                          "case.name=other", "time.courant=0.2", "limits.max_lost_particles=3"})
+        EXPECT_NE(restart_signature(load_case_file(zhou, {s})), base) << s;
+}
+
+// Cases resolved before issue 22 (checkpoints, a run's case.toml) list every probe key at its
+// default whatever the kind: they still load, to the restart signature of their case file.
+TEST(CaseLoader, CasesResolvedBeforeIssue22StillLoadAndMatchTheirCaseFile) {
+    const std::string data = source_dir() + "/tests/engine/data/resolved_before_issue22/";
+    for (const char* name : {"zhou_1999", "martin_moyce_1952", "janosi_2004", "larocque_2013"}) {
+        const std::string dir = source_dir() + "/cases/" + name;
+        const CaseConfig old_resolved = load_case_text(read_file(data + name + ".resolved.toml"),
+                                                       std::string(name) + ".resolved", dir);
+        const CaseConfig from_file =
+            load_case_text(read_file(data + name + ".case.toml"), std::string(name), dir);
+        EXPECT_EQ(restart_signature(old_resolved), restart_signature(from_file)) << name;
+        EXPECT_EQ(old_resolved.probes, from_file.probes) << name;
+    }
+    // A user's probe with such a key (not all nine of the old resolver's) is still refused.
+    EXPECT_NE(error_of(kMinimal, {"probes.p.kind=front", "probes.p.wall=right"})
+                  .find("has no effect on a front probe"),
+              std::string::npos);
+}
+
+namespace {
+namespace fs = std::filesystem;
+
+/// A scratch case folder holding the files `files` (relative path -> text).
+fs::path case_folder(const std::string& name,
+                     const std::vector<std::pair<std::string, std::string>>& files) {
+    const fs::path dir = test::scratch_root("wcmps_loader") / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    for (const auto& [rel, text] : files) {
+        fs::create_directories((dir / rel).parent_path());
+        std::ofstream(dir / rel) << text;
+    }
+    return dir;
+}
+
+const std::string kGood = "t_s,h_m\n0.0,0.0\n0.05,0.01\n0.1,0.02\n";
+const std::string kWithGauge =
+    kMinimal + "[probes.g]\nkind = \"depth\"\nx = 0.5\nreference = \"ref/g.csv\"\n";
+}  // namespace
+
+// Item 4: a reference CSV is read at load; a bad one is refused naming the file and the line
+// (it used to become an "error" entry of summary.json at the end of the run).
+TEST(CaseLoader, ReferenceFilesAreCheckedAtLoad) {
+    struct Case {
+        std::string text, problem;
+    };
+    const std::vector<Case> cases{
+        {"t_s,h_m\n0.0,0.0\n0.05,abc\n",
+         "g.csv:3: expected two numbers (time, value), got '0.05,abc'"},
+        {"t_s,h_m\n0.0,0.0\n",
+         "g.csv: 1 data row(s) after the header; a series needs at least two"},
+        {"t_s,h_m\n", "g.csv: 0 data row(s)"},
+        {"t_s,h_m\n0.0,0.0\n0.05,0.01\n0.05,0.02\n",
+         "g.csv:4: time 0.05 does not increase (the row before: 0.05)"},
+        {"t_s,h_m\n0.1,0.0\n0.05,0.01\n", "g.csv:3: time 0.05 does not increase"},
+        {"t_s,h_m\n0.0,0.0\n0.05,nan\n", "g.csv:3: expected two numbers"},
+    };
+    for (const Case& c : cases) {
+        const fs::path dir = case_folder("refs", {{"ref/g.csv", c.text}});
+        try {
+            load_case_text(kWithGauge, "test.toml", dir.string());
+            ADD_FAILURE() << "loaded with " << c.text;
+        } catch (const CaseError& e) {
+            const std::string m = e.what();
+            EXPECT_EQ(m.find("test.toml:18: key 'probes.g.reference': " + (dir / "ref").string()),
+                      0u)
+                << m;
+            EXPECT_NE(m.find(c.problem), std::string::npos) << m;
+        }
+    }
+    const fs::path dir = case_folder("refs_missing", {});
+    try {
+        load_case_text(kWithGauge, "test.toml", dir.string());
+        ADD_FAILURE() << "loaded without its reference";
+    } catch (const CaseError& e) {
+        EXPECT_NE(std::string(e.what()).find("ref/g.csv: cannot open"), std::string::npos)
+            << e.what();
+    }
+    EXPECT_NO_THROW(load_case_text(kWithGauge, "test.toml",
+                                   case_folder("refs_good", {{"ref/g.csv", kGood}}).string()));
+}
+
+// Item 4: each peers/*/<peer_file> is checked as a reference, and one must exist.
+TEST(CaseLoader, PeerFilesAreCheckedAtLoad) {
+    const std::string text = kWithGauge + "peer_file = \"g.csv\"\n";
+    const auto error_in = [&text](const fs::path& dir) {
+        try {
+            load_case_text(text, "test.toml", dir.string());
+        } catch (const CaseError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    std::string m = error_in(case_folder("peers_none", {{"ref/g.csv", kGood}}));
+    EXPECT_NE(m.find("key 'probes.g.peer_file': no folder of "), std::string::npos) << m;
+    EXPECT_NE(m.find("peers holds a file g.csv"), std::string::npos) << m;
+    m = error_in(case_folder(
+        "peers_bad",
+        {{"ref/g.csv", kGood}, {"peers/a/g.csv", kGood}, {"peers/b/g.csv", "t,h\n0,0\n0.1,x\n"}}));
+    EXPECT_NE(m.find("key 'probes.g.peer_file': "), std::string::npos) << m;
+    EXPECT_NE(m.find("peers/b/g.csv:3: expected two numbers"), std::string::npos) << m;
+    EXPECT_EQ(error_in(case_folder(
+                  "peers_good",
+                  {{"ref/g.csv", kGood}, {"peers/a/g.csv", kGood}, {"peers/b/other.csv", "junk"}})),
+              "");
+}
+
+// Item 4: when the case folder itself is gone (a checkpoint's, the embedded case's), the case
+// still loads, so that a run can be continued: a warning, and the references are dropped.
+TEST(CaseLoader, ReferencesOfACaseFolderThatIsGoneAreDroppedWithAWarning) {
+    const std::string text = kWithGauge + "peer_file = \"g.csv\"\n";
+    const CaseConfig c = load_case_text(text, "<checkpoint x.h5>", "/nonexistent/case/folder");
+    ASSERT_EQ(c.warnings.size(), 1u);
+    EXPECT_EQ(c.warnings[0].find("<checkpoint x.h5>: the case folder /nonexistent/case/folder no "
+                                 "longer exists: probes.g.reference, probes.g.peer_file not read"),
+              0u)
+        << c.warnings[0];
+    ASSERT_EQ(c.probes.size(), 1u);
+    EXPECT_EQ(c.probes[0].reference, "");
+    EXPECT_EQ(c.probes[0].peer_file, "");
+    // The resolved case still names them (the restart signature is the case's).
+    EXPECT_NE(c.toml_text.find("reference = \"ref/g.csv\""), std::string::npos);
+    EXPECT_TRUE(load(kMinimal).warnings.empty());
 }
 
 }  // namespace wcmps

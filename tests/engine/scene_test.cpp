@@ -124,9 +124,10 @@ TEST(Scene, HydrostaticRowHeightCompressesByTheEquationOfState) {
 
 TEST(Scene, GateIsAPlateWithWallFacesAndMovesAsBody1) {
     ParticleStore s;
+    // A downstream layer of 4 l0, the thinnest block the loader takes (issue 22).
     const CaseConfig c =
         small_case({"gate.x=0.2", "gate.height=0.15", "gate.lift_speed=1.5", "water.b.x_min=0.2",
-                    "water.b.x_max=0.5", "water.b.y_max=0.02"});
+                    "water.b.x_max=0.5", "water.b.y_max=0.04"});
     const SceneInfo info = build_scene(c, 0.04, 1e5, 1.0, s);
     EXPECT_EQ(info.n_gate, 4 * 15);
     for (Index i = 0; i < s.size(); ++i) {
