@@ -119,16 +119,16 @@ struct Origins {
     std::map<std::string, std::string> sets;  ///< key path -> the KEY=VALUE of its --set
     std::set<std::string> preset;             ///< keys filled by remedies.preset
 
-    /// The origin of a problem that involves `keys` (the first names it): the --set that gave
-    /// one of them (a value from the command line is what made the case fail), else the line of
-    /// the first that the case text holds, else the line of the table that should hold the first
-    /// key (or the --set that made that table), else the case text.
+    /// The origin of a problem that involves `keys`: the --set that gave one of them (a value
+    /// from the command line is what made the case fail), or a key of one of them that is a
+    /// table; else the line of the first that the case text holds; else the line of the table
+    /// that should hold the first key (or the --set that made that table); else the case text.
     std::string of(const std::vector<std::string>& keys) const {
-        for (const std::string& k : keys) {
+        for (const std::string& k : keys)
             if (const auto it = sets.find(k); it != sets.end()) return "--set " + it->second;
-            for (const auto& [path, spec] : sets)  // a key of a table the problem is about
+        for (const std::string& k : keys)  // a key of a table the problem is about
+            for (const auto& [path, spec] : sets)
                 if (path.starts_with(k + ".")) return "--set " + spec;
-        }
         for (const std::string& k : keys)
             if (preset.count(k))
                 return of({"remedies.preset"}) + " (remedies.preset filled " + k + ")";
@@ -148,18 +148,20 @@ struct Origins {
     }
 };
 
-/// A problem with `keys` (the first is named): "<origin>: key '<first>': <what>".
 /// The smallest water block and tallest column, in particle layers (build(): why).
 constexpr long long kMinBlockLayers = 4;
 constexpr long long kMinColumnLayers = 8;
 
+/// A problem with a key, located by the caller: "<at>: key '<key>': <what>".
 [[noreturn]] void fail_at(const std::string& at, std::string_view key, const std::string& what) {
     throw CaseError(at + ": key '" + std::string(key) + "': " + what);
 }
 
+/// A problem that involves `keys`: "<origin>: key '<named>': <what>" (Origins::of), `named` by
+/// default the first key.
 [[noreturn]] void fail(const Origins& o, const std::vector<std::string>& keys,
-                       const std::string& what) {
-    throw CaseError(o.of(keys) + ": key '" + keys.front() + "': " + what);
+                       const std::string& what, const std::string& named = "") {
+    throw CaseError(o.of(keys) + ": key '" + (named.empty() ? keys.front() : named) + "': " + what);
 }
 
 /// Record the line of every key and table of the case text (before --set and the defaults
@@ -698,7 +700,7 @@ CaseConfig build(const toml::table& t, const Origins& o) {
                 if (layers >= kMinBlockLayers) continue;
                 const std::string lo = key + (across ? ".x_min" : ".y_min");
                 const std::string hi = key + (across ? ".x_max" : ".y_max");
-                fail(o, {key, hi, lo, "particles.spacing"},
+                fail(o, {hi, lo, "particles.spacing"},
                      "is " + std::to_string(layers) + " particle spacings " +
                          (across ? "wide" : "high") + " (" + fmt_number(extent) +
                          " m at particles.spacing = " + fmt_number(l0) +
@@ -706,7 +708,8 @@ CaseConfig build(const toml::table& t, const Origins& o) {
                          "re = 4 l0: below a free surface the two outer layers are free-surface "
                          "particles (n* < beta n0, p = 0), so a thinner block has no layer with "
                          "the full kernel support. Use particles.spacing <= " +
-                         fmt_floor(extent / (kMinBlockLayers - 0.5)) + " m");
+                         fmt_floor(extent / (kMinBlockLayers - 0.5)) + " m",
+                     key);
             }
             c.water.push_back(blk);
         }
@@ -724,7 +727,7 @@ CaseConfig build(const toml::table& t, const Origins& o) {
         const long long layers = std::llround(h / l0);
         const std::string key = "water." + tallest->name;
         if (layers < kMinColumnLayers)
-            fail(o, {key, key + ".y_max", key + ".y_min", "particles.spacing"},
+            fail(o, {key + ".y_max", key + ".y_min", "particles.spacing"},
                  "is the tallest water column, " + std::to_string(layers) +
                      " particle spacings high (" + fmt_number(h) +
                      " m at particles.spacing = " + fmt_number(l0) +
@@ -732,7 +735,8 @@ CaseConfig build(const toml::table& t, const Origins& o) {
                      "4 l0, so that most of it lies below its two free-surface layers with the "
                      "full kernel support and carries its hydrostatic pressure. Use "
                      "particles.spacing <= " +
-                     fmt_floor(h / (kMinColumnLayers - 0.5)) + " m");
+                     fmt_floor(h / (kMinColumnLayers - 0.5)) + " m",
+                 key);
     }
     // Blocks may touch but not overlap (issue 22). The scene gives each block its own lattice,
     // compressed for its own depth (particles.hydrostatic), and skips the points of a block that

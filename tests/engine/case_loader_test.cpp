@@ -679,7 +679,7 @@ TEST(CaseLoader, PrintedCaseIsShortAndLoadsToTheIdenticalConfig) {
     for (const char* digits : {"0000000", "9999999"})
         EXPECT_EQ(m.toml_text.find(digits), std::string::npos) << m.toml_text;
     for (const std::string& f : shipped_cases())
-        for (const char* method : {"wcmps", "mps"}) {
+        for (const char* method : {"wcmps", "mps", "iisph"}) {
             const CaseConfig c = load_case_file(f, {std::string("solver.method=") + method});
             CaseConfig again = load_case_text(c.toml_text, "<printed>", c.case_dir);
             EXPECT_EQ(again.toml_text, c.toml_text) << f;
