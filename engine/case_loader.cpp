@@ -12,6 +12,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -904,6 +905,17 @@ void drop_legacy_probe_defaults(toml::table& root) {
 /// errors and no reference in the plots.
 void check_references(CaseConfig& c, const Origins& o) {
     namespace fs = std::filesystem;
+    // Only a regular file of sensible size is read: a device or a FIFO named by mistake (or by
+    // the fuzzer, tests/fuzz) would block the load or fill the memory. A measured series of
+    // 10^6 rows is 30 MB.
+    constexpr std::uintmax_t kMaxBytes = 64u << 20;
+    const auto readable = [&o](const fs::path& f, const std::string& key) {
+        std::error_code e;
+        if (!fs::exists(f, e)) return;  // read_reference says "cannot open"
+        if (!fs::is_regular_file(f, e)) fail(o, {key}, f.string() + ": not a regular file");
+        if (fs::file_size(f, e) > kMaxBytes)
+            fail(o, {key}, f.string() + ": larger than 64 MiB, not a reference series");
+    };
     const fs::path dir = c.case_dir.empty() ? fs::path(".") : fs::path(c.case_dir);
     std::error_code ec;
     const bool folder = fs::is_directory(dir, ec);
@@ -919,6 +931,7 @@ void check_references(CaseConfig& c, const Origins& o) {
             continue;
         }
         if (csv) {
+            readable(dir / p.reference, key + ".reference");
             try {
                 validation::read_reference((dir / p.reference).string(), p.reference_t_scale,
                                            p.reference_value_scale, c.reference_time_origin);
@@ -943,6 +956,7 @@ void check_references(CaseConfig& c, const Origins& o) {
                 fail(o, {key + ".peer_file"},
                      "no folder of " + peers.string() + " holds a file " + p.peer_file);
             for (const fs::path& f : files) {
+                readable(f, key + ".peer_file");
                 try {
                     validation::read_reference(f.string(), 1, 1, 0);
                 } catch (const std::runtime_error& e) {

@@ -790,6 +790,15 @@ TEST(CaseLoader, ReferenceFilesAreCheckedAtLoad) {
         EXPECT_NE(std::string(e.what()).find("ref/g.csv: cannot open"), std::string::npos)
             << e.what();
     }
+    // A folder (or a device) in its place is not read.
+    const fs::path odd = case_folder("refs_folder", {{"ref/g.csv/x", kGood}});
+    try {
+        load_case_text(kWithGauge, "test.toml", odd.string());
+        ADD_FAILURE() << "loaded with a folder as its reference";
+    } catch (const CaseError& e) {
+        EXPECT_NE(std::string(e.what()).find("ref/g.csv: not a regular file"), std::string::npos)
+            << e.what();
+    }
     EXPECT_NO_THROW(load_case_text(kWithGauge, "test.toml",
                                    case_folder("refs_good", {{"ref/g.csv", kGood}}).string()));
 }
