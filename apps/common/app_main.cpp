@@ -123,7 +123,7 @@ int app_main(const AppInfo& info, int argc, char** argv) {
     } catch (const CLI::CallForHelp& e) {
         return cli.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::cerr << info.name << ": " << e.what() << "\n(run " << info.name << " --help)\n";
+        std::cerr << info.name << ": " << e.what() << " (run " << info.name << " --help)\n";
         return kExitBadInput;
     }
     if (!list_keys.empty()) {

@@ -363,7 +363,10 @@ TEST(DambreakDry, OutNamingAPlaceItDidNotWriteIsRefusedAndNothingChanges) {
     std::ofstream(root / "d" / "keep") << "x\n";
     std::ofstream(root / "file") << "y\n";
     fs::create_directories(root / "mycase");
-    const std::string case_text = read(fs::path(WCMPS_SOURCE_DIR) / "cases/zhou_1999/case.toml");
+    const std::string case_text =
+        "[case]\nname = \"mine\"\n[tank]\nlength = 2.0\nheight = 1.0\n[water.w]\n"
+        "x_min = 0.0\nx_max = 1.2\ny_max = 0.6\n[particles]\nspacing = 0.04\n[time]\n"
+        "end = 0.01\n";
     std::ofstream(root / "mycase" / "case.toml") << case_text;
     const auto before = listing(root);
     const std::string mine = "--case " + (root / "mycase/case.toml").string() + " ";
@@ -464,9 +467,10 @@ TEST(DambreakDry, ResultsThatCannotBeWrittenExitWith4NamingThePathAndTheError) {
 
 TEST(DambreakDry, EveryFailingExitPrintsOneLineSayingWhy) {
     const fs::path out = scratch("one_line");
-    // 2: a bad value; 3: a blow-up.
+    // 2: a bad value, an unknown option; 3: a blow-up. (4 and 5: the tests above.)
     for (const auto& [args, status] : std::vector<std::pair<std::string, int>>{
              {"--set time.end=-1", 2},
+             {"--bogus-option", 2},
              {"--set eos.sound_speed=1 --set time.end=2 --out " + out.string(), 3},
          }) {
         const Result r = run(kFast + args);
@@ -569,4 +573,22 @@ TEST(DambreakDry, MemoryEstimateBoundsTheMeasuredPeak) {
         EXPECT_GE(estimate, measured) << sets;
         EXPECT_LE(estimate, 1.5 * measured) << sets;
     }
+}
+
+TEST(DambreakDry, PrintCaseShowsTheDerivedValuesOfTheBanner) {
+    const Result r = run("--print-case --set particles.spacing=0.02");
+    ASSERT_EQ(r.status, 0) << r.output;
+    // As comments after the keys: c0 (set by the Zhou case), the time-step bound
+    // C l0 / c0 = 0.25 * 0.02 / 35 = 1.429e-4 s and the particle count.
+    EXPECT_NE(r.output.find("# Derived from the keys above"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("#   c0 = 35 m/s"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("dt <= 0.0001429 s"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("#   about 1800 fluid"), std::string::npos) << r.output;
+    // Without eos.sound_speed it is derived: 20 sqrt(g H) = 20 sqrt(9.81 * 0.6) = 48.52 m/s.
+    const fs::path c = scratch("no_c0.toml");
+    std::ofstream(c) << "[case]\nname = \"c\"\n[tank]\nlength = 2.0\nheight = 1.0\n"
+                        "[water.w]\nx_min = 0.0\nx_max = 1.2\ny_max = 0.6\n"
+                        "[particles]\nspacing = 0.02\n[time]\nend = 1.0\n";
+    const Result d = run("--print-case --case " + c.string());
+    EXPECT_NE(d.output.find("#   c0 = 48.52 m/s (derived"), std::string::npos) << d.output;
 }

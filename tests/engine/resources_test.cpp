@@ -47,8 +47,7 @@ TEST(Resources, ParticleCountsAreThoseOfTheScene) {
          {std::string("zhou_1999/case.toml"), std::string("janosi_2004/case.toml"),
           std::string("larocque_2013/case.toml"), std::string("martin_moyce_1952/case.toml"),
           std::string("still_tank/case.toml")}) {
-        const CaseConfig c = load_case_file(std::string(WCMPS_SOURCE_DIR) + "/cases/" + file,
-                                            {"particles.spacing=0.02"});
+        const CaseConfig c = load_case_file(std::string(WCMPS_SOURCE_DIR) + "/cases/" + file);
         const ResourceEstimate e = estimate_resources(c);
         ParticleStore store;
         const SceneInfo s = build_scene(c, effective_radius(c), 1e5, 1.0, store);
