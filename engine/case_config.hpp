@@ -57,6 +57,9 @@ enum class ProbeKind {
 };
 enum class DepthMethod { Surface, Volume };
 enum class WallSide { Left, Right };
+/// What a wall_pressure sensor reads: the fluid's pressure interpolated onto its face (Fluid,
+/// the default) or the mean of the wall-layer particles' own pressure on it (Wall, the sensor
+/// before the interpolated one; probes.hpp).
 enum class PressureSource { Wall, Fluid };
 
 struct ProbeConfig {
@@ -68,7 +71,7 @@ struct ProbeConfig {
     Real width = 0;     ///< strip width for depth/column_height [m] (0: 4 l0)
     WallSide wall = WallSide::Right;
     DepthMethod method = DepthMethod::Volume;
-    PressureSource source = PressureSource::Wall;
+    PressureSource source = PressureSource::Fluid;
     std::string reference;           ///< experimental series (CSV, relative to the case folder)
     std::string peer_file;           ///< other solvers' series: <case_dir>/peers/*/<peer_file>
     Real reference_t_scale = 1;      ///< seconds per unit of the reference's time column

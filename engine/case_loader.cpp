@@ -652,6 +652,13 @@ CaseConfig build(const toml::table& t, std::string_view source) {
                 pc.y = real_at(b, "y");
                 pc.diameter = real_at(b, "diameter");
                 if (pc.y < 0 || pc.y > H) fail(source, key + ".y", "lies outside the wall");
+                // A face shorter than l0 may hold no wall-layer particle centre (then it read
+                // 0 Pa); one of length >= l0 always holds one.
+                if (pc.source == PressureSource::Wall && pc.diameter < c.spacing)
+                    fail(source, key + ".diameter",
+                         "must be at least particles.spacing with source = \"wall\" (a shorter "
+                         "face may hold no wall particle); source = \"fluid\" measures any "
+                         "diameter");
                 if (pc.wall == WallSide::Right && c.tank.right == EndKind::Outflow)
                     fail(source, key + ".wall", "the right end is an outflow, not a wall");
             }

@@ -7,7 +7,8 @@
 
 namespace wcmps {
 
-Real probe_depth(const ParticleStore& s, Real xg, Real width, Real l0, DepthMethod method) {
+Real probe_depth(const ParticleStore& s, Real xg, Real width, Real length, Real l0,
+                 DepthMethod method) {
     const Real* x = s.data(RealField::X);
     const Real* y = s.data(RealField::Y);
     const std::int32_t* kind = s.data(IntField::Kind);
@@ -15,7 +16,14 @@ Real probe_depth(const ParticleStore& s, Real xg, Real width, Real l0, DepthMeth
     std::vector<Real> ys;
     for (Index i = 0; i < s.size(); ++i)
         if (kind[i] == kFluid && std::abs(x[i] - xg) < half) ys.push_back(y[i]);
-    if (method == DepthMethod::Volume) return static_cast<Real>(ys.size()) * l0 * l0 / width;
+    if (method == DepthMethod::Volume) {
+        // The water area in the strip over the strip's width in the water: a strip reaching
+        // past a wall face holds water on its inner part only, and dividing by the full width
+        // read half the depth at the wall (x = L of a 1.5 m tank: 0.165 m for 0.334 m).
+        const Real w = std::min(xg + half, length) - std::max(xg - half, Real(0));
+        return w > 0 ? static_cast<Real>(ys.size()) * l0 * l0 / w : Real(0);
+    }
+    // The surface method needs no width: the strip's particles all lie in the water anyway.
     std::sort(ys.begin(), ys.end());
     Real top = 0;  // surface height reached so far, from the floor at y = 0
     for (const Real yj : ys) {
@@ -25,28 +33,131 @@ Real probe_depth(const ParticleStore& s, Real xg, Real width, Real l0, DepthMeth
     return top;
 }
 
-Real probe_wall_pressure(const ParticleStore& s, WallSide wall, Real length, Real yc, Real d,
-                         Real l0, PressureSource source) {
+SensorFace sensor_face(WallSide wall, Real length, Real top, Real yc, Real d) {
+    SensorFace f;
+    f.face = wall == WallSide::Left ? Real(0) : length;
+    f.y_lo = std::clamp(yc - Real(0.5) * d, Real(0), top);
+    f.y_hi = std::clamp(yc + Real(0.5) * d, Real(0), top);
+    return f;
+}
+
+// The wall pressure sensor (source = "fluid").
+//
+// What it measures: the mean over its face of the pressure the water exerts on the wall. The
+// particles' pressures are samples of that field at the particle centres, none of which lies
+// on the face (the nearest column of fluid is l0/2 from it), so the field is interpolated onto
+// points of the face, as the pressure gauges of SPH codes do (e.g. DualSPHysics): a
+// Shepard-normalised kernel sum of the fluid particles around each point,
+//   p_k = sum_f w_fk (p_f + rho0 g (y_f - y_k)) / sum_f w_fk,                              (1)
+// with the hydrostatic correction of the wall-pressure extrapolation of Adami, Hu & Adams
+// (2012, J. Comput. Phys. 231, eq. 27: p_w = sum_f (p_f + rho_f (g - a_w).(r_w - r_f)) w_wf /
+// sum_f w_wf; here for a wall at rest and rho_f = rho0, which the weakly compressible fluid
+// departs from by < 1 %: gH/c0^2 = 0.5 % at H = 0.6 m, c0 = 35 m/s).
+//
+// Why (1), at the face itself:
+// - The support of a face point is one-sided (fluid on one side of the wall only), so a plain
+//   Shepard mean sum w p_f / sum w is the pressure at the support's centroid: 0.9 l0 into the
+//   fluid at re = 4 l0 and, near the floor or the surface, above or below the point (0.56 l0
+//   above a point 0.5 l0 above the floor). The correction p_f + rho0 g (y_f - y_k) carries each
+//   sample to the point's height along the hydrostatic gradient. Horizontally no correction is
+//   needed to first order: at a vertical wall at rest the normal momentum balance gives
+//   dp/dx = rho (g - Du/Dt).n = 0 (g is vertical, u.n = 0 on the wall). So (0, -rho0 g), the
+//   gradient (1) assumes, is the field's own gradient at a wall at rest; (1) is exact for a
+//   hydrostatic field (to round-off) whatever the particle positions, and otherwise off by the
+//   curvature of p times the mean of r^2 over the support. Along the wall, where an impact makes
+//   dp/dy differ from -rho0 g, the error is that departure times the vertical offset of the
+//   support's centroid: zero on a lattice away from the floor and the surface (symmetric
+//   support); at the floor dp/dy = -rho0 g again (the floor is a wall at rest too), so the
+//   corner, where the floor cuts the support, is first-order exact as well.
+// - A point offset into the fluid would have a full support, but would read the pressure there,
+//   not on the wall, and near the floor its support would still be cut.
+// Kernel and radius: the engine's weight (1 - r/re)^3 (Shakibaeinia & Jin 2010; finite at
+// r = 0, so a particle at the point is no singularity) with re = mps.re l0 (4 l0 by default)
+// whatever the solver, so that a case measures with one sensor under every solver. The
+// particle pressures are themselves kernel estimates over re (the number density); a smaller
+// support averages fewer particles: re = 2 l0 raised the noise of the Zhou sensor by 12 %. A
+// face point next to a fluid lattice sees about 25 particles (half of a full support's 50).
+// Limits, measured on the Zhou case (tests/engine/probes_physics_test.cpp): where the flow turns
+// up the wall, p falls away from it (its curvature) and (1) reads about 90 Pa (3 %) below the
+// fluid's profile extrapolated to the wall (and 140 Pa below the wall layer's own pressure); a
+// fit p = a + c dx^2 (the curvature, with the zero normal gradient) recovered 30 Pa of the 140
+// and raised the noise by 9 %, and is not used. In a
+// sheet thinner than the support whose particles are all free-surface particles (p = 0 by the
+// free-surface rule) the fluid carries no pressure, and (1) reads none.
+// The free surface: above the surface (1) extrapolates the hydrostatic gradient to negative
+// pressure; the reading of a point is therefore at least min(0, the lowest p_f of its support):
+// 0 Pa above the water, and negative only where the fluid itself carries tension (with
+// mps.clip_negative = false). With the gauge-pressure free surface p = 0 this makes (1) exact
+// for a hydrostatic column also on a face that straddles the surface.
+// A dry point (no fluid particle within re) reads 0 Pa: the gauge pressure of air on a dry
+// wall, and what a sensor above the water reads.
+// The face average: the midpoint rule at kSensorPointsPerL0 = 4 points per l0, exact for a
+// linear field. (1) varies on the scale of the particle spacing (the weights of the nearest
+// particles change over l0): on the Zhou case (l0 = 0.01 m, 0-1.5 s, readings up to 4 kPa) 4
+// points per l0 and 16 differ by at most 0.4 Pa (rms 0.06 Pa), at l0 = 0.02 m by at most 1.2 Pa.
+// A sensor of diameter 0 is one point.
+// Cost: one pass over the particles (the fluid inside the face's bounding box grown by re: a
+// compare of kind, x and y each), then n x m kernel evaluations for n points and m candidates
+// (m ~ re/l0 columns x (D + 2 re)/l0 rows; the Zhou sensor at l0 = 0.01 m: n = 36, m ~ 70).
+// Measured for the Zhou sensor on a wet wall, one thread: 0.011 ms per evaluation at N = 10^4
+// (l0 = 0.01 m), 0.9 ms at N = 10^6 (l0 = 0.85 mm; the wall-layer average 0.33 ms, a depth gauge
+// 0.7 ms), against about 170 ms for a step of 10^6 particles on two threads.
+Real probe_wall_pressure(const ParticleStore& s, const SensorFace& f, Real l0, Real re,
+                         Real rho0_g) {
+    const Real* x = s.data(RealField::X);
+    const Real* y = s.data(RealField::Y);
+    const Real* p = s.data(RealField::P);
+    const std::int32_t* kind = s.data(IntField::Kind);
+    struct Candidate {
+        Real dx2, y, p;  // squared distance to the face [m^2], height [m], pressure [Pa]
+    };
+    std::vector<Candidate> c;
+    const Real lo = f.y_lo - re, hi = f.y_hi + re;
+    for (Index i = 0; i < s.size(); ++i) {
+        const Real dx = x[i] - f.face;
+        if (kind[i] == kFluid && std::abs(dx) < re && y[i] > lo && y[i] < hi)
+            c.push_back({dx * dx, y[i], p[i]});
+    }
+    if (c.empty()) return 0;
+    const Real span = f.y_hi - f.y_lo;
+    // Points at spacing <= l0 / kSensorPointsPerL0; the 1e-9 keeps a face of an exact multiple
+    // of that spacing, as its ends round (0.21 - 0.19 = 0.0200000000000000018 m), from one more.
+    const int n =
+        std::max(1, static_cast<int>(std::ceil(span * kSensorPointsPerL0 / l0 - Real(1e-9))));
+    const Real h = span / n, re2 = re * re, inv_re = 1 / re;
+    Real sum = 0;
+    for (int k = 0; k < n; ++k) {
+        const Real yk = f.y_lo + (k + Real(0.5)) * h;
+        Real num = 0, den = 0, least = 0;  // least: min(0, min_f p_f) [Pa]
+        for (const Candidate& q : c) {
+            const Real dy = q.y - yk, r2 = q.dx2 + dy * dy;
+            if (r2 >= re2) continue;
+            const Real t = 1 - std::sqrt(r2) * inv_re, w = t * t * t;
+            num += w * (q.p + rho0_g * dy);
+            den += w;
+            least = std::min(least, q.p);
+        }
+        if (den > 0) sum += std::max(num / den, least);  // a dry point adds 0 Pa
+    }
+    return sum / n;
+}
+
+Real probe_wall_layer_pressure(const ParticleStore& s, WallSide wall, Real length, Real yc, Real d,
+                               Real l0) {
     const Real* x = s.data(RealField::X);
     const Real* y = s.data(RealField::Y);
     const Real* p = s.data(RealField::P);
     const std::int32_t* kind = s.data(IntField::Kind);
     const std::int32_t* body = s.data(IntField::Body);
-    const Real face = wall == WallSide::Left ? Real(0) : length;
     const Real wall_x = wall == WallSide::Left ? -Real(0.5) * l0 : length + Real(0.5) * l0;
     Real sum = 0;
     int count = 0;
-    for (Index i = 0; i < s.size(); ++i) {
-        if (std::abs(y[i] - yc) > Real(0.5) * d) continue;
-        const bool take =
-            source == PressureSource::Wall
-                ? (kind[i] == kWall && body[i] == 0 && std::abs(x[i] - wall_x) < Real(0.25) * l0)
-                : (kind[i] == kFluid && std::abs(x[i] - face) <= 2 * l0);
-        if (take) {
+    for (Index i = 0; i < s.size(); ++i)
+        if (std::abs(y[i] - yc) <= Real(0.5) * d && kind[i] == kWall && body[i] == 0 &&
+            std::abs(x[i] - wall_x) < Real(0.25) * l0) {
             sum += p[i];
             ++count;
         }
-    }
     return count > 0 ? sum / count : Real(0);
 }
 
@@ -157,7 +268,13 @@ MechanicalEnergy fluid_energy(const ParticleStore& s, Real particle_mass, Real g
 }
 
 ProbeSet::ProbeSet(const CaseConfig& c, const SceneInfo& scene)
-    : l0_(c.spacing), length_(scene.length), mass_(c.rho0 * c.spacing * c.spacing), g_(c.g) {
+    : l0_(c.spacing),
+      length_(scene.length),
+      mass_(c.rho0 * c.spacing * c.spacing),
+      g_(c.g),
+      top_(c.tank.height),
+      re_(c.re_over_l0 * c.spacing),
+      rho0_g_(c.rho0 * c.g) {
     for (ProbeConfig p : c.probes) {
         if (p.width <= 0) p.width = 4 * l0_;
         if (p.kind == ProbeKind::SurfaceProfile && p.x_max < 0) p.x_max = length_;
@@ -198,11 +315,15 @@ std::vector<Real> ProbeSet::evaluate(const ParticleStore& s) const {
     for (const ProbeConfig& p : series_) {
         switch (p.kind) {
             case ProbeKind::Depth:
-                out.push_back(probe_depth(s, p.x, p.width, l0_, p.method));
+                out.push_back(probe_depth(s, p.x, p.width, length_, l0_, p.method));
                 break;
             case ProbeKind::WallPressure:
                 out.push_back(
-                    probe_wall_pressure(s, p.wall, length_, p.y, p.diameter, l0_, p.source));
+                    p.source == PressureSource::Wall
+                        ? probe_wall_layer_pressure(s, p.wall, length_, p.y, p.diameter, l0_)
+                        : probe_wall_pressure(s,
+                                              sensor_face(p.wall, length_, top_, p.y, p.diameter),
+                                              l0_, re_, rho0_g_));
                 break;
             case ProbeKind::Front:
                 out.push_back(probe_front(s, l0_));
@@ -213,7 +334,7 @@ std::vector<Real> ProbeSet::evaluate(const ParticleStore& s) const {
             case ProbeKind::ColumnHeight: {
                 const Real xg =
                     p.wall == WallSide::Left ? Real(0.5) * p.width : length_ - Real(0.5) * p.width;
-                out.push_back(probe_depth(s, xg, p.width, l0_, p.method));
+                out.push_back(probe_depth(s, xg, p.width, length_, l0_, p.method));
                 break;
             }
             case ProbeKind::SurfaceProfile:

@@ -13,17 +13,48 @@
 
 namespace wcmps {
 
-/// Depth at gauge x from the fluid particles in the strip |x_j - x| < width/2 [m].
+/// Depth at gauge x from the fluid particles in the strip |x_j - x| < width/2 [m]. The strip is
+/// clipped to the fluid domain [0, length] (length: the modelled tank length, the right wall's
+/// face): a gauge closer than width/2 to a wall measures the strip that lies in the water.
 /// Surface method: the top of the water column connected to the floor, scanning upwards and
 /// stopping at the first vertical gap wider than one spacing (spray above is not water depth);
-/// the surface is l0/2 above the highest particle centre. Volume method: n_strip l0^2 / width.
-Real probe_depth(const ParticleStore& s, Real x, Real width, Real l0, DepthMethod method);
+/// the surface is l0/2 above the highest particle centre. Volume method: n_strip l0^2 / w, w the
+/// clipped width (the particles counted are those of the unclipped strip, so that one that
+/// strayed through a wall face is still water in the strip).
+Real probe_depth(const ParticleStore& s, Real x, Real width, Real length, Real l0,
+                 DepthMethod method);
 
-/// Mean pressure over a wall sensor of centre height y and diameter D [Pa]. Wall source: the
-/// wall-layer particles of that wall with |y_j - y| <= D/2. Fluid source: fluid particles
-/// within 2 l0 of the wall face with |y_j - y| <= D/2 (0 when none).
-Real probe_wall_pressure(const ParticleStore& s, WallSide wall, Real length, Real y, Real d,
-                         Real l0, PressureSource source);
+/// A wall pressure sensor's face: the segment x = face, y_lo <= y <= y_hi of a wall [m].
+struct SensorFace {
+    Real face = 0;  ///< x of the wall face: 0 (left wall) or the modelled tank length [m]
+    Real y_lo = 0;  ///< lower end of the face on the wall (>= 0, the floor) [m]
+    Real y_hi = 0;  ///< upper end (y_lo for a point sensor) [m]
+};
+
+/// The face of a sensor of centre height y and diameter d [m] on `wall` of a tank of modelled
+/// length `length` and wall height `top`: the part of [y - d/2, y + d/2] that lies on the wall,
+/// [0, top] (a face reaching below the floor measures the part of it above the floor).
+SensorFace sensor_face(WallSide wall, Real length, Real top, Real y, Real d);
+
+/// Quadrature points per sensor face: the midpoint rule at spacing <= l0 / kSensorPointsPerL0.
+inline constexpr int kSensorPointsPerL0 = 4;
+
+/// Mean pressure over a sensor's face [Pa], interpolated from the fluid (source = "fluid", the
+/// default). At each of n = max(1, ceil((y_hi - y_lo) kSensorPointsPerL0 / l0)) midpoints y_k
+/// of the face (one point for a point sensor):
+///   p_k = sum_f w_fk (p_f + rho0 g (y_f - y_k)) / sum_f w_fk,  w_fk = (1 - r_fk/re)^3 (r < re)
+/// over the fluid particles f within re of the point, at least min(0, min_f p_f); 0 Pa where
+/// no fluid particle lies within re (a dry wall). The reading is the mean of the p_k. The
+/// reasons and limits are in probes.cpp. rho0_g = rho0 g [Pa/m], re the support radius [m].
+Real probe_wall_pressure(const ParticleStore& s, const SensorFace& f, Real l0, Real re,
+                         Real rho0_g);
+
+/// Mean of the own pressure of the wall-layer particles of that wall (tank body) whose centre
+/// lies within |y_j - y| <= d/2 (source = "wall": the sensor before the interpolated one, kept
+/// to reproduce the studies measured with it; the loader requires d >= l0, so that the face
+/// holds at least one wall-layer particle of the lattice) [Pa]; 0 when none.
+Real probe_wall_layer_pressure(const ParticleStore& s, WallSide wall, Real length, Real y, Real d,
+                               Real l0);
 
 /// Surge-front position: the largest x of a fluid particle that has another fluid particle
 /// within 1.5 l0 (isolated drops ahead of the front do not count) [m].
@@ -76,6 +107,9 @@ class ProbeSet {
     std::vector<ProbeConfig> series_, profiles_;
     Real l0_, length_;
     Real mass_, g_;  ///< fluid particle mass [kg/m] and gravity [m/s^2]
+    Real top_;       ///< wall height [m] (the sensor faces end there)
+    Real re_;        ///< support radius of the pressure sensors' interpolation [m]
+    Real rho0_g_;    ///< rho0 g [Pa/m]
 };
 
 }  // namespace wcmps

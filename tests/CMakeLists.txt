@@ -52,6 +52,7 @@ wcmps_add_test(engine/simulation physics)
 wcmps_add_test(engine/methods physics)
 wcmps_add_test(engine/stability physics)
 wcmps_add_test(engine/oscillation_regression physics)
+wcmps_add_test(engine/probes_physics physics)
 
 # The apps, run as a user runs them (exit status, messages, outputs).
 wcmps_add_test(apps/dambreak_dry app)
