@@ -75,7 +75,11 @@ TEST(MartinMoyce1952, CoarseFrontAndResidualHeight) {
 
 // l0 = 0.02 m to t = 1 s (the first impact). Measured: H1 0.0159 m, H2 0.0205 m, wall
 // pressure 1532 Pa low-passed (26 % of rho0 g H: the WC-MPS noise and a coarse l0 against a
-// 90 mm sensor), first impact within 0.10 s. Ceilings: a tenth of H for the depths.
+// 90 mm sensor), first impact within 0.10 s. Ceilings: a tenth of H for the depths. With the
+// quiet preset and the sensor interpolated from the fluid (issue 22, the default) the wall
+// pressure is 1567 Pa low-passed and the impact 0.107 s late (the wall-layer sensor,
+// source = "wall", on the same run: 900 Pa, 0.030 s; tests/engine/probes_physics_test.cpp says
+// why the new one reads the coarse impact later).
 TEST(Zhou1999, CoarseGaugesAndWallPressure) {
     const auto s =
         run(case_file("zhou_1999/case.toml"), {"particles.spacing=0.02", "time.end=1.0"}, "zhou");

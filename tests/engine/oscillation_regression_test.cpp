@@ -9,6 +9,17 @@
 //
 // Record the baselines (after a deliberate change of the scheme, stating why in the commit):
 //   WCMPS_RECORD=1 build/release/tests/test_engine_oscillation_regression
+//
+// The wall-pressure statistics are those of the wall-layer sensor (probes.*.source = "wall"),
+// with which the baselines, the bounds of (c) and (e)-(g) and the ensembles in README were
+// measured: the runs below ask for it. The default sensor since issue 22 interpolates the fluid
+// onto the face (engine/probes.cpp); on the same runs it reads less noise (noise_rms_10 0.178
+// against 0.329 for zhou_c0_35, 0.121 against 0.230 for zhou_c0_20, 0.0416 against 0.0451 for
+// the still tank) and a lower coarse first peak (mean -0.716 against -0.477 on the five plain
+// runs of (c), arrival +0.155 s against +0.078 s: at l0 = 0.02 m a sheet one particle thick,
+// all free-surface particles at p = 0, runs up in front of the sensor), so moving these checks
+// to it means recording the baselines and deriving (c) and (e)-(g) again; the flow statistics
+// (spatial_noise, hydrostatic_departure, energy_lost) do not depend on the sensor.
 #include "engine/case_loader.hpp"
 #include "engine/run.hpp"
 #include "tests/support/cases.hpp"
@@ -47,6 +58,7 @@ kind = "wall_pressure"
 wall = "left"
 y = 0.03
 diameter = 0.04
+source = "wall"
 )";
 
 nlohmann::json run(const CaseConfig& c, const std::string& tag) {
@@ -106,7 +118,8 @@ struct Runs {
         for (const std::string c0 : {"20", "35", "35.0001", "34.9999", "35.0002", "34.9998"}) {
             // The case ships with remedies.preset = "quiet": plain WC-MPS is asked for.
             std::vector<std::string> keys{"particles.spacing=0.02", "time.end=1.2",
-                                          "eos.sound_speed=" + c0, "remedies.preset=none"};
+                                          "eos.sound_speed=" + c0, "remedies.preset=none",
+                                          "probes.P.source=wall"};
             const auto s = run(load_case_file(zhou, keys), "zhou_c0_" + c0);
             if (c0 == "20" || c0 == "35") values["zhou_c0_" + c0] = stats(s, "P");
             if (c0 == "20") continue;
@@ -121,9 +134,10 @@ struct Runs {
                              "remedies.shifting=2", "remedies.corrected_gradient=true"});
             balanced35.push_back(run(load_case_file(zhou, balanced), "balanced_c0_" + c0));
             // The case as shipped (its quiet preset), at the same resolution and c0.
-            quiet35.push_back(run(load_case_file(zhou, {"particles.spacing=0.02", "time.end=1.2",
-                                                        "eos.sound_speed=" + c0}),
-                                  "quiet_c0_" + c0));
+            quiet35.push_back(
+                run(load_case_file(zhou, {"particles.spacing=0.02", "time.end=1.2",
+                                          "eos.sound_speed=" + c0, "probes.P.source=wall"}),
+                    "quiet_c0_" + c0));
         }
         values["still_tank"] =
             stats(run(load_case_text(kStill, "still", ".", {"time.end=1.5"}), "still"), "bottom");
