@@ -160,7 +160,8 @@ void expect_sensors_read_hydrostatic(const StillTankSensors& r, Real field_bound
 // - the quiet preset: +80 Pa in the floor row (2.7 %), decaying to 0 by the 8th row; the
 //   sensors read +75 Pa at 0.5 l0 and +44 Pa at 3 l0 (noise 17-31 Pa);
 // - the continuity PND with the walls on it and delta = 1 (the still tanks of
-//   simulation_test.cpp): within 17 Pa in every row (noise 8 Pa). Tested here.
+//   simulation_test.cpp): within 13 Pa in every row (noise 12 Pa; over 0.4-1.0 s, below,
+//   within 17 Pa). Tested here.
 // The errors of the first two are the scheme's, not the sensor's: each sensor reads the
 // Shepard mean of the departures of the particles around it.
 //
@@ -187,7 +188,10 @@ TEST(ProbesPhysics, StillTankSensorsOfAnyDiameterReadHydrostaticAtL0Of5mm) {
 // The Zhou case's 90 mm sensor (probe P: right wall, y = 0.16 m) read by the interpolated fluid
 // sensor (the default) and by the wall-layer average it replaced (source = "wall"), on the same
 // particle states of a coarse run (l0 = 0.02 m, the case's quiet preset, to 1.5 s). Before the
-// surge comes within re of the wall the sensor reads 0 Pa exactly (a dry wall).
+// surge comes within re of the wall the sensor reads 0 Pa exactly (a dry wall). A 4 mm sensor
+// at its centre (a fifth of l0, which the wall-layer average read 0 Pa for the whole run) reads
+// the water at every step of 1.2-1.45 s (measured: at least 2129 Pa; mean 2771 Pa against the
+// 90 mm sensor's 2786 Pa).
 //
 // "Unchanged" for a noisy impact signal: the 20 Hz low-passed series (as engine/validation.cpp
 // compares them) differ by less than the run-to-run scatter of the old series itself, i.e. less
@@ -217,22 +221,40 @@ TEST(ProbesPhysics, StillTankSensorsOfAnyDiameterReadHydrostaticAtL0Of5mm) {
 // sees): 0.9-1.2 s 874 (new) and 889 (old) against 914 N/m,
 // 0.6-0.7 s 428 and 528 against 618 N/m.
 TEST(ProbesPhysics, ZhouSensorAgreesWithTheWallLayerAverageOnceTheRunUpHasFallen) {
-    const CaseConfig c =
+    CaseConfig c =
         load_case_file(test::zhou_case_path(), {"particles.spacing=0.02", "time.end=1.5"});
+    ProbeConfig small;  // a 4 mm sensor at the centre of the 90 mm one
+    small.name = "P4";
+    small.kind = ProbeKind::WallPressure;
+    small.wall = WallSide::Right;
+    small.y = 0.16;
+    small.diameter = 0.004;
+    c.probes.push_back(small);
     Simulation sim(c);
     const ProbeSet set(c, sim.derived().scene);
     const auto cols = set.columns();
     const auto col = std::find(cols.begin(), cols.end(), "P_pressure_Pa");
+    const auto col4 = std::find(cols.begin(), cols.end(), "P4_pressure_Pa");
     ASSERT_NE(col, cols.end());
+    ASSERT_NE(col4, cols.end());
     const auto k = static_cast<std::size_t>(col - cols.begin()) - 1;  // values omit t_s
+    const auto k4 = static_cast<std::size_t>(col4 - cols.begin()) - 1;
     const Real l0 = c.spacing, L = sim.derived().scene.length, re = c.re_over_l0 * l0;
     std::vector<Real> t, p_new, p_old;
-    long dry_steps = 0;
+    long dry_steps = 0, late_steps = 0;
+    Real small_min = 1e30, small_sum = 0, big_sum = 0;
     auto record = [&] {
         const ParticleStore& s = sim.particles();
         t.push_back(sim.time());
-        p_new.push_back(set.evaluate(s)[k]);
+        const std::vector<Real> v = set.evaluate(s);
+        p_new.push_back(v[k]);
         p_old.push_back(probe_wall_layer_pressure(s, WallSide::Right, L, 0.16, 0.09, l0));
+        if (sim.time() >= 1.2 && sim.time() <= 1.45) {  // the wall is under a deep layer
+            small_min = std::min(small_min, v[k4]);
+            small_sum += v[k4];
+            big_sum += v[k];
+            ++late_steps;
+        }
         Real xmax = 0;
         for (Index i = 0; i < s.size(); ++i)
             if (s.data(IntField::Kind)[i] == kFluid) xmax = std::max(xmax, s.data(RealField::X)[i]);
@@ -247,6 +269,13 @@ TEST(ProbesPhysics, ZhouSensorAgreesWithTheWallLayerAverageOnceTheRunUpHasFallen
         record();
     }
     EXPECT_GT(dry_steps, 1000);
+    // The 4 mm sensor (a fifth of l0; the wall-layer average read it 0 Pa: no wall particle
+    // centre lies within 2 mm of 0.16 m at l0 = 0.02 m) reads the water at every step once the
+    // wall is under a deep layer; its time mean lies near that of the 90 mm sensor around it.
+    std::printf("1.2-1.45 s: 4 mm sensor min %.0f Pa, mean %.0f Pa; 90 mm sensor mean %.0f Pa\n",
+                small_min, small_sum / static_cast<Real>(late_steps),
+                big_sum / static_cast<Real>(late_steps));
+    EXPECT_GT(small_min, 0.0);
     // Uniform samples at output.probe_interval (linear between steps, as probes.csv), 20 Hz.
     const Real dt = c.probe_interval;
     std::vector<double> a, b;
