@@ -60,6 +60,9 @@ enum class ProbeKind {
 };
 enum class DepthMethod { Surface, Volume };
 enum class WallSide { Left, Right };
+/// What a wall_pressure sensor reads: the fluid's pressure interpolated onto its face (Fluid,
+/// the default) or the mean of the wall-layer particles' own pressure on it (Wall, the sensor
+/// before the interpolated one; probes.hpp).
 enum class PressureSource { Wall, Fluid };
 
 struct ProbeConfig {
