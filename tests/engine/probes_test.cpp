@@ -36,18 +36,32 @@ TEST(Probes, SurfaceDepthIgnoresSprayAboveAGap) {
     EXPECT_NEAR(probe_depth(s, 0.05, 2 * l0, 1.0, l0, DepthMethod::Volume), 0.11, 1e-12);
 }
 
-TEST(Probes, WallLayerSourceAveragesTheWallParticlesOnTheFace) {
-    const Real l0 = 0.01, L = 1.0;
+// The wall sensor (source = "wall") integrates the piecewise-linear interpolant of the wall
+// layer's pressures along the wall: on a field linear in y (1000 Pa per row) it reads the value
+// at the face's centre exactly, for faces spanning several particles, lying between two, or a
+// point; dummies and the other wall are not read; beyond the column's ends the interpolant is
+// held at the end value. The plain mean of the centres inside the face (the sensor before) reads
+// 0 Pa for a face that holds no centre.
+TEST(Probes, WallLayerSensorIntegratesTheInterpolatedWallPressureOverItsFace) {
+    const Real l0 = 0.01, L = 1.0, top = 0.3;
     ParticleStore s;
     for (int j = 0; j < 30; ++j) {
         const Index i = s.append(Kind::Wall, L + 0.5 * l0, (j + 0.5) * l0, 0);
-        s.data(RealField::P)[i] = 1000.0 * j;  // 1000 Pa per row
+        s.data(RealField::P)[i] = 1000.0 * j;  // 1000 Pa per row: p(y) = 1e5 y - 500 Pa
         const Index d = s.append(Kind::Dummy, L + 1.5 * l0, (j + 0.5) * l0, 0);
         s.data(RealField::P)[d] = 1e9;  // dummies are not read
     }
-    // Sensor centred at 0.105 m, diameter 0.05 m: rows 8..12 (y = 0.085 .. 0.125): 10000 Pa.
+    const auto read = [&](Real y, Real d) {
+        return probe_wall_layer_pressure(s, sensor_face(WallSide::Right, L, top, y, d), l0);
+    };
+    EXPECT_NEAR(read(0.105, 0.05), 10000.0, 1e-9);  // five particles inside
+    EXPECT_NEAR(read(0.1, 0.004), 9500.0, 1e-9);    // between the particles at 0.095, 0.105 m
+    EXPECT_NEAR(read(0.1234, 0.0), 11840.0, 1e-9);  // a point
+    EXPECT_NEAR(read(0.003, 0.0), 0.0, 1e-9);       // below the lowest particle: held
+    EXPECT_EQ(probe_wall_layer_pressure(s, sensor_face(WallSide::Left, L, top, 0.105, 0.05), l0),
+              0.0);  // no wall layer on the left in this store
     EXPECT_NEAR(probe_wall_layer_mean(s, WallSide::Right, L, 0.105, 0.05, l0), 10000.0, 1e-9);
-    EXPECT_EQ(probe_wall_layer_mean(s, WallSide::Left, L, 0.105, 0.05, l0), 0.0);
+    EXPECT_EQ(probe_wall_layer_mean(s, WallSide::Right, L, 0.1, 0.004, l0), 0.0);
 }
 
 namespace {
@@ -95,7 +109,7 @@ ParticleStore hydrostatic_tank(Real L, Real H, Real l0, Real jitter = 0) {
 // floor is cut at y = 0). Tolerance: round-off. |p| <= rho0 g H = 1962 Pa; each term carries a
 // few ulp of that (about 1e-12 Pa) and the sums of about 25 weights per point and up to 12
 // points keep it within 1e-10 Pa; the bound is 1e-9 Pa.
-TEST(Probes, WallPressureSensorReadsAHydrostaticFieldExactlyForAnyDiameter) {
+TEST(Probes, FluidSensorReadsAHydrostaticFieldExactlyForAnyDiameter) {
     const Real l0 = 0.01, L = 0.3, H = 0.2, top = 0.4;
     for (const Real jitter : {0.0, 0.3}) {
         const ParticleStore s = hydrostatic_tank(L, H, l0, jitter);
@@ -118,13 +132,29 @@ TEST(Probes, WallPressureSensorReadsAHydrostaticFieldExactlyForAnyDiameter) {
     EXPECT_NEAR(f.y_hi, 2 * l0, 1e-15);
 }
 
+// The wall sensor on the hydrostatic tank: the wall layer carries rho0 g (H - y_j) down to its
+// corner particle at y = -l0/2, a linear field, which the interpolant reproduces exactly: every
+// face reads rho0 g (H - y_m). Tolerance: round-off (|p| <= 2 kPa, a few ulp per segment).
+TEST(Probes, WallLayerSensorReadsAHydrostaticFieldExactlyForAnyDiameter) {
+    const Real l0 = 0.01, L = 0.3, H = 0.2, top = 0.4;
+    const ParticleStore s = hydrostatic_tank(L, H, l0);
+    for (const WallSide wall : {WallSide::Left, WallSide::Right})
+        for (const Real d : {0.0, 0.2, 0.5, 1.0, 3.0})
+            for (const Real yc : {0.5, 1.0, 3.0, 10.0}) {
+                const SensorFace f = sensor_face(wall, L, top, yc * l0, d * l0);
+                const Real ym = 0.5 * (f.y_lo + f.y_hi);
+                EXPECT_NEAR(probe_wall_layer_pressure(s, f, l0), kRho0 * kG * (H - ym), 1e-9)
+                    << "wall " << static_cast<int>(wall) << " D " << d << " l0, y " << yc << " l0";
+            }
+}
+
 // The free surface and a dry wall. On the hydrostatic lattice the interpolation extrapolates
 // rho0 g (H - y_k) < 0 above the surface; a point reads at least min(0, the lowest pressure of
 // its support), here 0: the face [H - l0, H + l0] (8 midpoints, 4 in the water) reads the face
 // mean of max(rho0 g (H - y), 0), rho0 g l0 / 4 exactly (the kink lies between two points). A
 // face above the water but within re of it reads 0, as does one with no fluid within re. A
 // fluid under tension (mps.clip_negative = false) is read as it is.
-TEST(Probes, WallPressureSensorReadsZeroAboveTheWaterAndOnADryWall) {
+TEST(Probes, FluidSensorReadsZeroAboveTheWaterAndOnADryWall) {
     const Real l0 = 0.01, L = 0.3, H = 0.2, top = 0.4, re = 4 * l0, rg = kRho0 * kG;
     ParticleStore s = hydrostatic_tank(L, H, l0);
     EXPECT_NEAR(probe_wall_pressure(s, sensor_face(WallSide::Left, L, top, H, 2 * l0), l0, re, rg),
@@ -147,9 +177,10 @@ TEST(Probes, WallPressureSensorReadsZeroAboveTheWaterAndOnADryWall) {
 
 // A sensor smaller than the particle spacing measures the water where it is wet (issue 22): a
 // 4 mm sensor at l0 = 10 mm, centred between two rows of wall-layer particles, read 0 Pa for a
-// whole run with the wall-layer average (no wall particle centre within 2 mm of it); the probe
-// set's default sensor interpolates the fluid onto its face and reads rho0 g (H - y) (the
-// hydrostatic lattice: exact to round-off, as above). Through ProbeSet, as a case runs it.
+// whole run with the plain mean of the wall-layer centres inside it (none lies within 2 mm of
+// it); the probe set's sensors, the default (the wall layer interpolated along the wall) and
+// source = "fluid", read rho0 g (H - y) (the hydrostatic tank: exact to round-off, as above).
+// Through ProbeSet, as a case runs it.
 TEST(Probes, SmallWallPressureSensorReadsTheWaterWhereItIsWet) {
     const Real l0 = 0.01, L = 0.3, H = 0.2;
     const ParticleStore s = hydrostatic_tank(L, H, l0);
@@ -159,22 +190,25 @@ TEST(Probes, SmallWallPressureSensorReadsTheWaterWhereItIsWet) {
     c.g = kG;
     c.tank.length = L;
     c.tank.height = 0.4;
-    for (const WallSide wall : {WallSide::Left, WallSide::Right}) {
-        ProbeConfig p;
-        p.name = "P" + std::to_string(c.probes.size());
-        p.kind = ProbeKind::WallPressure;
-        p.wall = wall;
-        p.y = 0.1;  // m, between the wall particles at 0.095 and 0.105 m
-        p.diameter = 0.004;
-        c.probes.push_back(p);
-    }
+    for (const PressureSource src : {PressureSource::Wall, PressureSource::Fluid})
+        for (const WallSide wall : {WallSide::Left, WallSide::Right}) {
+            ProbeConfig p;
+            p.name = "P" + std::to_string(c.probes.size());
+            p.kind = ProbeKind::WallPressure;
+            p.source = src;
+            p.wall = wall;
+            p.y = 0.1;  // m, between the wall particles at 0.095 and 0.105 m
+            p.diameter = 0.004;
+            c.probes.push_back(p);
+        }
     SceneInfo scene;
     scene.length = L;
     const ProbeSet set(c, scene);
     const std::vector<Real> row = set.evaluate(s);
-    ASSERT_EQ(row.size(), 4u);  // two sensors, two energies
-    EXPECT_NEAR(row[0], kRho0 * kG * (H - 0.1), 1e-9);
-    EXPECT_NEAR(row[1], kRho0 * kG * (H - 0.1), 1e-9);
+    ASSERT_EQ(row.size(), 6u);  // four sensors, two energies
+    for (int k = 0; k < 4; ++k)
+        EXPECT_NEAR(row[static_cast<std::size_t>(k)], kRho0 * kG * (H - 0.1), 1e-9) << k;
+    EXPECT_EQ(probe_wall_layer_mean(s, WallSide::Left, L, 0.1, 0.004, l0), 0.0);
 }
 
 TEST(Probes, FrontSkipsIsolatedDrops) {
