@@ -5,6 +5,7 @@
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/snapshot_writer.hpp"
 #include "engine/resources.hpp"
+#include "tests/support/files.hpp"
 #include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
@@ -30,8 +31,9 @@ struct Result {
     std::string output;  // stdout + stderr
 };
 
-Result run(const std::string& args) {
-    const std::string cmd = std::string(WCMPS_DAMBREAK_DRY) + " " + args + " 2>&1";
+/// A shell command's exit status and its output (stdout, and stderr where the command sends it
+/// there).
+Result shell(const std::string& cmd) {
     FILE* p = popen(cmd.c_str(), "r");
     std::string out;
     std::array<char, 4096> buf{};
@@ -41,6 +43,10 @@ Result run(const std::string& args) {
     return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
 
+Result run(const std::string& args) {
+    return shell(std::string(WCMPS_DAMBREAK_DRY) + " " + args + " 2>&1");
+}
+
 fs::path scratch(const std::string& name) {
     const fs::path p = wcmps::test::scratch_root("wcmps_app") / name;
     fs::create_directories(p.parent_path());
@@ -48,10 +54,7 @@ fs::path scratch(const std::string& name) {
 }
 
 std::string read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    return wcmps::test::read_text(p);
 }
 
 const std::string kFast = "--no-plots --quiet --set particles.spacing=0.04 ";
@@ -389,13 +392,9 @@ TEST(DambreakDry, OutNamingAPlaceItDidNotWriteIsRefusedAndNothingChanges) {
     for (const char* out : {".", "./", ".."}) {
         const std::string cmd = "cd " + root.string() + " && " + WCMPS_DAMBREAK_DRY + " " + kFast +
                                 mine + "--set time.end=0.01 --out " + out + " 2>&1";
-        FILE* p = popen(cmd.c_str(), "r");
-        std::string text;
-        std::array<char, 512> buf{};
-        while (p && fgets(buf.data(), buf.size(), p))
-            text += buf.data();
-        EXPECT_EQ(WEXITSTATUS(pclose(p)), 2) << out << "\n" << text;
-        EXPECT_NE(text.find("working folder"), std::string::npos) << text;
+        const Result r = shell(cmd);
+        EXPECT_EQ(r.status, 2) << out << "\n" << r.output;
+        EXPECT_NE(r.output.find("working folder"), std::string::npos) << r.output;
     }
     EXPECT_EQ(listing(root), before);
     EXPECT_EQ(read(root / "d" / "keep"), "x\n");
@@ -416,12 +415,7 @@ TEST(DambreakDry, AnInterruptedRunLeavesTheEarlierResultsAndGoesBesideThemWithIt
         out.filename().string() +
         ".partial-*/checkpoint.h5 >/dev/null 2>&1 || [ $n -gt 600 ]; do sleep 0.05; "
         "n=$((n+1)); done; kill -TERM $p; wait $p; echo status=$?";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string text;
-    std::array<char, 512> buf{};
-    while (p && fgets(buf.data(), buf.size(), p))
-        text += buf.data();
-    pclose(p);
+    const std::string text = shell(cmd).output;
     EXPECT_NE(text.find("status=5"), std::string::npos) << text;
     const std::string log = read(out.parent_path() / "interrupted.log");
     const fs::path kept = out.string() + ".interrupted";
@@ -452,12 +446,9 @@ TEST(DambreakDry, ResultsThatCannotBeWrittenExitWith4NamingThePathAndTheError) {
     const std::string before = read(out / "summary.json");
     const std::string cmd = "trap '' XFSZ; ulimit -f 64; exec " + std::string(WCMPS_DAMBREAK_DRY) +
                             " " + kFast + "--set time.end=0.02 --out " + out.string() + " 2>&1";
-    FILE* p = popen(("sh -c \"" + cmd + "\"").c_str(), "r");
-    std::string text;
-    std::array<char, 512> buf{};
-    while (p && fgets(buf.data(), buf.size(), p))
-        text += buf.data();
-    EXPECT_EQ(WEXITSTATUS(pclose(p)), 4) << text;
+    const Result r = shell("sh -c \"" + cmd + "\"");
+    const std::string& text = r.output;
+    EXPECT_EQ(r.status, 4) << text;
     EXPECT_NE(text.find("cannot write the results"), std::string::npos) << text;
     EXPECT_NE(text.find("File too large"), std::string::npos) << text;
     EXPECT_NE(text.find("snapshots/snap_00000.h5"), std::string::npos) << text;
@@ -512,13 +503,9 @@ TEST(DambreakDry, TheBannerStatesTheEstimatesAndWarnsOfMoreThreadsThanCores) {
         " --no-plots --set particles.spacing=0.04 --set time.end=0.002 --out " +
         scratch("banner").string() + " 2>&1";
     auto output = [](const std::string& cmd) {
-        FILE* p = popen(cmd.c_str(), "r");
-        std::string text;
-        std::array<char, 512> buf{};
-        while (p && fgets(buf.data(), buf.size(), p))
-            text += buf.data();
-        EXPECT_EQ(WEXITSTATUS(pclose(p)), 0) << text;
-        return text;
+        const Result r = shell(cmd);
+        EXPECT_EQ(r.status, 0) << r.output;
+        return r.output;
     };
     cpu_set_t set;
     CPU_ZERO(&set);

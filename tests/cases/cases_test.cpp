@@ -136,4 +136,24 @@ TEST(Janosi2004, CoarseBoreAgainstStokerAndTheGateDelay) {
     EXPECT_EQ(i["particles"]["gate"].get<int>(), g["particles"]["gate"].get<int>());
 }
 
+TEST(CasesReadme, ListsEveryCaseFolder) {
+    // cases/README.md's table of folders names every folder of cases/ that holds a case file.
+    std::ifstream in(case_file("README.md"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    int folders = 0;
+    for (const auto& e : fs::directory_iterator(case_file(""))) {
+        if (!e.is_directory()) continue;
+        bool has_case = false;
+        for (const auto& f : fs::directory_iterator(e.path()))
+            has_case = has_case || f.path().extension() == ".toml";
+        if (!has_case) continue;
+        ++folders;
+        const std::string name = e.path().filename().string();
+        EXPECT_NE(text.find("| [" + name + "]("), std::string::npos) << name;
+    }
+    EXPECT_GE(folders, 5);
+}
+
 }  // namespace wcmps

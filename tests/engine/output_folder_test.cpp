@@ -3,6 +3,7 @@
 // wrote itself; everything else is refused before anything on disk is touched.
 #include "engine/output_folder.hpp"
 
+#include "tests/support/files.hpp"
 #include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
@@ -26,10 +27,7 @@ fs::path scratch(const std::string& name) {
 }
 
 std::string read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    return test::read_text(p);
 }
 
 /// Every path below `dir`, recursively (to see that nothing changed).

@@ -8,6 +8,7 @@
 #include "engine/io/checkpoint.hpp"
 #include "engine/signal.hpp"
 #include "tests/support/cases.hpp"
+#include "tests/support/files.hpp"
 #include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
@@ -38,10 +39,7 @@ fs::path scratch(const std::string& name) {
 }
 
 std::string read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    return test::read_text(p);
 }
 
 /// probes.csv by column name.

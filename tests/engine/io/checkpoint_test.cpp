@@ -9,6 +9,7 @@
 #include "engine/run.hpp"
 #include "engine/simulation.hpp"
 #include "tests/support/cases.hpp"
+#include "tests/support/files.hpp"
 #include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
@@ -62,10 +63,7 @@ bool same_state(const ParticleStore& a, const ParticleStore& b) {
 }
 
 std::string read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    return test::read_text(p);
 }
 
 // tank.truncate = false: with it the channel would end where the front cannot reach by
