@@ -97,7 +97,8 @@ int app_main(const AppInfo& info, int argc, char** argv) {
                    "override any case key, KEY=VALUE (repeatable), e.g. --set time.end=0.5")
         ->expected(1)
         ->take_all();
-    cli.add_option("--out", out_dir, "output folder (default: out/<case.name>)");
+    CLI::Option* out_option =
+        cli.add_option("--out", out_dir, "output folder (default: out/<case.name>)");
     std::string restart;
     cli.add_option("--restart", restart,
                    "continue from a checkpoint (<out>/checkpoint.h5); without --case the "
@@ -159,6 +160,11 @@ int app_main(const AppInfo& info, int argc, char** argv) {
     if (print_case) {
         std::cout << cfg.toml_text << "\n" << derived_comment(cfg);
         return kExitOk;
+    }
+    if (out_option->count() > 0 && out_dir.empty()) {
+        std::cerr << info.name
+                  << ": --out: the output folder's name is empty; nothing was changed\n";
+        return kExitBadInput;
     }
     if (out_dir.empty()) out_dir = "out/" + cfg.name;
 

@@ -382,6 +382,7 @@ TEST(DambreakDry, OutNamingAPlaceItDidNotWriteIsRefusedAndNothingChanges) {
              {(root / "mycase").string(), "is the case folder"},
              {root.string(), "contains the case folder"},
              {"/", "is the root folder"},
+             {"''", "the output folder's name is empty"},
          }) {
         const Result r = run(kFast + mine + "--set time.end=0.01 --out " + c.out);
         EXPECT_EQ(r.status, 2) << c.out << "\n" << r.output;
