@@ -7,8 +7,8 @@
 /// reported in the summary. The keys, units, defaults and ranges are in case_schema.hpp.
 #pragma once
 
-#include "engine/types.hpp"
-#include "kernels/pressure.hpp"
+#include "engine/core/options.hpp"
+#include "engine/core/types.hpp"
 
 #include <optional>
 #include <string>

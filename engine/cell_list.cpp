@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/cell_list.hpp"
 
-#include "engine/morton.hpp"
+#include "engine/core/morton.hpp"
 #include "engine/particle_store.hpp"
 
 #include <omp.h>

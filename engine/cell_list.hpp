@@ -8,8 +8,9 @@
 /// memory are merged). Kernels see only `CellListView`.
 #pragma once
 
-#include "engine/aligned.hpp"
-#include "engine/types.hpp"
+#include "engine/core/aligned.hpp"
+#include "engine/core/cell_list_view.hpp"
+#include "engine/core/types.hpp"
 
 #include <array>
 #include <cstdint>
@@ -23,34 +24,6 @@ class ParticleStore;
 enum class CellOrder {
     Morton,    ///< cells ranked along the Z-order curve of (cx, cy)
     RowMajor,  ///< cells ranked cy * nx + cx
-};
-
-struct IndexRange {
-    Index begin;
-    Index end;
-};
-
-inline constexpr int kMaxRangesPerCell = 9;
-/// Stencil ranges start and end on multiples of this (except at the end of the arrays), so
-/// that kernels run whole SIMD blocks of 8 doubles. The extra candidates (and those in gaps
-/// that rounding merges) lie in cells outside the 3 x 3 stencil, at least one cell size away:
-/// the distance test gives them weight 0, and since ranges never overlap nothing counts twice.
-inline constexpr Index kRangeAlignment = 8;
-
-/// The read-only view that neighbour kernels receive.
-struct CellListView {
-    const Index* WCMPS_RESTRICT cell_of = nullptr;         ///< rank of each particle's cell
-    const std::uint8_t* WCMPS_RESTRICT nranges = nullptr;  ///< ranges in each cell's stencil
-    const IndexRange* WCMPS_RESTRICT ranges = nullptr;     ///< kMaxRangesPerCell per cell
-
-    /// Contiguous ranges of particles that include every particle within one cell size of
-    /// particle i (and some farther ones), aligned to kRangeAlignment, ascending, disjoint.
-    std::span<const IndexRange> stencil(Index i) const { return cell_stencil(cell_of[i]); }
-    /// The same ranges for every particle of cell rank c.
-    std::span<const IndexRange> cell_stencil(Index c) const {
-        return {ranges + static_cast<std::ptrdiff_t>(c) * kMaxRangesPerCell,
-                static_cast<std::size_t>(nranges[c])};
-    }
 };
 
 /// Geometry of the background grid: covers [x0, x0 + nx h) x [y0, y0 + ny h).

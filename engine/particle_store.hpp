@@ -3,9 +3,9 @@
 /// \brief Owning structure-of-arrays storage of all particles, one aligned array per field.
 #pragma once
 
-#include "engine/aligned.hpp"
-#include "engine/fields.hpp"
-#include "engine/types.hpp"
+#include "engine/core/aligned.hpp"
+#include "engine/core/fields.hpp"
+#include "engine/core/types.hpp"
 
 #include <array>
 #include <cstdint>

@@ -2,7 +2,7 @@
 #include "engine/resources.hpp"
 
 #include "engine/case_loader.hpp"
-#include "engine/fields.hpp"
+#include "engine/core/fields.hpp"
 #include "engine/scene.hpp"
 #include "engine/simulation.hpp"
 

@@ -20,8 +20,8 @@
 /// normal velocity reversed with restitution e (n: the mean normal of those neighbours).
 #pragma once
 
-#include "engine/cell_list.hpp"
-#include "engine/types.hpp"
+#include "engine/core/cell_list_view.hpp"
+#include "engine/core/types.hpp"
 #include "kernels/kinds.hpp"
 
 #include <cstdint>

@@ -9,7 +9,7 @@
 /// The engine keeps the Real copy in RealField::KindR and refreshes it at every sort.
 #pragma once
 
-#include "engine/types.hpp"
+#include "engine/core/types.hpp"
 
 #include <cstdint>
 

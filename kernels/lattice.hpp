@@ -7,7 +7,7 @@
 ///   lambda = sum_{j != i} |r_ij|^2 w(|r_ij|) / n0   (Koshizuka & Oka 1996)          [m^2]
 #pragma once
 
-#include "engine/types.hpp"
+#include "engine/core/types.hpp"
 
 #include <cmath>
 

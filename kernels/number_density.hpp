@@ -8,8 +8,8 @@
 /// Every particle (fluid, wall, dummy) is both a target i and a source j.
 #pragma once
 
-#include "engine/cell_list.hpp"
-#include "engine/types.hpp"
+#include "engine/core/cell_list_view.hpp"
+#include "engine/core/types.hpp"
 
 namespace wcmps::kernels {
 

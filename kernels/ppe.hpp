@@ -30,8 +30,8 @@
 /// buffers, so that a `System` reused from step to step reallocates only when it grows.
 #pragma once
 
-#include "engine/cell_list.hpp"
-#include "engine/types.hpp"
+#include "engine/core/cell_list_view.hpp"
+#include "engine/core/types.hpp"
 #include "kernels/weight.hpp"
 
 // GCC 12 reports false -Wmaybe-uninitialized positives in its AVX-512 intrinsics (the

@@ -2,7 +2,6 @@
 #include "kernels/pressure.hpp"
 
 #include "kernels/detail/neighbor_blocks.hpp"
-#include "kernels/iisph.hpp"
 #include "kernels/weight.hpp"
 
 #include <cmath>

@@ -4,8 +4,9 @@
 /// WC-MPS (method.md §1.2-§1.4).
 #pragma once
 
-#include "engine/cell_list.hpp"
-#include "engine/types.hpp"
+#include "engine/core/cell_list_view.hpp"
+#include "engine/core/options.hpp"
+#include "engine/core/types.hpp"
 
 #include <cstdint>
 
@@ -84,17 +85,6 @@ void wall_pressure_from_fluid(Index n, const Real* x, const Real* y, const Real*
 /// p-hat_i = min(p_i, min_{j: r_ij < re} p_j)  [Pa] (Koshizuka et al. 1998).
 void neighbour_min(Index n, const Real* x, const Real* y, const Real* p, const CellListView& cells,
                    Real re, Real* p_min);
-
-/// Pair term of the pressure gradient, method.md §1.4:
-///   <grad p>_i = (d/n0) sum_j  P_ij (r_j - r_i) / r_ij^2  w_ij             [Pa/m]
-enum class GradientForm {
-    Plain,        ///< P_ij = p_j - p_i            (Koshizuka; neither repulsive nor conservative)
-    MinI,         ///< P_ij = p_j - p-hat_i        (Koshizuka 1998; always repulsive)
-    Symmetric,    ///< P_ij = p_i + p_j            (momentum-conserving)
-    Cmps,         ///< P_ij = p_i + p_j - p-hat_i - p-hat_j (Khayyer & Gotoh 2008 CMPS)
-    CmpsI,        ///< P_ij = p_i + p_j - 2 p-hat_i (PolyMPS type 2; exact for linear fields)
-    PndWeighted,  ///< P_ij = n_i p_j / n_j + n_j p_i / n_i
-};
 
 /// Optional extras of the gradient pass.
 struct GradientExtras {

@@ -5,8 +5,8 @@
 /// method.md §0, §1.5 and §2; paper.md "Governing equations".
 #pragma once
 
-#include "engine/cell_list.hpp"
-#include "engine/types.hpp"
+#include "engine/core/cell_list_view.hpp"
+#include "engine/core/types.hpp"
 
 #include <cstdint>
 

@@ -7,10 +7,11 @@
 /// loop over a contiguous range of neighbours vectorises.
 #pragma once
 
-#include "engine/types.hpp"
+#include "engine/core/types.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace wcmps::kernels {
 
@@ -100,5 +101,64 @@ struct KoshizukaWeight {
         return in ? -re / (r * r * r) : Real(0);
     }
 };
+
+namespace iisph {
+
+/// Cubic-spline SPH kernel of Monaghan (1992) in 2-D, smoothing length h, support 2h:
+///   W(r) = sigma [ 1 - 3/2 q^2 + 3/4 q^3 ]   0 <= q < 1,
+///          sigma [ (2 - q)^3 / 4 ]            1 <= q < 2,        q = r / h,
+///          0                                  q >= 2,
+///   sigma = 10 / (7 pi h^2)  [1/m^2],  so that the integral of W over the plane is 1.
+/// Written as W = sigma/4 [ (2 - q)_+^3 - 4 (1 - q)_+^3 ], with no branch.
+/// Unlike the MPS weights (kernels/weight.hpp), `masked` includes the particle itself:
+/// masked(0) = W(0) = sigma.
+struct CubicSpline2D {
+    Real h;         ///< smoothing length [m]
+    Real inv_h;     ///< 1 / h [1/m]
+    Real support;   ///< 2 h [m]
+    Real support2;  ///< (2 h)^2 [m^2]
+    Real sigma;     ///< 10 / (7 pi h^2) [1/m^2]
+
+    explicit CubicSpline2D(Real smoothing_length)
+        : h(smoothing_length),
+          inv_h(1 / smoothing_length),
+          support(2 * smoothing_length),
+          support2(4 * smoothing_length * smoothing_length),
+          sigma(Real(10) / (7 * std::numbers::pi_v<Real> * smoothing_length * smoothing_length)) {}
+
+    /// W(r) [1/m^2] for 0 <= r (reference form with branches; for tests and set-up).
+    Real of_r(Real r) const {
+        const Real q = r * inv_h;
+        if (q < 1) return sigma * (1 - Real(1.5) * q * q + Real(0.75) * q * q * q);
+        if (q < 2) return sigma * Real(0.25) * (2 - q) * (2 - q) * (2 - q);
+        return 0;
+    }
+    /// W from the squared distance r2 [m^2]: W(0) = sigma at r2 = 0, exactly 0 for r2 >= 4h^2.
+    /// Branch-free (vectorises in the neighbour loops).  [1/m^2]
+    Real masked(Real r2) const {
+        const bool in = r2 < support2;
+        const Real q = std::sqrt(in ? r2 : support2) * inv_h;  // q <= 2 (within round-off)
+        const Real a = Real(2) - q;
+        const Real b0 = Real(1) - q;
+        const Real b = b0 > Real(0) ? b0 : Real(0);
+        const Real wr = Real(0.25) * sigma * (a * a * a - Real(4) * b * b * b);
+        return in ? wr : Real(0);
+    }
+    /// (dW/dr) / r [1/m^4], so that grad_i W_ij = grad_factor(r_ij^2) (r_i - r_j) [1/m^3]:
+    ///   sigma/h^2 (-3 + 9/4 q)            0 < q < 1,
+    ///   sigma/h^2 (-3/4 (2 - q)^2 / q)    1 <= q < 2,
+    /// and 0 at r = 0 (the self term has no gradient) and for r >= 2h. Branch-free.
+    Real grad_factor(Real r2) const {
+        const bool in = (r2 > Real(0)) & (r2 < support2);
+        const Real q = std::sqrt(in ? r2 : support2) * inv_h;  // in (0, 2]
+        const Real a = Real(2) - q;
+        const Real inner = Real(-3) + Real(2.25) * q;
+        const Real outer = Real(-0.75) * a * a / q;
+        const Real g = (q < Real(1) ? inner : outer) * sigma * inv_h * inv_h;
+        return in ? g : Real(0);
+    }
+};
+
+}  // namespace iisph
 
 }  // namespace wcmps::kernels

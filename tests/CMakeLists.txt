@@ -72,3 +72,14 @@ add_test(NAME validation.full_suite
          COMMAND ${PROJECT_SOURCE_DIR}/tools/run_validation.sh ${PROJECT_BINARY_DIR}/validation)
 set_tests_properties(validation.full_suite PROPERTIES LABELS validation TIMEOUT 5400
                      ENVIRONMENT "WCMPS_BIN=${PROJECT_BINARY_DIR}/apps;OMP_NUM_THREADS=2")
+
+# The layers (ARCHITECTURE.md): no #include may point the wrong way; and the check itself must
+# fail on a tree that breaks the rule (tests/tools/layers_bad).
+add_test(NAME Layers.IncludesPointOneWay
+         COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+add_test(NAME Layers.TheCheckRefusesAKernelThatIncludesTheEngine
+         COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
+                 ${PROJECT_SOURCE_DIR}/tests/tools/layers_bad)
+set_tests_properties(Layers.IncludesPointOneWay Layers.TheCheckRefusesAKernelThatIncludesTheEngine
+                     PROPERTIES LABELS unit)
+set_tests_properties(Layers.TheCheckRefusesAKernelThatIncludesTheEngine PROPERTIES WILL_FAIL TRUE)

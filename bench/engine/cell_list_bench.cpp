@@ -3,6 +3,7 @@
 // what the sort buys: the number-density pass over particles stored in random order (cells
 // listed by index), in Morton order and in row-major cell order (issue 5).
 #include "bench/support/fixtures.hpp"
+#include "engine/cell_list.hpp"
 #include "kernels/number_density.hpp"
 
 #include <benchmark/benchmark.h>

@@ -7,8 +7,8 @@
 /// of the arrays take the same body on lane 0.
 #pragma once
 
-#include "engine/cell_list.hpp"
-#include "engine/types.hpp"
+#include "engine/core/cell_list_view.hpp"
+#include "engine/core/types.hpp"
 
 #include <algorithm>
 #include <cstdint>

@@ -5,7 +5,7 @@
 /// must stay antisymmetric in i and j, which is what makes the fluid-wall exchange conserve n.
 #pragma once
 
-#include "engine/types.hpp"
+#include "engine/core/types.hpp"
 
 namespace wcmps::kernels::detail {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // apps/dambreak_dry as a user runs it: exit status, messages and outputs.
 #include "engine/case_loader.hpp"
-#include "engine/fields.hpp"
+#include "engine/core/fields.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/snapshot_writer.hpp"
 #include "engine/resources.hpp"

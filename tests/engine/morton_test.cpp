@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/morton.hpp"
+#include "engine/core/morton.hpp"
 
 #include <gtest/gtest.h>
 

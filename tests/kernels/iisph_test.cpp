@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/iisph.hpp"
 
+#include "engine/cell_list.hpp"
 #include "engine/particle_store.hpp"
 #include "kernels/kinds.hpp"
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/pressure.hpp"
 
+#include "engine/cell_list.hpp"
 #include "kernels/kinds.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"
