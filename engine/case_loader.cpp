@@ -270,7 +270,7 @@ void apply_preset(toml::table& root, Origins& o) {
         t.insert(key, value);
         o.preset.insert(std::string(&t == r ? "remedies." : "mps.") + key);
     };
-    // The ensembles behind these values: README, "The quiet preset". The continuity PND and
+    // The ensembles behind these values: docs/oscillations.md, "The quiet preset". The continuity PND and
     // its walls (delta-MPS, method.md §4.2) carry the pressure; shifting (§4.3) keeps the
     // kernel rate smooth; the corrected gradient (§3.3), applied where det M > 0.9 of its
     // lattice value, keeps the kinetic energy and H2 that the diffusion alone takes; the

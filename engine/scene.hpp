@@ -30,7 +30,7 @@ struct SceneInfo {
 };
 
 /// Wall + dummy layers needed so that a fluid particle next to a wall has a full support of
-/// radius re: ceil(re / l0), and at least 4 (one wall and three dummy layers, paper.md).
+/// radius re: ceil(re / l0), and at least 4 (one wall and three dummy layers, method.md §1.7).
 int derived_wall_layers(Real re, Real l0, int requested);
 
 /// Tallest water column of the case [m].

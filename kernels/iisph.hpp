@@ -74,7 +74,7 @@ struct Params {
     /// Stop measure of the Jacobi iteration: true, the mean of |err_i| over the particles with
     /// p > 0; false, the signed mean of err_i (Ihmsen et al. 2014). With the signed mean the
     /// expanding particles next to the surface (p > 0, err < 0) cancel the compressed rows over
-    /// the floor: in a still tank (README, comparators) the test passed after 2 iterations with
+    /// the floor: in a still tank (docs/notebook/2026-12-13-comparators.md) the test passed after 2 iterations with
     /// the bottom pressure at 5-25 % of hydrostatic, and the tank sloshed at up to 2.6 m/s.
     bool absolute_error = true;
 };

@@ -2,7 +2,7 @@
 /// \file
 /// \brief Velocity derivatives for the predictor: viscous Laplacian, velocity gradient (for the
 /// SPS strain rate and the divergence diagnostic), and the SPS turbulence terms.
-/// method.md §0, §1.5 and §2; paper.md "Governing equations".
+/// method.md §0, §1.5 and §2.
 #pragma once
 
 #include "engine/core/cell_list_view.hpp"

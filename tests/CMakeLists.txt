@@ -83,3 +83,14 @@ add_test(NAME Layers.TheCheckRefusesAKernelThatIncludesTheEngine
 set_tests_properties(Layers.IncludesPointOneWay Layers.TheCheckRefusesAKernelThatIncludesTheEngine
                      PROPERTIES LABELS unit)
 set_tests_properties(Layers.TheCheckRefusesAKernelThatIncludesTheEngine PROPERTIES WILL_FAIL TRUE)
+
+# Every method.md citation names a section of docs/method.md; every relative Markdown link
+# points at something that exists.
+add_test(NAME Docs.CitationsAndLinksResolve
+         COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_docs.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Docs.CitationsAndLinksResolve PROPERTIES LABELS unit)
+add_test(NAME Docs.TheCheckRefusesAMissingSectionAndABrokenLink
+         COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_docs.py
+                 ${PROJECT_SOURCE_DIR}/tests/tools/docs_bad)
+set_tests_properties(Docs.TheCheckRefusesAMissingSectionAndABrokenLink
+                     PROPERTIES LABELS unit WILL_FAIL TRUE)

@@ -108,7 +108,7 @@ TEST(CaseLoader, WallsPndDiffusionFollowsTheFluidsUnlessSet) {
     EXPECT_DOUBLE_EQ(b.pnd_diffusion_walls, 1.5);
 }
 
-// remedies.preset = "quiet" fills the remedy keys the case leaves unset (README, "The quiet
+// remedies.preset = "quiet" fills the remedy keys the case leaves unset (docs/oscillations.md, "The quiet
 // preset"), a key that is set wins, and the implicit solvers get none of them.
 TEST(CaseLoader, QuietPresetFillsTheUnsetRemedyKeys) {
     using GF = kernels::GradientForm;

@@ -93,12 +93,12 @@ struct Runs {
     /// with other rounding, for the first-peak check (c), whose single-run value scatters.
     std::vector<nlohmann::json> zhou35;
     /// The same five c0 = 35 m/s runs with the quietest remedy that keeps H1 and the first
-    /// peak (README, "Continuity PND with particle shifting"), for check (e).
+    /// peak (docs/notebook/2026-12-13-oscillations.md, "Continuity PND with particle shifting"), for check (e).
     std::vector<nlohmann::json> remedy35;
-    /// The same five with the balanced remedy (README, "The walls' own delta and the time
+    /// The same five with the balanced remedy (docs/notebook/2026-12-13-oscillations.md, "The walls' own delta and the time
     /// step"), for check (f).
     std::vector<nlohmann::json> balanced35;
-    /// The same five with the Zhou case as shipped, remedies.preset = "quiet" (README, "The
+    /// The same five with the Zhou case as shipped, remedies.preset = "quiet" (docs/notebook/2026-12-13-oscillations.md, "The
     /// quiet preset"), for check (g).
     std::vector<nlohmann::json> quiet35;
     Runs() {
@@ -225,7 +225,7 @@ TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
     // of (c). Measured: noise 0.062-0.080 against plain's 0.295-0.356 (4.6x on the means),
     // first peak -0.361 (standard error 0.036) against plain's -0.477, arrival +0.059 s. The
     // bound fails if the remedy stops quieting (plain's noise is 3x the bound; without the PND
-    // diffusion the noise is 4x plain's: 0.53 against 0.12 at l0 = 0.01 m, README) or if it
+    // diffusion the noise is 4x plain's: 0.53 against 0.12 at l0 = 0.01 m, docs/notebook/2026-12-13-oscillations.md) or if it
     // quiets by damping (the damped signal of (c), -0.695, fails the first-peak bound).
     const Sums plain = sums(runs().zhou35), remedy = sums(runs().remedy35);
     EXPECT_LT(remedy.noise, plain.noise / 3);
@@ -233,7 +233,7 @@ TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
 
     // (f) The balanced remedy (continuity 0.6, the walls' delta 1 + shifting 2 + corrected
     // gradient), which at l0 = 0.01 m wins on noise and on every accuracy measure against
-    // plain in an ensemble (README), on the same five runs: a third of plain's noise at 10 Hz
+    // plain in an ensemble (docs/oscillations.md), on the same five runs: a third of plain's noise at 10 Hz
     // (measured 0.065-0.084 against 0.295-0.356, 4.1x on the means: a doubling fails), a first
     // peak no lower than plain's (measured -0.285, standard error 0.036, against -0.477, 0.058),
     // and H1 and H2 no worse than plain's within 10 % (measured 0.0148 / 0.0197 m against
@@ -248,7 +248,7 @@ TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
     // (g) The Zhou case's default, the quiet preset (the balanced remedy with the corrected
     // gradient where det M > 0.9 of its lattice value, over the symmetric gradient), which at
     // l0 = 0.01 m has 3.0x less noise than plain and smaller H1, H2, first-peak and pressure
-    // errors on ten runs (README), on the same five coarse runs: a third of plain's noise at
+    // errors on ten runs (docs/oscillations.md), on the same five coarse runs: a third of plain's noise at
     // 10 Hz (measured 0.0756 against 0.320 on the means, 4.2x; 0.069-0.092 per run with
     // snapshots off), a first peak no lower than plain's (measured -0.260 against -0.477), and
     // H1 and H2 no worse than plain's (measured 0.0142 / 0.0180 m against 0.0153 / 0.0201: a

@@ -180,7 +180,7 @@ TEST(StillTank, SettlesToHydrostaticPressure) {
 // fails. The mean pressure within 2 % (measured 0.995). The top row (centres at 0.295 m at the
 // start) settles lower than plain's with either correction, averaged over 1.0-1.5 s 0.2905 m
 // (gradient) and 0.2906 m (hydrostatic) against plain's 0.2930 m, and oscillates by +-1.5 mm
-// about it; over 20 s the hydrostatic form ends at the start level (README, still tank). Bound:
+// about it; over 20 s the hydrostatic form ends at the start level (docs/notebook/2026-12-13-oscillations.md, still tank). Bound:
 // the average within 3/4 l0 of the start, 0.2875 m; a particle layer lost would fail it.
 TEST(StillTank, GradientCorrectedPndDiffusionKeepsHydrostatics) {
     const StillTankResult r =
@@ -206,7 +206,7 @@ TEST(StillTank, WallsOwnPndDiffusionKeepsHydrostatics) {
 // averaged over 1.0-1.5 s (plain 0.025, the continuity PND alone 0.005-0.006: shifting and the
 // corrected gradient keep the particles moving, 0.15 J/m of kinetic energy over 20 s); bound
 // 0.02, which a doubling fails and plain fails. Mean ratio 1.013 (within 2 %), top row averaged
-// over 1.0-1.5 s 0.2948 m (within 3/4 l0 of its start). Over 20 s (README, "The quiet preset")
+// over 1.0-1.5 s 0.2948 m (within 3/4 l0 of its start). Over 20 s (docs/oscillations.md, "The quiet preset")
 // the RMS departure is 0.026 in the case's own measure (plain 0.087) and the wall heights stay
 // at 0.286-0.291 m.
 TEST(StillTank, QuietPresetKeepsHydrostatics) {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Where the methods fail (issue 6): runs just past a limit of the stability maps
-// (tools/sweeps/stability_zhou.toml, README "Stability maps") must stop with the right
+// (tools/sweeps/stability_zhou.toml, docs/stability.md) must stop with the right
 // diagnosis, and runs just inside it must be stable and accurate. All on the Zhou dam break at
 // l0 = 0.02 m, where the maps were drawn.
 #include "engine/case_loader.hpp"
