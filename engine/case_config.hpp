@@ -91,6 +91,18 @@ struct ProbeConfig {
 
 /// Pressure solver (key solver.method).
 enum class Method { Wcmps, Mps, Iisph };
+/// The method's name as the banner and summary.json write it.
+constexpr const char* method_name(Method m) {
+    switch (m) {
+        case Method::Mps:
+            return "implicit MPS";
+        case Method::Iisph:
+            return "IISPH";
+        case Method::Wcmps:
+            break;
+    }
+    return "WC-MPS";
+}
 /// Poisson-equation source and Laplacian of implicit MPS (method.md §3.1, §3.3).
 enum class PpeSource { Pnd, Mixed, Hs, HsEcs };
 enum class PpeLaplacian { Standard, Hl };

@@ -73,11 +73,24 @@ std::string known_extension(const std::string& dir) {
     return "";
 }
 
-/// The first entry of `dir` (relative name) that a run does not write, or "".
-std::string foreign_entry(const fs::path& dir) {
+/// What a folder holds, in one pass: whether it is empty, whether it has the marker, and the
+/// first entry (relative name) that a run does not write ("" if none).
+struct Contents {
+    bool empty = true;
+    bool marker = false;
+    std::string foreign;
+};
+
+Contents contents(const fs::path& dir) {
+    Contents c;
     for (const auto& e : fs::directory_iterator(dir)) {
+        c.empty = false;
         const std::string name = e.path().filename().string();
-        if (name == kOutputMarker) continue;
+        if (name == kOutputMarker) {
+            c.marker = true;
+            continue;
+        }
+        if (!c.foreign.empty()) continue;
         const fs::file_status st = e.symlink_status();
         if (fs::is_regular_file(st) && known_top(name)) continue;
         const std::string ext = known_extension(name);
@@ -85,14 +98,16 @@ std::string foreign_entry(const fs::path& dir) {
             for (const auto& f : fs::directory_iterator(e.path())) {
                 std::string fname = f.path().filename().string();
                 if (has_suffix(fname, ".tmp")) fname.resize(fname.size() - 4);
-                if (!fs::is_regular_file(f.symlink_status()) || !has_suffix(fname, ext))
-                    return name + "/" + f.path().filename().string();
+                if (!fs::is_regular_file(f.symlink_status()) || !has_suffix(fname, ext)) {
+                    c.foreign = name + "/" + f.path().filename().string();
+                    break;
+                }
             }
             continue;
         }
-        return name;
+        c.foreign = name;
     }
-    return "";
+    return c;
 }
 
 /// An output folder of an earlier engine version, written before the marker existed: its
@@ -147,26 +162,21 @@ void check_replaceable(const fs::path& dir, const std::string& what) {
         throw OutputRefused(at + " is a symbolic link: name the folder it points to, or another");
     if (!fs::is_directory(st))
         throw OutputRefused(at + " exists and is not a folder; nothing was changed");
-    std::string foreign;
-    bool empty = true, marker = false;
+    Contents c;
     try {
-        for (const auto& e : fs::directory_iterator(dir)) {
-            empty = false;
-            marker = marker || e.path().filename() == kOutputMarker;
-        }
-        foreign = empty ? "" : foreign_entry(dir);
+        c = contents(dir);
     } catch (const fs::filesystem_error& e) {
         throw OutputRefused(at + " cannot be read (" + e.code().message() +
                             "); nothing was changed");
     }
-    if (empty) return;
-    if (!marker && !legacy_output(dir))
+    if (c.empty) return;
+    if (!c.marker && !legacy_output(dir))
         throw OutputRefused(at +
                             " exists and was not written by wcmps (it has no .wcmps-output "
                             "marker): choose another --out, or move it away yourself; nothing "
                             "was changed");
-    if (!foreign.empty())
-        throw OutputRefused(at + " holds '" + foreign +
+    if (!c.foreign.empty())
+        throw OutputRefused(at + " holds '" + c.foreign +
                             "', which a wcmps run does not write: move it out of the folder "
                             "first (the run would replace the folder); nothing was changed");
 }

@@ -55,12 +55,6 @@ Real probe_wall_layer_pressure(const ParticleStore& s, const SensorFace& f, Real
 Real probe_wall_pressure(const ParticleStore& s, const SensorFace& f, Real l0, Real re,
                          Real rho0_g);
 
-/// The sensor before the interpolated ones: the plain mean of the wall-layer particles whose
-/// centre lies within |y_j - y| <= d/2 (0 Pa when none does: a face shorter than l0 often holds
-/// none). For comparisons in the tests only.
-Real probe_wall_layer_mean(const ParticleStore& s, WallSide wall, Real length, Real y, Real d,
-                           Real l0);
-
 /// Surge-front position: the largest x of a fluid particle that has another fluid particle
 /// within 1.5 l0 (isolated drops ahead of the front do not count) [m].
 Real probe_front(const ParticleStore& s, Real l0);

@@ -58,18 +58,6 @@ std::string duration_text(double s) {
 
 namespace {
 
-const char* method_name(Method m) {
-    switch (m) {
-        case Method::Mps:
-            return "implicit MPS";
-        case Method::Iisph:
-            return "IISPH";
-        case Method::Wcmps:
-            break;
-    }
-    return "WC-MPS";
-}
-
 /// The fields a snapshot holds: those the run computes (io::RealFieldMask).
 io::RealFieldMask computed_fields(const CaseConfig& c) {
     io::RealFieldMask m = io::all_output_fields();

@@ -35,11 +35,7 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
     using nlohmann::json;
     const Derived& d = sim.derived();
     json j;
-    j["engine"] = {{"name", "wcmps"},
-                   {"version", "0.1.0"},
-                   {"method", cfg.method == Method::Mps     ? "implicit MPS"
-                              : cfg.method == Method::Iisph ? "IISPH"
-                                                            : "WC-MPS"}};
+    j["engine"] = {{"name", "wcmps"}, {"version", "0.1.0"}, {"method", method_name(cfg.method)}};
     j["status"] = status;
     j["case"] = {{"name", cfg.name},
                  {"description", cfg.description},

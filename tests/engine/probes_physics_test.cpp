@@ -9,6 +9,7 @@
 #include "engine/signal.hpp"
 #include "engine/simulation.hpp"
 #include "tests/support/cases.hpp"
+#include "tests/support/old_sensor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -278,12 +279,12 @@ TEST(ProbesPhysics, ZhouSensorReadsTheOldSeriesOnTheOldFaceWithinTheStillTankTol
         t.push_back(sim.time());
         const std::vector<Real> v = set.evaluate(s);
         p_new.push_back(v[k]);
-        p_old.push_back(probe_wall_layer_mean(s, WallSide::Right, L, 0.16, 0.09, l0));
+        p_old.push_back(test::probe_wall_layer_mean(s, WallSide::Right, L, 0.16, 0.09, l0));
         p_same.push_back(probe_wall_layer_pressure(s, same, l0));
         if (sim.time() >= 0.85 && sim.time() <= 1.0) {  // the wall is under the run-up
             small_min = std::min(small_min, v[k4]);
             // The old sensor of the same size holds no centre: 0 Pa under a metre of run-up.
-            EXPECT_EQ(probe_wall_layer_mean(s, WallSide::Right, L, 0.16, 0.004, l0), 0.0);
+            EXPECT_EQ(test::probe_wall_layer_mean(s, WallSide::Right, L, 0.16, 0.004, l0), 0.0);
             small_sum += v[k4];
             big_sum += v[k];
             ++late_steps;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/probes.hpp"
 
+#include "tests/support/old_sensor.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -60,8 +62,8 @@ TEST(Probes, WallLayerSensorIntegratesTheInterpolatedWallPressureOverItsFace) {
     EXPECT_NEAR(read(0.003, 0.0), 0.0, 1e-9);       // below the lowest particle: held
     EXPECT_EQ(probe_wall_layer_pressure(s, sensor_face(WallSide::Left, L, top, 0.105, 0.05), l0),
               0.0);  // no wall layer on the left in this store
-    EXPECT_NEAR(probe_wall_layer_mean(s, WallSide::Right, L, 0.105, 0.05, l0), 10000.0, 1e-9);
-    EXPECT_EQ(probe_wall_layer_mean(s, WallSide::Right, L, 0.1, 0.004, l0), 0.0);
+    EXPECT_NEAR(test::probe_wall_layer_mean(s, WallSide::Right, L, 0.105, 0.05, l0), 10000.0, 1e-9);
+    EXPECT_EQ(test::probe_wall_layer_mean(s, WallSide::Right, L, 0.1, 0.004, l0), 0.0);
 }
 
 namespace {
@@ -208,7 +210,7 @@ TEST(Probes, SmallWallPressureSensorReadsTheWaterWhereItIsWet) {
     ASSERT_EQ(row.size(), 6u);  // four sensors, two energies
     for (int k = 0; k < 4; ++k)
         EXPECT_NEAR(row[static_cast<std::size_t>(k)], kRho0 * kG * (H - 0.1), 1e-9) << k;
-    EXPECT_EQ(probe_wall_layer_mean(s, WallSide::Left, L, 0.1, 0.004, l0), 0.0);
+    EXPECT_EQ(test::probe_wall_layer_mean(s, WallSide::Left, L, 0.1, 0.004, l0), 0.0);
 }
 
 TEST(Probes, FrontSkipsIsolatedDrops) {
