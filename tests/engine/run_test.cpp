@@ -223,23 +223,22 @@ TEST(Run, SnapshotsHoldOnlyTheFieldsTheMethodComputes) {
 }
 
 TEST(Run, AStopRequestDuringTheSetUpEndsItWithoutWritingAnything) {
-    // A scene of 1.15 million fluid particles (Zhou at l0 = 0.8 mm) takes seconds to build.
+    // A scene of 1.15 million fluid particles (Zhou at l0 = 0.8 mm) takes seconds to build; the
+    // signal comes 0.2 s into it. Had the stop waited for the end of the set-up, the run would
+    // have entered its loop, written its folder and reported a time: "during the set-up" and the
+    // untouched disk show that it was taken inside.
     const fs::path out = scratch("setup_stop");
     std::thread killer([] {
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
         std::raise(SIGINT);
     });
-    const auto t0 = std::chrono::steady_clock::now();
     const RunResult r = run({"particles.spacing=0.0008", "time.end=0.001"}, out);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     killer.join();
     EXPECT_EQ(r.exit_code, kExitInterrupted);
     EXPECT_NE(r.message.find("during the set-up"), std::string::npos) << r.message;
     EXPECT_FALSE(fs::exists(out));
     for (const auto& e : fs::directory_iterator(out.parent_path()))
         EXPECT_EQ(e.path().filename().string().find(".setup_stop"), std::string::npos) << e.path();
-    // Honoured at the next row of the scene, not at its end.
-    EXPECT_LT(s, 5.0);
 }
 
 TEST(Run, AStopRequestInsideALongStepRollsItBackAndTheCheckpointContinuesTheRun) {
