@@ -107,6 +107,86 @@ constexpr const char* method_name(Method m) {
 enum class PpeSource { Pnd, Mixed, Hs, HsEcs };
 enum class PpeLaplacian { Standard, Hl };
 
+/// Keys mps.*: the MPS operators WC-MPS and implicit MPS share (method.md §1).
+struct MpsConfig {
+    Real re = 4.0;  ///< effective radius re / l0 [1]
+    Real beta = 0.97;
+    kernels::GradientForm gradient = kernels::GradientForm::CmpsI;
+    Real theta = 1.0;
+    bool clip_negative = true;
+    bool collision = true;
+    Real collision_distance = 0.5;  ///< in l0
+    Real collision_restitution = 0.2;
+    bool operator==(const MpsConfig&) const = default;
+};
+
+/// Keys walls.*.
+struct WallsConfig {
+    int layers = 0;  ///< 0: derived from re
+    DummyPressure dummy_pressure = DummyPressure::Wall;
+    bool operator==(const WallsConfig&) const = default;
+};
+
+/// Keys remedies.*: the pressure-oscillation remedies of WC-MPS (method.md §4), independent
+/// switches.
+struct RemediesConfig {
+    bool pnd_continuity = false;          ///< evolve the fluid PND by the continuity equation
+    Real pnd_diffusion = 0.1;             ///< delta of the PND diffusion (continuity mode) [1]
+    Real pnd_diffusion_walls = 0.1;       ///< delta of the wall layer's PND diffusion [1]
+    bool pnd_kernel_rate = true;          ///< continuity PND advanced by the exact kernel rate
+    bool pnd_diffusion_gradient = false;  ///< diffusion corrected by the renormalised gradient
+    bool pnd_walls = false;               ///< wall-layer particles on the continuity PND too
+    bool wall_pressure_fluid = false;  ///< wall-layer pressure from the fluid (Adami et al. 2012)
+    Real shifting = 0;                 ///< Fickian shifting coefficient A (0: off) [1]
+    bool corrected_gradient = false;   ///< corrective-matrix pressure gradient
+    Real corrected_gradient_det_min = 0.5;  ///< det M bound, in units of the lattice 1/d^2
+    Real pressure_smoothing = 0;      ///< kappa of the hydrostatic-corrected Shepard smoothing
+    Real artificial_viscosity = 0;    ///< alpha of the acoustic viscosity alpha l0 c0 [1]
+    bool av_compressive_only = true;  ///< acoustic viscosity on approaching pairs only
+    Real dpc = 0;                     ///< lambda_c of the dynamic pair-wise collision (0: off) [1]
+    Real dpc_distance = 0.85;         ///< reach of the DPC, in l0
+    Real bulk_viscosity = 0;          ///< alpha of the bulk-viscous pressure [1]
+    bool operator==(const RemediesConfig&) const = default;
+};
+
+/// Keys implicit_mps.* (method.md §3).
+struct ImplicitMpsConfig {
+    PpeSource source = PpeSource::Pnd;
+    PpeLaplacian laplacian = PpeLaplacian::Standard;
+    bool cubic_weight = true;  ///< (1 - r/re)^3 instead of re/r - 1
+    Real re_density = 3.1;     ///< in l0
+    Real re_laplacian = 3.1;   ///< in l0
+    Real tolerance = 1e-9;     ///< relative residual [1]
+    int max_iterations = 1000;
+    Real compressibility = 1e-7;  ///< alpha [1/Pa]
+    Real gamma_r = 0.01;
+    bool incomplete_cholesky = false;
+    bool operator==(const ImplicitMpsConfig&) const = default;
+};
+
+/// Keys iisph.* (method.md §5).
+struct IisphConfig {
+    Real eta = 1e-4;             ///< average density error tolerated [1]
+    bool absolute_error = true;  ///< stop on the mean |error| (else the signed mean)
+    Real omega = 0.5;
+    Real xsph = 0.05;       ///< XSPH viscosity coefficient c [1]
+    Real warm_start = 0.5;  ///< Jacobi initial guess, fraction of p(t - dt) [1]
+    int min_iterations = 2;
+    int max_iterations = 100;
+    int retries = 4;             ///< halvings of dt for a step whose iteration stalls at the cap
+    Real h = 1.0;                ///< smoothing length, in l0
+    bool lattice_volume = true;  ///< boundary volume m/rho0 (else Akinci 1/sum W)
+    bool operator==(const IisphConfig&) const = default;
+};
+
+/// Keys sps.* (method.md §2).
+struct SpsConfig {
+    bool enabled = true;
+    Real cs = 0.15;
+    bool nut_gradient_all = false;  ///< grad nu_t over all neighbours (walls' nu_t = 0)
+    bool operator==(const SpsConfig&) const = default;
+};
+
 struct CaseConfig {
     std::string name;
     std::string description;
@@ -126,61 +206,13 @@ struct CaseConfig {
     std::optional<Real> sound_speed;  ///< c0 [m/s]; derived when absent
     Real gamma = 7;
 
-    Real re_over_l0 = 4.0;
-    Real beta = 0.97;
-    kernels::GradientForm gradient = kernels::GradientForm::CmpsI;
-    Real theta = 1.0;
-    bool clip_negative = true;
-    DummyPressure dummy_pressure = DummyPressure::Wall;
-    bool collision = true;
-    Real collision_distance = 0.5;  ///< in l0
-    Real collision_restitution = 0.2;
-    int wall_layers = 0;  ///< 0: derived from re
-
-    // Pressure-oscillation remedies (method.md §4), independent switches.
-    bool pnd_continuity = false;          ///< evolve the fluid PND by the continuity equation
-    Real pnd_diffusion = 0.1;             ///< delta of the PND diffusion (continuity mode) [1]
-    Real pnd_diffusion_walls = 0.1;       ///< delta of the wall layer's PND diffusion [1]
-    bool pnd_kernel_rate = true;          ///< continuity PND advanced by the exact kernel rate
-    bool pnd_diffusion_gradient = false;  ///< diffusion corrected by the renormalised gradient
-    bool pnd_walls = false;               ///< wall-layer particles on the continuity PND too
-    bool wall_pressure_fluid = false;  ///< wall-layer pressure from the fluid (Adami et al. 2012)
-    Real shifting = 0;                 ///< Fickian shifting coefficient A (0: off) [1]
-    bool corrected_gradient = false;   ///< corrective-matrix pressure gradient
-    Real corrected_gradient_det_min = 0.5;  ///< det M bound, in units of the lattice 1/d^2
-    Real pressure_smoothing = 0;      ///< kappa of the hydrostatic-corrected Shepard smoothing
-    Real artificial_viscosity = 0;    ///< alpha of the acoustic viscosity alpha l0 c0 [1]
-    bool av_compressive_only = true;  ///< acoustic viscosity on approaching pairs only
-    Real dpc = 0;                     ///< lambda_c of the dynamic pair-wise collision (0: off) [1]
-    Real dpc_distance = 0.85;         ///< reach of the DPC, in l0
-    Real bulk_viscosity = 0;          ///< alpha of the bulk-viscous pressure [1]
-
+    MpsConfig mps;
+    WallsConfig walls;
+    RemediesConfig remedies;
     Method method = Method::Wcmps;
-    // Implicit MPS (method.md §3).
-    PpeSource ppe_source = PpeSource::Pnd;
-    PpeLaplacian ppe_laplacian = PpeLaplacian::Standard;
-    bool mps_cubic_weight = true;  ///< (1 - r/re)^3 instead of re/r - 1
-    Real mps_re_density = 3.1;     ///< in l0
-    Real mps_re_laplacian = 3.1;   ///< in l0
-    Real ppe_tolerance = 1e-9;     ///< relative residual [1]
-    int ppe_max_iterations = 1000;
-    Real ppe_compressibility = 1e-7;  ///< alpha [1/Pa]
-    Real ppe_gamma_r = 0.01;
-    bool ppe_incomplete_cholesky = false;
-    // IISPH (method.md §5).
-    Real iisph_eta = 1e-4;             ///< average density error tolerated [1]
-    bool iisph_absolute_error = true;  ///< stop on the mean |error| (else the signed mean)
-    Real iisph_omega = 0.5;
-    Real iisph_xsph = 0.05;       ///< XSPH viscosity coefficient c [1]
-    Real iisph_warm_start = 0.5;  ///< Jacobi initial guess, fraction of p(t - dt) [1]
-    int iisph_min_iterations = 2;
-    int iisph_max_iterations = 100;
-    int iisph_retries = 4;  ///< halvings of dt for a step whose iteration stalls at the cap
-    Real iisph_h = 1.0;     ///< smoothing length, in l0
-    bool iisph_lattice_volume = true;  ///< boundary volume m/rho0 (else Akinci 1/sum W)
-    bool sps = true;
-    Real cs = 0.15;
-    bool sps_nut_gradient_all = false;  ///< grad nu_t over all neighbours (walls' nu_t = 0)
+    ImplicitMpsConfig implicit_mps;
+    IisphConfig iisph;
+    SpsConfig sps;
 
     Real t_end = 1;
     Real courant = 0.2;

@@ -270,8 +270,8 @@ void apply_preset(toml::table& root, Origins& o) {
         t.insert(key, value);
         o.preset.insert(std::string(&t == r ? "remedies." : "mps.") + key);
     };
-    // The ensembles behind these values: docs/oscillations.md, "The quiet preset". The continuity PND and
-    // its walls (delta-MPS, method.md §4.2) carry the pressure; shifting (§4.3) keeps the
+    // The ensembles behind these values: docs/oscillations.md, "The quiet preset". The continuity
+    // PND and its walls (delta-MPS, method.md §4.2) carry the pressure; shifting (§4.3) keeps the
     // kernel rate smooth; the corrected gradient (§3.3), applied where det M > 0.9 of its
     // lattice value, keeps the kinetic energy and H2 that the diffusion alone takes; the
     // symmetric gradient under it lowers the noise and the low-passed pressure error further.
@@ -509,126 +509,129 @@ CaseConfig build(const toml::table& t, const Origins& o) {
     c.g = real_at(t, "physics.gravity");
     if (auto v = t.at_path("eos.sound_speed").value<double>()) c.sound_speed = *v;
     c.gamma = real_at(t, "eos.gamma");
-    c.re_over_l0 = real_at(t, "mps.re");
-    c.beta = real_at(t, "mps.beta");
+    c.mps.re = real_at(t, "mps.re");
+    c.mps.beta = real_at(t, "mps.beta");
     const std::string grad = str_at(t, "mps.gradient");
     using GF = kernels::GradientForm;
-    c.gradient = grad == "plain"       ? GF::Plain
-                 : grad == "min"       ? GF::MinI
-                 : grad == "symmetric" ? GF::Symmetric
-                 : grad == "pnd"       ? GF::PndWeighted
-                 : grad == "cmps_i"    ? GF::CmpsI
-                                       : GF::Cmps;
-    c.theta = real_at(t, "mps.theta");
-    c.clip_negative = bool_at(t, "mps.clip_negative");
-    c.collision = bool_at(t, "mps.collision");
-    c.collision_distance = real_at(t, "mps.collision_distance");
-    c.collision_restitution = real_at(t, "mps.collision_restitution");
-    c.wall_layers = static_cast<int>(int_at(t, "walls.layers"));
+    c.mps.gradient = grad == "plain"       ? GF::Plain
+                     : grad == "min"       ? GF::MinI
+                     : grad == "symmetric" ? GF::Symmetric
+                     : grad == "pnd"       ? GF::PndWeighted
+                     : grad == "cmps_i"    ? GF::CmpsI
+                                           : GF::Cmps;
+    c.mps.theta = real_at(t, "mps.theta");
+    c.mps.clip_negative = bool_at(t, "mps.clip_negative");
+    c.mps.collision = bool_at(t, "mps.collision");
+    c.mps.collision_distance = real_at(t, "mps.collision_distance");
+    c.mps.collision_restitution = real_at(t, "mps.collision_restitution");
+    c.walls.layers = static_cast<int>(int_at(t, "walls.layers"));
     const std::string dp = str_at(t, "walls.dummy_pressure");
-    c.dummy_pressure = dp == "eos"    ? DummyPressure::Eos
-                       : dp == "none" ? DummyPressure::None
-                                      : DummyPressure::Wall;
-    c.pnd_continuity = str_at(t, "remedies.pnd") == "continuity";
-    c.pnd_kernel_rate = str_at(t, "remedies.pnd_rate") == "kernel";
-    c.pnd_diffusion_gradient = str_at(t, "remedies.pnd_diffusion_correction") == "gradient";
-    c.pnd_walls = bool_at(t, "remedies.pnd_walls");
-    if (c.pnd_walls && (!c.pnd_continuity || !c.pnd_kernel_rate))
+    c.walls.dummy_pressure = dp == "eos"    ? DummyPressure::Eos
+                             : dp == "none" ? DummyPressure::None
+                                            : DummyPressure::Wall;
+    c.remedies.pnd_continuity = str_at(t, "remedies.pnd") == "continuity";
+    c.remedies.pnd_kernel_rate = str_at(t, "remedies.pnd_rate") == "kernel";
+    c.remedies.pnd_diffusion_gradient =
+        str_at(t, "remedies.pnd_diffusion_correction") == "gradient";
+    c.remedies.pnd_walls = bool_at(t, "remedies.pnd_walls");
+    if (c.remedies.pnd_walls && (!c.remedies.pnd_continuity || !c.remedies.pnd_kernel_rate))
         fail(o, {"remedies.pnd_walls", "remedies.pnd", "remedies.pnd_rate"},
              "needs remedies.pnd = \"continuity\" and remedies.pnd_rate = \"kernel\"");
-    c.wall_pressure_fluid = str_at(t, "remedies.wall_pressure") == "fluid";
-    if (c.wall_pressure_fluid && c.pnd_walls)
+    c.remedies.wall_pressure_fluid = str_at(t, "remedies.wall_pressure") == "fluid";
+    if (c.remedies.wall_pressure_fluid && c.remedies.pnd_walls)
         fail(o, {"remedies.wall_pressure", "remedies.pnd_walls"},
              "\"fluid\" replaces the wall-layer pressure that remedies.pnd_walls = true gives; "
              "choose one");
-    c.pnd_diffusion = real_at(t, "remedies.pnd_diffusion");
-    c.pnd_diffusion_walls = c.pnd_diffusion;
+    c.remedies.pnd_diffusion = real_at(t, "remedies.pnd_diffusion");
+    c.remedies.pnd_diffusion_walls = c.remedies.pnd_diffusion;
     if (auto v = t.at_path("remedies.pnd_diffusion_walls").value<double>()) {
-        if (!c.pnd_walls)
+        if (!c.remedies.pnd_walls)
             fail(o, {"remedies.pnd_diffusion_walls", "remedies.pnd_walls"},
                  "needs remedies.pnd_walls = true");
-        if (c.pnd_diffusion <= 0 && *v > 0)
+        if (c.remedies.pnd_diffusion <= 0 && *v > 0)
             fail(o, {"remedies.pnd_diffusion_walls", "remedies.pnd_diffusion"},
                  "needs remedies.pnd_diffusion > 0 (the walls' diffusion sum is computed with the "
                  "fluid's)");
-        c.pnd_diffusion_walls = *v;
+        c.remedies.pnd_diffusion_walls = *v;
     }
-    c.shifting = real_at(t, "remedies.shifting");
-    c.corrected_gradient = bool_at(t, "remedies.corrected_gradient");
-    c.corrected_gradient_det_min = real_at(t, "remedies.corrected_gradient_det_min");
-    c.pressure_smoothing = real_at(t, "remedies.pressure_smoothing");
-    c.artificial_viscosity = real_at(t, "remedies.artificial_viscosity");
-    c.av_compressive_only = str_at(t, "remedies.artificial_viscosity_pairs") == "approaching";
-    c.dpc = real_at(t, "remedies.dpc");
-    c.dpc_distance = real_at(t, "remedies.dpc_distance");
-    c.bulk_viscosity = real_at(t, "remedies.bulk_viscosity");
+    c.remedies.shifting = real_at(t, "remedies.shifting");
+    c.remedies.corrected_gradient = bool_at(t, "remedies.corrected_gradient");
+    c.remedies.corrected_gradient_det_min = real_at(t, "remedies.corrected_gradient_det_min");
+    c.remedies.pressure_smoothing = real_at(t, "remedies.pressure_smoothing");
+    c.remedies.artificial_viscosity = real_at(t, "remedies.artificial_viscosity");
+    c.remedies.av_compressive_only =
+        str_at(t, "remedies.artificial_viscosity_pairs") == "approaching";
+    c.remedies.dpc = real_at(t, "remedies.dpc");
+    c.remedies.dpc_distance = real_at(t, "remedies.dpc_distance");
+    c.remedies.bulk_viscosity = real_at(t, "remedies.bulk_viscosity");
     const std::string method = str_at(t, "solver.method");
     c.method = method == "mps" ? Method::Mps : method == "iisph" ? Method::Iisph : Method::Wcmps;
     const std::string src = str_at(t, "implicit_mps.source");
-    c.ppe_source = src == "mixed"    ? PpeSource::Mixed
-                   : src == "hs"     ? PpeSource::Hs
-                   : src == "hs_ecs" ? PpeSource::HsEcs
-                                     : PpeSource::Pnd;
-    c.ppe_laplacian =
+    c.implicit_mps.source = src == "mixed"    ? PpeSource::Mixed
+                            : src == "hs"     ? PpeSource::Hs
+                            : src == "hs_ecs" ? PpeSource::HsEcs
+                                              : PpeSource::Pnd;
+    c.implicit_mps.laplacian =
         str_at(t, "implicit_mps.laplacian") == "hl" ? PpeLaplacian::Hl : PpeLaplacian::Standard;
-    c.mps_cubic_weight = str_at(t, "implicit_mps.weight") == "cubic";
-    c.mps_re_density = real_at(t, "implicit_mps.re_density");
-    c.mps_re_laplacian = real_at(t, "implicit_mps.re_laplacian");
-    if (c.mps_re_laplacian < c.mps_re_density)
+    c.implicit_mps.cubic_weight = str_at(t, "implicit_mps.weight") == "cubic";
+    c.implicit_mps.re_density = real_at(t, "implicit_mps.re_density");
+    c.implicit_mps.re_laplacian = real_at(t, "implicit_mps.re_laplacian");
+    if (c.implicit_mps.re_laplacian < c.implicit_mps.re_density)
         fail(o, {"implicit_mps.re_laplacian", "implicit_mps.re_density"},
              "must be at least implicit_mps.re_density (the cell list is sized for the larger)");
-    c.ppe_tolerance = real_at(t, "implicit_mps.tolerance");
-    c.ppe_max_iterations = static_cast<int>(int_at(t, "implicit_mps.max_iterations"));
-    c.ppe_compressibility = real_at(t, "implicit_mps.compressibility");
-    c.ppe_gamma_r = real_at(t, "implicit_mps.gamma_r");
-    c.ppe_incomplete_cholesky = str_at(t, "implicit_mps.preconditioner") == "ic";
-    c.iisph_eta = real_at(t, "iisph.eta");
-    c.iisph_omega = real_at(t, "iisph.omega");
-    c.iisph_xsph = real_at(t, "iisph.xsph");
-    c.iisph_absolute_error = str_at(t, "iisph.error_measure") == "absolute";
-    c.iisph_warm_start = real_at(t, "iisph.warm_start");
-    c.iisph_min_iterations = static_cast<int>(int_at(t, "iisph.min_iterations"));
-    c.iisph_max_iterations = static_cast<int>(int_at(t, "iisph.max_iterations"));
-    c.iisph_retries = static_cast<int>(int_at(t, "iisph.retries"));
-    if (c.iisph_min_iterations > c.iisph_max_iterations)
+    c.implicit_mps.tolerance = real_at(t, "implicit_mps.tolerance");
+    c.implicit_mps.max_iterations = static_cast<int>(int_at(t, "implicit_mps.max_iterations"));
+    c.implicit_mps.compressibility = real_at(t, "implicit_mps.compressibility");
+    c.implicit_mps.gamma_r = real_at(t, "implicit_mps.gamma_r");
+    c.implicit_mps.incomplete_cholesky = str_at(t, "implicit_mps.preconditioner") == "ic";
+    c.iisph.eta = real_at(t, "iisph.eta");
+    c.iisph.omega = real_at(t, "iisph.omega");
+    c.iisph.xsph = real_at(t, "iisph.xsph");
+    c.iisph.absolute_error = str_at(t, "iisph.error_measure") == "absolute";
+    c.iisph.warm_start = real_at(t, "iisph.warm_start");
+    c.iisph.min_iterations = static_cast<int>(int_at(t, "iisph.min_iterations"));
+    c.iisph.max_iterations = static_cast<int>(int_at(t, "iisph.max_iterations"));
+    c.iisph.retries = static_cast<int>(int_at(t, "iisph.retries"));
+    if (c.iisph.min_iterations > c.iisph.max_iterations)
         fail(o, {"iisph.min_iterations", "iisph.max_iterations"},
              "must not exceed iisph.max_iterations");
-    c.iisph_h = real_at(t, "iisph.smoothing_length");
-    c.iisph_lattice_volume = str_at(t, "iisph.boundary_volume") == "lattice";
+    c.iisph.h = real_at(t, "iisph.smoothing_length");
+    c.iisph.lattice_volume = str_at(t, "iisph.boundary_volume") == "lattice";
     if (c.method != Method::Wcmps) {
         // The remedies of method.md §4 are cures of the weakly compressible scheme; the implicit
         // methods have no equation of state for them to act on.
-        const char* on = c.pnd_continuity             ? "remedies.pnd"
-                         : c.shifting > 0             ? "remedies.shifting"
-                         : c.corrected_gradient       ? "remedies.corrected_gradient"
-                         : c.pressure_smoothing > 0   ? "remedies.pressure_smoothing"
-                         : c.artificial_viscosity > 0 ? "remedies.artificial_viscosity"
-                         : c.dpc > 0                  ? "remedies.dpc"
-                         : c.bulk_viscosity > 0       ? "remedies.bulk_viscosity"
-                         : c.wall_pressure_fluid      ? "remedies.wall_pressure"
-                                                      : nullptr;
+        const char* on = c.remedies.pnd_continuity             ? "remedies.pnd"
+                         : c.remedies.shifting > 0             ? "remedies.shifting"
+                         : c.remedies.corrected_gradient       ? "remedies.corrected_gradient"
+                         : c.remedies.pressure_smoothing > 0   ? "remedies.pressure_smoothing"
+                         : c.remedies.artificial_viscosity > 0 ? "remedies.artificial_viscosity"
+                         : c.remedies.dpc > 0                  ? "remedies.dpc"
+                         : c.remedies.bulk_viscosity > 0       ? "remedies.bulk_viscosity"
+                         : c.remedies.wall_pressure_fluid      ? "remedies.wall_pressure"
+                                                               : nullptr;
         if (on)
             fail(o, {on, "solver.method"},
                  "applies to solver.method = \"wcmps\" only (set it to its default)");
     }
-    c.sps = bool_at(t, "sps.enabled");
-    c.cs = real_at(t, "sps.cs");
-    c.sps_nut_gradient_all = str_at(t, "sps.nut_gradient") == "all";
+    c.sps.enabled = bool_at(t, "sps.enabled");
+    c.sps.cs = real_at(t, "sps.cs");
+    c.sps.nut_gradient_all = str_at(t, "sps.nut_gradient") == "all";
     c.t_end = real_at(t, "time.end");
     c.courant = real_at(t, "time.courant");
     c.dt_max = real_at(t, "time.dt_max");
-    if (c.method == Method::Wcmps && c.pnd_continuity) {
+    if (c.method == Method::Wcmps && c.remedies.pnd_continuity) {
         // The PND diffusion is explicit: n_i += dt delta l0 c0 (2d/(lambda n0)) sum (n_j - n_i)
         // w_ij. With dt <= C l0 / c0 (method.md §1.8) the weight of n_i in one step is at most
         // delta C 2d l0^2 / lambda (a full support); its highest lattice mode is amplified
         // beyond 1 somewhat above 1 (still tank, re = 4 l0: stable at 1.52, blown up at 1.76).
         // So a delta that would reach 1 at this Courant number is refused.
-        const kernels::CubicWeight w(c.re_over_l0 * c.spacing);
+        const kernels::CubicWeight w(c.mps.re * c.spacing);
         const auto lat = kernels::square_lattice_constants(w, c.spacing);
         const double per_delta = c.courant * 2 * kDim * c.spacing * c.spacing / lat.lambda;
         for (const auto& [key, delta] :
-             {std::pair<const char*, double>{"remedies.pnd_diffusion", c.pnd_diffusion},
-              {"remedies.pnd_diffusion_walls", c.pnd_walls ? c.pnd_diffusion_walls : 0.0}})
+             {std::pair<const char*, double>{"remedies.pnd_diffusion", c.remedies.pnd_diffusion},
+              {"remedies.pnd_diffusion_walls",
+               c.remedies.pnd_walls ? c.remedies.pnd_diffusion_walls : 0.0}})
             if (delta * per_delta > 1)
                 fail(o, {key, "time.courant"},
                      "= " + fmt_number(delta) +

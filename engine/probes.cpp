@@ -310,7 +310,7 @@ ProbeSet::ProbeSet(const CaseConfig& c, const SceneInfo& scene)
       mass_(c.rho0 * c.spacing * c.spacing),
       g_(c.g),
       top_(c.tank.height),
-      re_(c.re_over_l0 * c.spacing),
+      re_(c.mps.re * c.spacing),
       rho0_g_(c.rho0 * c.g) {
     for (ProbeConfig p : c.probes) {
         if (p.width <= 0) p.width = 4 * l0_;

@@ -63,8 +63,8 @@ io::RealFieldMask computed_fields(const CaseConfig& c) {
     io::RealFieldMask m = io::all_output_fields();
     auto off = [&m](RealField f) { m[static_cast<std::size_t>(f)] = false; };
     if (c.method != Method::Iisph) off(RealField::Rho);  // the SPH density of IISPH
-    if (!(c.method == Method::Wcmps && c.pnd_continuity)) off(RealField::NC);
-    if (!c.sps) off(RealField::NuT);
+    if (!(c.method == Method::Wcmps && c.remedies.pnd_continuity)) off(RealField::NC);
+    if (!c.sps.enabled) off(RealField::NuT);
     return m;
 }
 

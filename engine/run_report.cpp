@@ -45,7 +45,7 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
     j["derived"] = {
         {"l0_m", d.l0},
         {"re_m", d.re},
-        {"re_over_l0", cfg.re_over_l0},
+        {"re_over_l0", cfg.mps.re},
         {"n0", d.n0},
         {"lambda_m2", d.lambda},
         {"lambda_over_l0_sq", d.lambda / (d.l0 * d.l0)},

@@ -86,7 +86,7 @@ void channel(const CaseConfig& c, Real re, SceneInfo& s) {
 
 SceneInfo scene_extent(const CaseConfig& c, Real re) {
     SceneInfo s;
-    s.wall_layers = derived_wall_layers(re, c.spacing, c.wall_layers);
+    s.wall_layers = derived_wall_layers(re, c.spacing, c.walls.layers);
     reservoir(c, s);
     channel(c, re, s);
     return s;

@@ -25,43 +25,44 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
         implicit_ = std::make_unique<Implicit>();
         kernels::ppe::Params& q = implicit_->ppe;
         namespace ppe = kernels::ppe;
-        q.laplacian =
-            cfg_.ppe_laplacian == PpeLaplacian::Hl ? ppe::Laplacian::HL : ppe::Laplacian::Standard;
-        q.source = cfg_.ppe_source == PpeSource::Mixed   ? ppe::Source::Mixed
-                   : cfg_.ppe_source == PpeSource::Hs    ? ppe::Source::HS
-                   : cfg_.ppe_source == PpeSource::HsEcs ? ppe::Source::HS_ECS
-                                                         : ppe::Source::Pnd;
+        q.laplacian = cfg_.implicit_mps.laplacian == PpeLaplacian::Hl ? ppe::Laplacian::HL
+                                                                      : ppe::Laplacian::Standard;
+        q.source = cfg_.implicit_mps.source == PpeSource::Mixed   ? ppe::Source::Mixed
+                   : cfg_.implicit_mps.source == PpeSource::Hs    ? ppe::Source::HS
+                   : cfg_.implicit_mps.source == PpeSource::HsEcs ? ppe::Source::HS_ECS
+                                                                  : ppe::Source::Pnd;
         q.rho0 = cfg_.rho0;
         q.n0 = d_.n0;
         q.n0_lap = d_.n0_lap;
         q.lambda_lap = d_.lambda;
-        q.gamma_r = cfg_.ppe_gamma_r;
-        q.alpha = cfg_.ppe_compressibility;
+        q.gamma_r = cfg_.implicit_mps.gamma_r;
+        q.alpha = cfg_.implicit_mps.compressibility;
         q.dummy_gravity = cfg_.g;
     } else if (cfg_.method == Method::Iisph) {
         implicit_ = std::make_unique<Implicit>();
-        const Real h = cfg_.iisph_h * d_.l0;
+        const Real h = cfg_.iisph.h * d_.l0;
         implicit_->spline = kernels::iisph::CubicSpline2D(h);
         kernels::iisph::Params& q = implicit_->iisph;
         q.rho0 = cfg_.rho0;
         q.mass = kernels::iisph::calibrated_mass(h, d_.l0, cfg_.rho0);  // method.md §5
-        q.omega = cfg_.iisph_omega;
+        q.omega = cfg_.iisph.omega;
         q.cell_size = d_.cell_size;
-        q.boundary_force_factor = cfg_.iisph_lattice_volume ? 2 : 1;
-        q.absolute_error = cfg_.iisph_absolute_error;
-        implicit_->control.eta = cfg_.iisph_eta;
-        implicit_->control.min_iter = cfg_.iisph_min_iterations;
-        implicit_->control.warm_start = cfg_.iisph_warm_start;
-        implicit_->control.max_iter = cfg_.iisph_max_iterations;
+        q.boundary_force_factor = cfg_.iisph.lattice_volume ? 2 : 1;
+        q.absolute_error = cfg_.iisph.absolute_error;
+        implicit_->control.eta = cfg_.iisph.eta;
+        implicit_->control.min_iter = cfg_.iisph.min_iterations;
+        implicit_->control.warm_start = cfg_.iisph.warm_start;
+        implicit_->control.max_iter = cfg_.iisph.max_iterations;
     }
     eos_.rho0 = cfg_.rho0;
     eos_.c0 = d_.c0;
     eos_.gamma = cfg_.gamma;
     eos_.n0 = d_.n0;
-    eos_.beta = cfg_.beta;
-    eos_.clip_negative = cfg_.clip_negative;
-    eos_.dummy_pressure = cfg_.dummy_pressure == DummyPressure::Eos;
-    eos_.walls_continuity = cfg_.pnd_walls;  // the loader requires continuity + kernel rate
+    eos_.beta = cfg_.mps.beta;
+    eos_.clip_negative = cfg_.mps.clip_negative;
+    eos_.dummy_pressure = cfg_.walls.dummy_pressure == DummyPressure::Eos;
+    eos_.walls_continuity =
+        cfg_.remedies.pnd_walls;  // the loader requires continuity + kernel rate
 
     poll_stop("the set-up");
     const SceneInfo& s = d_.scene;
@@ -72,11 +73,11 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
     if (cfg_.method == Method::Wcmps) {
         kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
                                 cells_.view(), w_, store_.data(RealField::N));
-        if (cfg_.pnd_continuity) init_continuity_pnd();
+        if (cfg_.remedies.pnd_continuity) init_continuity_pnd();
         compute_pressure(store_.data(RealField::X), store_.data(RealField::Y));
     } else if (cfg_.method == Method::Mps) {
         // p = 0 at rest on the uncompressed lattice: the first solve builds the pressure.
-        if (cfg_.mps_cubic_weight)
+        if (cfg_.implicit_mps.cubic_weight)
             kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
                                     cells_.view(), wdc_, store_.data(RealField::N));
         else
@@ -98,13 +99,15 @@ void Simulation::derive() {
         // (implicit_mps.weight = "cubic"), finite at r = 0.
         d_.re = effective_radius(cfg_);
         wd_ = kernels::KoshizukaWeight(d_.re);
-        wl_ = kernels::KoshizukaWeight(cfg_.mps_re_laplacian * d_.l0);
+        wl_ = kernels::KoshizukaWeight(cfg_.implicit_mps.re_laplacian * d_.l0);
         wdc_ = kernels::CubicWeight(d_.re);
-        wlc_ = kernels::CubicWeight(cfg_.mps_re_laplacian * d_.l0);
-        const auto ld = cfg_.mps_cubic_weight ? kernels::square_lattice_constants(wdc_, d_.l0)
-                                              : kernels::square_lattice_constants(wd_, d_.l0);
-        const auto ll = cfg_.mps_cubic_weight ? kernels::square_lattice_constants(wlc_, d_.l0)
-                                              : kernels::square_lattice_constants(wl_, d_.l0);
+        wlc_ = kernels::CubicWeight(cfg_.implicit_mps.re_laplacian * d_.l0);
+        const auto ld = cfg_.implicit_mps.cubic_weight
+                            ? kernels::square_lattice_constants(wdc_, d_.l0)
+                            : kernels::square_lattice_constants(wd_, d_.l0);
+        const auto ll = cfg_.implicit_mps.cubic_weight
+                            ? kernels::square_lattice_constants(wlc_, d_.l0)
+                            : kernels::square_lattice_constants(wl_, d_.l0);
         d_.n0 = ld.n0;
         d_.lambda = ll.lambda;
         d_.lattice_neighbours = ld.neighbours;
@@ -153,13 +156,13 @@ Real effective_radius(const CaseConfig& c) {
     // §5 (IISPH: the cubic spline's support 2h, which the shared viscous Laplacian also uses).
     switch (c.method) {
         case Method::Mps:
-            return c.mps_re_density * c.spacing;
+            return c.implicit_mps.re_density * c.spacing;
         case Method::Iisph:
-            return 2 * c.iisph_h * c.spacing;
+            return 2 * c.iisph.h * c.spacing;
         case Method::Wcmps:
             break;
     }
-    return c.re_over_l0 * c.spacing;
+    return c.mps.re * c.spacing;
 }
 
 Real sound_speed(const CaseConfig& c) {
@@ -462,33 +465,33 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
         // of the previous step (nu_t needs grad u of every neighbour first, which would cost a
         // second pass): the SPS term 2 S.grad(nu_t) lags by one step of dt ~ 1e-4 s.
         kernels::VelocityDerivatives out{lapu, lapv, dudx, shear, dvdy};
-        if (cfg_.sps) {
+        if (cfg_.sps.enabled) {
             out.nut = nut;
-            out.nut_fluid_only = !cfg_.sps_nut_gradient_all;  // sps.nut_gradient
+            out.nut_fluid_only = !cfg_.sps.nut_gradient_all;  // sps.nut_gradient
             out.gx_nut = gxn;
             out.gy_nut = gyn;
         }
-        if (cfg_.pnd_continuity && cfg_.pnd_diffusion > 0) {
+        if (cfg_.remedies.pnd_continuity && cfg_.remedies.pnd_diffusion > 0) {
             // delta-MPS diffusion of the continuity PND, in the same pass (method.md §4.2 (a)).
             out.nc = store_.data(RealField::NC);
             out.diffusion = store_.data(RealField::Dsum);
             out.hydro_coef = d_.hydro_pnd;
-            out.diffusion_walls = cfg_.pnd_walls;
-            if (cfg_.pnd_diffusion_gradient) {
+            out.diffusion_walls = cfg_.remedies.pnd_walls;
+            if (cfg_.remedies.pnd_diffusion_gradient) {
                 // Antuono et al. 2010 (method.md §4.1): the pair term corrected by the mean
                 // renormalised gradient of nc at r^n, over the particles that carry one.
                 kernels::renormalised_gradient(n, x, y, store_.data(RealField::KindR), out.nc, cl,
-                                               w, Real(cfg_.pnd_walls ? kWall : kFluid), d_.n0,
-                                               store_.data(RealField::GncX),
+                                               w, Real(cfg_.remedies.pnd_walls ? kWall : kFluid),
+                                               d_.n0, store_.data(RealField::GncX),
                                                store_.data(RealField::GncY));
                 out.diffusion_gx = store_.data(RealField::GncX);
                 out.diffusion_gy = store_.data(RealField::GncY);
             }
         }
-        if (cfg_.artificial_viscosity > 0) {
+        if (cfg_.remedies.artificial_viscosity > 0) {
             out.av_x = store_.data(RealField::AvX);
             out.av_y = store_.data(RealField::AvY);
-            out.av_compressive_only = cfg_.av_compressive_only;
+            out.av_compressive_only = cfg_.remedies.av_compressive_only;
         }
         out.kind_real = store_.data(RealField::KindR);
         kernels::velocity_derivatives(n, x, y, u, v, kind, cl, w, d_.lap_coef, d_.grad_coef, out);
@@ -496,8 +499,8 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
     {
         ScopedTimer tm(times_.sps);
         Real nut_max = 0;
-        if (cfg_.sps) {
-            kernels::sps_eddy_viscosity(n, kind, dudx, shear, dvdy, cfg_.cs, d_.l0, nut);
+        if (cfg_.sps.enabled) {
+            kernels::sps_eddy_viscosity(n, kind, dudx, shear, dvdy, cfg_.sps.cs, d_.l0, nut);
             kernels::sps_acceleration(n, kind, dudx, shear, dvdy, gxn, gyn, axs, ays);
 #pragma omp parallel for default(none) shared(n, nut) reduction(max : nut_max) schedule(static)
             for (Index i = 0; i < n; ++i)
@@ -515,8 +518,8 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
         const Real nu = cfg_.nu, g = cfg_.g, om = 1 - theta;
         const Real vg = gate_velocity(t_);
         // Acoustic viscosity alpha l0 c0 (2d/(lambda n0)) sum (u_ij . r_ij / r^2) r_ij w_ij.
-        const bool av = cfg_.artificial_viscosity > 0;
-        const Real av_coef = cfg_.artificial_viscosity * d_.l0 * d_.c0 * d_.lap_coef;
+        const bool av = cfg_.remedies.artificial_viscosity > 0;
+        const Real av_coef = cfg_.remedies.artificial_viscosity * d_.l0 * d_.c0 * d_.lap_coef;
         const Real* avx = store_.data(RealField::AvX);
         const Real* avy = store_.data(RealField::AvY);
 #pragma omp parallel for default(none)                                                             \
@@ -556,7 +559,7 @@ template Real Simulation::predict<kernels::KoshizukaWeight>(Real, const kernels:
                                                             Real);
 
 void Simulation::step_wcmps(Real dt) {
-    const Real disp2 = predict(dt, w_, cfg_.theta);
+    const Real disp2 = predict(dt, w_, cfg_.mps.theta);
     poll("the predictor");
     {
         ScopedTimer tm(times_.sort);
@@ -574,24 +577,25 @@ void Simulation::step_wcmps(Real dt) {
     // ---- Number density at r* and pressure (steps 3-4) ----
     {
         ScopedTimer tm(times_.density);
-        if (cfg_.pnd_continuity || cfg_.shifting > 0 || cfg_.corrected_gradient) {
+        if (cfg_.remedies.pnd_continuity || cfg_.remedies.shifting > 0 ||
+            cfg_.remedies.corrected_gradient) {
             kernels::DensityMoments mo{store_.data(RealField::GnX), store_.data(RealField::GnY),
                                        store_.data(RealField::Mxx), store_.data(RealField::Mxy),
                                        store_.data(RealField::Myy), 1 / d_.n0};
-            if (cfg_.pnd_continuity) {
+            if (cfg_.remedies.pnd_continuity) {
                 mo.u = us;
                 mo.v = vs;
                 mo.div = store_.data(RealField::DivS);
                 mo.grad_coef = d_.grad_coef;
-                mo.pnd_rate = cfg_.pnd_kernel_rate;
+                mo.pnd_rate = cfg_.remedies.pnd_kernel_rate;
             }
             kernels::number_density_moments(n, xs, ys, kind, cl2, w_, nd, mo);
-            if (cfg_.pnd_walls) {
+            if (cfg_.remedies.pnd_walls) {
                 const Real* kr = store_.data(RealField::KindR);
                 const Real* nc = store_.data(RealField::NC);
                 Real* lgx = nullptr;
                 Real* lgy = nullptr;
-                if (cfg_.pnd_diffusion_gradient && cfg_.pnd_diffusion > 0) {
+                if (cfg_.remedies.pnd_diffusion_gradient && cfg_.remedies.pnd_diffusion > 0) {
                     // Again at r*: the sort since the predictor does not carry scratch fields.
                     lgx = store_.data(RealField::GncX);
                     lgy = store_.data(RealField::GncY);
@@ -606,7 +610,7 @@ void Simulation::step_wcmps(Real dt) {
             kernels::number_density(n, xs, ys, cl2, w_, nd);
         }
     }
-    if (cfg_.pnd_continuity) {
+    if (cfg_.remedies.pnd_continuity) {
         // n^{n+1} = n^n + dt [ R + delta l0 c0 (2d/(lambda n0)) sum (n_j - n_i - n^H) w ] with the
         // rate R = sum w'(r) (r_j - r_i).(u*_j - u*_i) / r, the exact time derivative of the
         // summation at r* (remedies.pnd_rate = "kernel"), or R = -n^n div u* (method.md §4.2,
@@ -615,17 +619,19 @@ void Simulation::step_wcmps(Real dt) {
         Real* ncs = store_.data(RealField::NCs);
         const Real* dv = store_.data(RealField::DivS);
         const Real* ds = store_.data(RealField::Dsum);
-        const Real coef =
-            cfg_.pnd_diffusion > 0 ? cfg_.pnd_diffusion * d_.l0 * d_.c0 * d_.lap_coef : 0;
+        const Real coef = cfg_.remedies.pnd_diffusion > 0
+                              ? cfg_.remedies.pnd_diffusion * d_.l0 * d_.c0 * d_.lap_coef
+                              : 0;
         // The wall layer's own delta (remedies.pnd_diffusion_walls): the sensors read it.
-        const Real coef_w =
-            cfg_.pnd_diffusion > 0 ? cfg_.pnd_diffusion_walls * d_.l0 * d_.c0 * d_.lap_coef : 0;
+        const Real coef_w = cfg_.remedies.pnd_diffusion > 0
+                                ? cfg_.remedies.pnd_diffusion_walls * d_.l0 * d_.c0 * d_.lap_coef
+                                : 0;
         // A free-surface particle (summation n* < beta n0) is at the reference density: its
         // continuity PND is reset to n0, which keeps the cut support from accumulating error.
         const Real* nsum = store_.data(RealField::N);
-        const Real n_surf = cfg_.beta * d_.n0, n0 = d_.n0;
-        const bool rate = cfg_.pnd_kernel_rate;  // dv holds dn/dt itself, not div u
-        const bool walls = cfg_.pnd_walls;
+        const Real n_surf = cfg_.mps.beta * d_.n0, n0 = d_.n0;
+        const bool rate = cfg_.remedies.pnd_kernel_rate;  // dv holds dn/dt itself, not div u
+        const bool walls = cfg_.remedies.pnd_walls;
 #pragma omp parallel for default(none) firstprivate( \
     n, kind, nc, ncs, dv, ds, coef, coef_w, dt, nsum, n_surf, n0, rate, walls) schedule(static)
         for (Index i = 0; i < n; ++i) {
@@ -648,9 +654,9 @@ void Simulation::step_wcmps(Real dt) {
     }
     Real disp2b = 0, shift2 = 0;
     poll("the equation of state");
-    gradient_and_corrector(dt, w_, cfg_.theta, disp2b, shift2);
+    gradient_and_corrector(dt, w_, cfg_.mps.theta, disp2b, shift2);
     // ---- Collision (step 6) at r^{n+1} ----
-    if (cfg_.dpc > 0) {
+    if (cfg_.remedies.dpc > 0) {
         // Dynamic pair-wise collision (Jandaghian et al. 2021, method.md §4.4) in place of the
         // fixed-restitution collision: every fluid particle, pairs closer than dpc_distance.
         ScopedTimer tm(times_.collision);
@@ -665,8 +671,9 @@ void Simulation::step_wcmps(Real dt) {
 #pragma omp parallel for default(none) shared(n, kind, pp) reduction(max : p_max) schedule(static)
         for (Index i = 0; i < n; ++i)
             if (kind[i] == kFluid) p_max = std::max(p_max, pp[i]);
-        kernels::DpcParams prm{d_.l0,    cfg_.dpc_distance * d_.l0, d_.re, cfg_.dpc, 0, p_max, dt,
-                               cfg_.rho0};
+        kernels::DpcParams prm{
+            d_.l0,    cfg_.remedies.dpc_distance * d_.l0, d_.re, cfg_.remedies.dpc, 0, p_max, dt,
+            cfg_.rho0};
         Real* du = store_.data(RealField::DU);
         Real* dv = store_.data(RealField::DV);
         collisions_ += kernels::dpc(n, x, y, u, v, pp, store_.data(RealField::KindR), cells_.view(),
@@ -679,15 +686,15 @@ void Simulation::step_wcmps(Real dt) {
             x[i] += dt * du[i];
             y[i] += dt * dv[i];
         }
-    } else if (cfg_.collision) {
+    } else if (cfg_.mps.collision) {
         collide(dt, disp2b, shift2);
     }
 
-    if (cfg_.pnd_continuity) {
+    if (cfg_.remedies.pnd_continuity) {
         std::copy(store_.data(RealField::NCs), store_.data(RealField::NCs) + n,
                   store_.data(RealField::NC));
     }
-    if (cfg_.shifting > 0) shift_particles(dt);
+    if (cfg_.remedies.shifting > 0) shift_particles(dt);
 }
 
 template <class Weight>
@@ -710,21 +717,21 @@ void Simulation::gradient_and_corrector(Real dt, const Weight& w, Real theta, Re
     Real* pmin = store_.data(RealField::PMin);
     const CellListView cl2 = cells_.view();
     Real d2b = 0, s2 = 0;
-    if (kernels::needs_separate_pmin(cfg_.gradient)) {
+    if (kernels::needs_separate_pmin(cfg_.mps.gradient)) {
         ScopedTimer tm(times_.pmin);
         kernels::neighbour_min(n, xs, ys, p, cl2, d_.re, pmin);
     }
     // ---- Corrector (step 5): u^{n+1} = u* - theta dt grad p^{n+1} / rho0 at r* ----
     // The same pass flags the particles the collision step may concern (another particle
     // closer than the collision reach at r*), so that the collision pass visits only those.
-    const Real dc = cfg_.collision_distance * d_.l0;
+    const Real dc = cfg_.mps.collision_distance * d_.l0;
     std::int32_t* near = store_.data(IntField::Near);
     {
         ScopedTimer tm(times_.gradient);
         kernels::GradientExtras ex;
-        if (!kernels::needs_separate_pmin(cfg_.gradient)) ex.p_min_out = pmin;
+        if (!kernels::needs_separate_pmin(cfg_.mps.gradient)) ex.p_min_out = pmin;
         ex.p_over_n = store_.data(RealField::PoN);  // scratch of the pnd-weighted form
-        if (cfg_.collision) {
+        if (cfg_.mps.collision) {
             // A pair collides below d_c; a wall face acts on a particle within d_c of the
             // wall-layer line, whose nearest wall particle is then within sqrt(d_c^2 + l0^2/4).
             // 0.2 d_c of margin covers the motion from r* to r^{n+1} (checked below).
@@ -732,9 +739,9 @@ void Simulation::gradient_and_corrector(Real dt, const Weight& w, Real theta, Re
             ex.near =
                 std::max(dc, std::sqrt(dc * dc + Real(0.25) * d_.l0 * d_.l0)) + Real(0.2) * dc;
         }
-        kernels::pressure_gradient(cfg_.gradient, n, xs, ys, p, pmin, nd, kind, cl2, w,
+        kernels::pressure_gradient(cfg_.mps.gradient, n, xs, ys, p, pmin, nd, kind, cl2, w,
                                    d_.grad_coef, axp, ayp, ex);
-        if (cfg_.corrected_gradient) {
+        if (cfg_.remedies.corrected_gradient) {
             // First-order consistent gradient (method.md §3.3): the MPS sum times
             // C = [(1/n0) sum w r r^T / r^2]^-1, i.e. grad = (1/d) M^-1 (d/n0) sum. On a full
             // lattice M = I/d and nothing changes; at the free surface M is singular, so only
@@ -744,7 +751,7 @@ void Simulation::gradient_and_corrector(Real dt, const Weight& w, Real theta, Re
             const Real* mxy = store_.data(RealField::Mxy);
             const Real* myy = store_.data(RealField::Myy);
             const std::int32_t* surf = store_.data(IntField::Surface);
-            const Real det_min = cfg_.corrected_gradient_det_min / (kDim * kDim);
+            const Real det_min = cfg_.remedies.corrected_gradient_det_min / (kDim * kDim);
             // Explicit fma: a loop that vectorises has a scalar remainder, and where the
             // compiler contracts a*b - c*d differently in the two, a particle's result would
             // depend on where the thread's chunk ends (1 against 2 threads differed here).
@@ -801,7 +808,7 @@ void Simulation::collide(Real dt, Real disp2b, Real shift2) {
     // Collision (method.md §1.6 step 6) at r^{n+1}, on the particles flagged by the gradient pass.
     ScopedTimer tm(times_.collision);
     const Index n = store_.size();
-    const Real dc = cfg_.collision_distance * d_.l0;
+    const Real dc = cfg_.mps.collision_distance * d_.l0;
     // The flags were set at r*; pairs may have closed by at most 2 |r^{n+1} - r*| since,
     // which must stay below the 0.2 d_c margin, else every particle is visited.
     const bool flags_valid = 4 * shift2 < (Real(0.2) * dc) * (Real(0.2) * dc);
@@ -819,7 +826,7 @@ void Simulation::collide(Real dt, Real disp2b, Real shift2) {
     Real* dv = store_.data(RealField::DV);
     collisions_ += kernels::collision(
         n, x, y, u, v, store_.data(RealField::KindR), store_.data(RealField::WallNx),
-        store_.data(RealField::WallNy), cells_.view(), dc, cfg_.collision_restitution, du, dv,
+        store_.data(RealField::WallNy), cells_.view(), dc, cfg_.mps.collision_restitution, du, dv,
         targets_.data(), static_cast<Index>(targets_.size()));
     const Index nt = static_cast<Index>(targets_.size());
     const Index* tg = targets_.data();
@@ -853,9 +860,9 @@ void Simulation::shift_particles(Real dt) {
     const Real* shear = store_.data(RealField::Shear);
     const Real* dvdy = store_.data(RealField::Dvdy);
     const std::int32_t* kind = store_.data(IntField::Kind);
-    const Real a = cfg_.shifting * d_.l0 * dt / d_.n0, cap = Real(0.05) * d_.l0;
+    const Real a = cfg_.remedies.shifting * d_.l0 * dt / d_.n0, cap = Real(0.05) * d_.l0;
     const Real near = Real(0.98) * d_.n0;
-    const bool cont = cfg_.pnd_continuity;
+    const bool cont = cfg_.remedies.pnd_continuity;
 #pragma omp parallel for default(none) firstprivate( \
     n, x, y, u, v, nc, gnx, gny, nd, dudx, shear, dvdy, kind, a, cap, near, cont) schedule(static)
     for (Index i = 0; i < n; ++i) {
@@ -919,7 +926,7 @@ void Simulation::init_continuity_pnd() {
     const std::int32_t* kind = store_.data(IntField::Kind);
     const Real* nsum = store_.data(RealField::N);
     for (Index i = 0; i < store_.size(); ++i) {
-        nc[i] = ncs[i] = (cfg_.pnd_walls && kind[i] == kWall) ? nsum[i] : Real(0);
+        nc[i] = ncs[i] = (cfg_.remedies.pnd_walls && kind[i] == kWall) ? nsum[i] : Real(0);
         if (kind[i] != kFluid) continue;
         const Real top = water_top(x[i], y[i]);
         nc[i] = ncs[i] =
@@ -929,28 +936,29 @@ void Simulation::init_continuity_pnd() {
 
 void Simulation::compute_pressure(const Real* xs, const Real* ys) {
     const Index n = store_.size();
-    kernels::equation_of_state(n, store_.data(RealField::N), store_.data(IntField::Kind), eos_,
-                               store_.data(RealField::P), store_.data(IntField::Surface),
-                               cfg_.pnd_continuity ? store_.data(RealField::NCs) : nullptr);
-    if (cfg_.bulk_viscosity > 0 && steps_ > 0) {
+    kernels::equation_of_state(
+        n, store_.data(RealField::N), store_.data(IntField::Kind), eos_, store_.data(RealField::P),
+        store_.data(IntField::Surface),
+        cfg_.remedies.pnd_continuity ? store_.data(RealField::NCs) : nullptr);
+    if (cfg_.remedies.bulk_viscosity > 0 && steps_ > 0) {
         // <div u>_i at r^n from u^n, computed in the predictor's pass (one step of lag).
-        const Real coef = cfg_.rho0 * cfg_.bulk_viscosity * d_.l0 * d_.c0;
+        const Real coef = cfg_.rho0 * cfg_.remedies.bulk_viscosity * d_.l0 * d_.c0;
         kernels::bulk_viscous_pressure(
             n, store_.data(IntField::Kind), store_.data(IntField::Surface),
             store_.data(RealField::DivU), coef,
             eos_.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity(),
             store_.data(RealField::P));
     }
-    if (cfg_.pressure_smoothing > 0 && steps_ > 0) {
+    if (cfg_.remedies.pressure_smoothing > 0 && steps_ > 0) {
         // At r* (xs, ys), with the cell list of the step; the result replaces p.
         Real* p = store_.data(RealField::P);
         Real* tmp = store_.data(RealField::PMin);  // scratch until the gradient pass
         kernels::pressure_smoothing(n, xs, ys, p, store_.data(RealField::KindR),
                                     store_.data(IntField::Surface), cells_.view(), w_,
-                                    cfg_.pressure_smoothing, cfg_.rho0 * cfg_.g, tmp);
+                                    cfg_.remedies.pressure_smoothing, cfg_.rho0 * cfg_.g, tmp);
         std::copy(tmp, tmp + n, p);
     }
-    if (cfg_.wall_pressure_fluid) {
+    if (cfg_.remedies.wall_pressure_fluid) {
         // The wall layer takes the fluid's pressure (remedies.wall_pressure = "fluid"), before
         // the dummies copy it. At r*, with the cell list of the step.
         Real* p = store_.data(RealField::P);
@@ -960,7 +968,7 @@ void Simulation::compute_pressure(const Real* xs, const Real* ys) {
             eos_.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity(), false, tmp);
         std::copy(tmp, tmp + n, p);
     }
-    if (cfg_.dummy_pressure == DummyPressure::Wall) dummy_pressure_from_walls(ys);
+    if (cfg_.walls.dummy_pressure == DummyPressure::Wall) dummy_pressure_from_walls(ys);
 }
 
 void Simulation::dummy_pressure_from_walls(const Real* ys) {
@@ -1011,7 +1019,7 @@ void Simulation::check_state() {
     const std::int32_t* id = store_.data(IntField::Id);
     const SceneInfo& s = d_.scene;
     const Real inv_n0 = 1 / d_.n0;
-    const bool cont = cfg_.pnd_continuity;
+    const bool cont = cfg_.remedies.pnd_continuity;
     const Real* nc = store_.data(RealField::NC);
 
     Real umax2 = 0, derr = 0;

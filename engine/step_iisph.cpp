@@ -34,7 +34,7 @@ void density_to_fields(Index n, const std::int32_t* kind, const Real* rho, Real 
 void Simulation::boundary_volumes(Real* vb) {
     const Implicit& im = *implicit_;
     const Index n = store_.size();
-    if (cfg_.iisph_lattice_volume) {
+    if (cfg_.iisph.lattice_volume) {
         // The walls here are several lattice layers that continue the fluid lattice, so each
         // boundary particle stands for the volume of a fluid particle, m / rho0: the initial
         // lattice then has rho = rho0 next to a wall and in a corner. Akinci's
@@ -63,7 +63,7 @@ void Simulation::init_iisph() {
     Real* rho = store_.data(RealField::Rho);
     boundary_volumes(vb);
     kernels::iisph::density(n, x, y, kr, vb, cells_.view(), im.spline, im.iisph, rho);
-    density_to_fields(n, kind, rho, cfg_.rho0, d_.n0, cfg_.beta, store_.data(RealField::N),
+    density_to_fields(n, kind, rho, cfg_.rho0, d_.n0, cfg_.mps.beta, store_.data(RealField::N),
                       store_.data(IntField::Surface));
     hydrostatic_guess();
 }
@@ -137,10 +137,10 @@ bool Simulation::step_iisph(Real dt, int attempt) {
                                                               cfg_.g, sx, sy);
             add_to_v_adv(dt);
         }
-        if (cfg_.iisph_xsph > 0) {
+        if (cfg_.iisph.xsph > 0) {
             // XSPH viscosity from u^n, a velocity change [m/s].
             kernels::iisph::xsph_velocity_change(n, x, y, u, v, kr, rho, cl, w, prm,
-                                                 cfg_.iisph_xsph, sx, sy);
+                                                 cfg_.iisph.xsph, sx, sy);
             add_to_v_adv(Real(1));
         }
         kernels::iisph::advection_terms(n, x, y, us, vs, kr, vb, rho, cl, w, prm, diix, diiy,
@@ -164,18 +164,18 @@ bool Simulation::step_iisph(Real dt, int attempt) {
     solver_.last_residual = st.avg_density_error;
     solver_.max_residual = std::max(solver_.max_residual, double(st.avg_density_error));
     solver_.not_converged += st.converged ? 0 : 1;
-    if (!st.converged && st.avg_density_error > 10 * cfg_.iisph_eta) {
+    if (!st.converged && st.avg_density_error > 10 * cfg_.iisph.eta) {
         // A step that ends at the cap with an error ten times the tolerance is not a slow
         // convergence but a diverging or stalled iteration (time step too large): redo it
         // with half the step (Simulation::step), or stop after iisph.retries halvings.
-        if (attempt < cfg_.iisph_retries) return false;
+        if (attempt < cfg_.iisph.retries) return false;
         std::ostringstream os;
         os << "IISPH pressure iteration stopped at iisph.max_iterations = "
-           << cfg_.iisph_max_iterations << " with an average density error of "
+           << cfg_.iisph.max_iterations << " with an average density error of "
            << 100 * st.avg_density_error
-           << " % (more than 10 x iisph.eta = " << 100 * cfg_.iisph_eta << " %)";
-        if (cfg_.iisph_retries > 0)
-            os << ", also with the time step halved " << cfg_.iisph_retries << " times (dt = " << dt
+           << " % (more than 10 x iisph.eta = " << 100 * cfg_.iisph.eta << " %)";
+        if (cfg_.iisph.retries > 0)
+            os << ", also with the time step halved " << cfg_.iisph.retries << " times (dt = " << dt
                << " s)";
         raise_failure("solver", -1, os.str(), "lower time.courant or raise iisph.max_iterations");
     }
@@ -205,7 +205,7 @@ bool Simulation::step_iisph(Real dt, int attempt) {
         }
     }
     // Diagnostics in the fields every method shares.
-    density_to_fields(n, kind, rho, cfg_.rho0, d_.n0, cfg_.beta, store_.data(RealField::N),
+    density_to_fields(n, kind, rho, cfg_.rho0, d_.n0, cfg_.mps.beta, store_.data(RealField::N),
                       store_.data(IntField::Surface));
     return true;
 }

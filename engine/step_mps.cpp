@@ -14,7 +14,7 @@
 namespace wcmps {
 
 void Simulation::step_mps(Real dt) {
-    if (cfg_.mps_cubic_weight)
+    if (cfg_.implicit_mps.cubic_weight)
         step_mps_with(dt, wdc_, wlc_);
     else
         step_mps_with(dt, wd_, wl_);
@@ -48,7 +48,7 @@ void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
     }
     // Free surface (method.md §3.1 step 2): fluid or wall-layer particles with n* < beta n0
     // take the Dirichlet condition p = 0; a wall particle with no water over it is one.
-    const Real n_surf = cfg_.beta * d_.n0;
+    const Real n_surf = cfg_.mps.beta * d_.n0;
 #pragma omp parallel for default(none) firstprivate(n, kind, nd, surf, n_surf) schedule(static)
     for (Index i = 0; i < n; ++i)
         surf[i] = (kind[i] != kDummy && nd[i] < n_surf) ? 1 : 0;
@@ -64,9 +64,10 @@ void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
     }
     poll("the Poisson assembly");
     PpeSolveOptions opt;
-    opt.incomplete_cholesky = cfg_.ppe_incomplete_cholesky;
-    const PpeSolveStats st = solve_ppe(im.system.matrix, im.system.rhs, im.solution,
-                                       cfg_.ppe_tolerance, cfg_.ppe_max_iterations, opt);
+    opt.incomplete_cholesky = cfg_.implicit_mps.incomplete_cholesky;
+    const PpeSolveStats st =
+        solve_ppe(im.system.matrix, im.system.rhs, im.solution, cfg_.implicit_mps.tolerance,
+                  cfg_.implicit_mps.max_iterations, opt);
     times_.ppe_setup += st.setup_seconds;
     times_.ppe_solve += st.solve_seconds;
     ++solver_.solves;
@@ -79,8 +80,9 @@ void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
     poll("the Poisson solve");
     if (!st.converged) {
         std::ostringstream os;
-        os << "pressure Poisson solve did not reach implicit_mps.tolerance = " << cfg_.ppe_tolerance
-           << " within implicit_mps.max_iterations = " << cfg_.ppe_max_iterations
+        os << "pressure Poisson solve did not reach implicit_mps.tolerance = "
+           << cfg_.implicit_mps.tolerance
+           << " within implicit_mps.max_iterations = " << cfg_.implicit_mps.max_iterations
            << " (relative residual " << st.residual << " after " << st.total_iterations
            << " iterations, " << st.attempts << " solver(s), " << im.system.rows() << " unknowns)";
         raise_failure("solver", -1, os.str(),
@@ -89,8 +91,8 @@ void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
     {
         ScopedTimer tm(times_.eos);
         // method.md §3.1 step 5: negative pressure clipped after the solve (mps.clip_negative).
-        kernels::ppe::scatter_solution(im.system, im.solution, n, kind, cfg_.clip_negative, p);
-        if (cfg_.dummy_pressure == DummyPressure::Wall) {
+        kernels::ppe::scatter_solution(im.system, im.solution, n, kind, cfg_.mps.clip_negative, p);
+        if (cfg_.walls.dummy_pressure == DummyPressure::Wall) {
             dummy_pressure_from_walls(ys);
         } else {
             // Dummies are not unknowns: "eos" has no meaning here, so both other choices give 0.
@@ -103,7 +105,7 @@ void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
     // ---- Step 4: corrector u^{n+1} = u* - dt grad p^{n+1} / rho0 (gradient with re 2.1 l0) ----
     Real disp2b = 0, shift2 = 0;
     gradient_and_corrector(dt, wd, Real(1), disp2b, shift2);
-    if (cfg_.collision) collide(dt, disp2b, shift2);
+    if (cfg_.mps.collision) collide(dt, disp2b, shift2);
 }
 
 }  // namespace wcmps

@@ -80,14 +80,14 @@ TEST(CaseLoader, MinimalCaseGetsTheDocumentedDefaults) {
     EXPECT_DOUBLE_EQ(c.rho0, 1000.0);
     EXPECT_DOUBLE_EQ(c.nu, 1e-6);
     EXPECT_DOUBLE_EQ(c.g, 9.81);
-    EXPECT_DOUBLE_EQ(c.re_over_l0, 4.0);
-    EXPECT_DOUBLE_EQ(c.beta, 0.97);
+    EXPECT_DOUBLE_EQ(c.mps.re, 4.0);
+    EXPECT_DOUBLE_EQ(c.mps.beta, 0.97);
     EXPECT_DOUBLE_EQ(c.courant, 0.2);
-    EXPECT_DOUBLE_EQ(c.theta, 1.0);
-    EXPECT_DOUBLE_EQ(c.cs, 0.15);
-    EXPECT_EQ(c.gradient, kernels::GradientForm::CmpsI);
+    EXPECT_DOUBLE_EQ(c.mps.theta, 1.0);
+    EXPECT_DOUBLE_EQ(c.sps.cs, 0.15);
+    EXPECT_EQ(c.mps.gradient, kernels::GradientForm::CmpsI);
     EXPECT_FALSE(c.sound_speed.has_value());
-    EXPECT_TRUE(c.collision);
+    EXPECT_TRUE(c.mps.collision);
     ASSERT_EQ(c.water.size(), 1u);
     EXPECT_DOUBLE_EQ(c.water[0].y_min, 0.0);
     // The resolved TOML names every key with its value.
@@ -99,62 +99,62 @@ TEST(CaseLoader, WallsPndDiffusionFollowsTheFluidsUnlessSet) {
     const std::vector<std::string> on{"remedies.pnd=continuity", "remedies.pnd_walls=true",
                                       "remedies.pnd_diffusion=0.6"};
     const CaseConfig a = load(kMinimal, on);
-    EXPECT_DOUBLE_EQ(a.pnd_diffusion, 0.6);
-    EXPECT_DOUBLE_EQ(a.pnd_diffusion_walls, 0.6);
+    EXPECT_DOUBLE_EQ(a.remedies.pnd_diffusion, 0.6);
+    EXPECT_DOUBLE_EQ(a.remedies.pnd_diffusion_walls, 0.6);
     auto keys = on;
     keys.push_back("remedies.pnd_diffusion_walls=1.5");
     const CaseConfig b = load(kMinimal, keys);
-    EXPECT_DOUBLE_EQ(b.pnd_diffusion, 0.6);
-    EXPECT_DOUBLE_EQ(b.pnd_diffusion_walls, 1.5);
+    EXPECT_DOUBLE_EQ(b.remedies.pnd_diffusion, 0.6);
+    EXPECT_DOUBLE_EQ(b.remedies.pnd_diffusion_walls, 1.5);
 }
 
-// remedies.preset = "quiet" fills the remedy keys the case leaves unset (docs/oscillations.md, "The quiet
-// preset"), a key that is set wins, and the implicit solvers get none of them.
+// remedies.preset = "quiet" fills the remedy keys the case leaves unset (docs/oscillations.md, "The
+// quiet preset"), a key that is set wins, and the implicit solvers get none of them.
 TEST(CaseLoader, QuietPresetFillsTheUnsetRemedyKeys) {
     using GF = kernels::GradientForm;
     const CaseConfig none = load(kMinimal);
-    EXPECT_FALSE(none.pnd_continuity);
-    EXPECT_EQ(none.gradient, GF::CmpsI);
+    EXPECT_FALSE(none.remedies.pnd_continuity);
+    EXPECT_EQ(none.mps.gradient, GF::CmpsI);
 
     const CaseConfig q = load(kMinimal, {"remedies.preset=quiet"});
-    EXPECT_TRUE(q.pnd_continuity);
-    EXPECT_TRUE(q.pnd_kernel_rate);
-    EXPECT_TRUE(q.pnd_walls);
-    EXPECT_DOUBLE_EQ(q.pnd_diffusion, 0.6);
-    EXPECT_DOUBLE_EQ(q.pnd_diffusion_walls, 1.0);
-    EXPECT_DOUBLE_EQ(q.shifting, 2.0);
-    EXPECT_TRUE(q.corrected_gradient);
-    EXPECT_DOUBLE_EQ(q.corrected_gradient_det_min, 0.9);
-    EXPECT_EQ(q.gradient, GF::Symmetric);
+    EXPECT_TRUE(q.remedies.pnd_continuity);
+    EXPECT_TRUE(q.remedies.pnd_kernel_rate);
+    EXPECT_TRUE(q.remedies.pnd_walls);
+    EXPECT_DOUBLE_EQ(q.remedies.pnd_diffusion, 0.6);
+    EXPECT_DOUBLE_EQ(q.remedies.pnd_diffusion_walls, 1.0);
+    EXPECT_DOUBLE_EQ(q.remedies.shifting, 2.0);
+    EXPECT_TRUE(q.remedies.corrected_gradient);
+    EXPECT_DOUBLE_EQ(q.remedies.corrected_gradient_det_min, 0.9);
+    EXPECT_EQ(q.mps.gradient, GF::Symmetric);
     // The resolved case lists the filled values, so that the run's case.toml reproduces it.
     EXPECT_NE(q.toml_text.find("corrected_gradient_det_min = 0.9"), std::string::npos);
 
     // A key that is set wins, in the file or by --set.
     const CaseConfig s = load(kMinimal + "[remedies]\nshifting = 1.0\n",
                               {"remedies.preset=quiet", "mps.gradient=cmps_i"});
-    EXPECT_DOUBLE_EQ(s.shifting, 1.0);
-    EXPECT_EQ(s.gradient, GF::CmpsI);
-    EXPECT_TRUE(s.corrected_gradient);
+    EXPECT_DOUBLE_EQ(s.remedies.shifting, 1.0);
+    EXPECT_EQ(s.mps.gradient, GF::CmpsI);
+    EXPECT_TRUE(s.remedies.corrected_gradient);
 
     // The summation PND chosen over the preset's: no walls' continuity PND (which would need
     // it), the rest of the preset stays.
     const CaseConfig sum = load(kMinimal, {"remedies.preset=quiet", "remedies.pnd=summation"});
-    EXPECT_FALSE(sum.pnd_continuity);
-    EXPECT_FALSE(sum.pnd_walls);
-    EXPECT_TRUE(sum.corrected_gradient);
+    EXPECT_FALSE(sum.remedies.pnd_continuity);
+    EXPECT_FALSE(sum.remedies.pnd_walls);
+    EXPECT_TRUE(sum.remedies.corrected_gradient);
     // The same with the wall pressure read from the fluid, which replaces the walls' PND.
     const CaseConfig wf = load(kMinimal, {"remedies.preset=quiet", "remedies.wall_pressure=fluid"});
-    EXPECT_TRUE(wf.pnd_continuity);
-    EXPECT_FALSE(wf.pnd_walls);
-    EXPECT_TRUE(wf.wall_pressure_fluid);
+    EXPECT_TRUE(wf.remedies.pnd_continuity);
+    EXPECT_FALSE(wf.remedies.pnd_walls);
+    EXPECT_TRUE(wf.remedies.wall_pressure_fluid);
 
     // The implicit solvers: nothing to cure, nothing filled (no "applies to wcmps only").
     for (const char* m : {"solver.method=mps", "solver.method=iisph"}) {
         const CaseConfig i = load(kMinimal, {"remedies.preset=quiet", m});
-        EXPECT_FALSE(i.pnd_continuity) << m;
-        EXPECT_FALSE(i.corrected_gradient) << m;
-        EXPECT_DOUBLE_EQ(i.shifting, 0.0) << m;
-        EXPECT_EQ(i.gradient, GF::CmpsI) << m;
+        EXPECT_FALSE(i.remedies.pnd_continuity) << m;
+        EXPECT_FALSE(i.remedies.corrected_gradient) << m;
+        EXPECT_DOUBLE_EQ(i.remedies.shifting, 0.0) << m;
+        EXPECT_EQ(i.mps.gradient, GF::CmpsI) << m;
     }
     EXPECT_NE(error_of(kMinimal, {"remedies.preset=loud"}).find("remedies.preset"),
               std::string::npos);
@@ -180,8 +180,8 @@ TEST(CaseLoader, SetOverridesUseTheSchemaKeyNames) {
     EXPECT_DOUBLE_EQ(c.spacing, 0.02);
     ASSERT_TRUE(c.sound_speed);
     EXPECT_DOUBLE_EQ(*c.sound_speed, 25.0);
-    EXPECT_EQ(c.gradient, kernels::GradientForm::Cmps);
-    EXPECT_FALSE(c.sps);
+    EXPECT_EQ(c.mps.gradient, kernels::GradientForm::Cmps);
+    EXPECT_FALSE(c.sps.enabled);
     ASSERT_EQ(c.probes.size(), 1u);
     EXPECT_DOUBLE_EQ(c.probes[0].x, 0.5);
 }
@@ -555,8 +555,8 @@ TEST(CaseLoader, OtherSolversKeysAreKeptNotRefused) {
     const std::string tuned = kMinimal + "[implicit_mps]\nsource = \"hs\"\n[iisph]\neta = 1e-3\n";
     for (const char* m : {"wcmps", "mps", "iisph"}) {
         const CaseConfig c = load(tuned, {std::string("solver.method=") + m});
-        EXPECT_EQ(c.ppe_source, PpeSource::Hs) << m;
-        EXPECT_DOUBLE_EQ(c.iisph_eta, 1e-3) << m;
+        EXPECT_EQ(c.implicit_mps.source, PpeSource::Hs) << m;
+        EXPECT_DOUBLE_EQ(c.iisph.eta, 1e-3) << m;
     }
 }
 

@@ -72,7 +72,7 @@ StillTankSensors run_still_tank(Real l0, Real t_end) {
                 }
     Simulation sim(c);
     const ProbeSet set(c, sim.derived().scene);
-    const Real L = sim.derived().scene.length, re = c.re_over_l0 * l0, rg = c.rho0 * c.g;
+    const Real L = sim.derived().scene.length, re = c.mps.re * l0, rg = c.rho0 * c.g;
     const std::size_t np = exact.size();
     std::vector<std::vector<Real>> batch_sum(np), batch_n(np);
     std::map<int, std::pair<Real, long>> rows, wall_rows;
@@ -254,7 +254,7 @@ TEST(ProbesPhysics, ZhouSensorReadsTheOldSeriesOnTheOldFaceWithinTheStillTankTol
     ASSERT_NE(col4, cols.end());
     const auto k = static_cast<std::size_t>(col - cols.begin()) - 1;  // values omit t_s
     const auto k4 = static_cast<std::size_t>(col4 - cols.begin()) - 1;
-    const Real l0 = c.spacing, L = sim.derived().scene.length, re = c.re_over_l0 * l0;
+    const Real l0 = c.spacing, L = sim.derived().scene.length, re = c.mps.re * l0;
     // The face the old sensor actually covered: the wall-layer centres (j + 1/2) l0 within
     // |y_j - 0.16| <= 0.045 m (as probe_wall_layer_mean selects them), each standing for l0 of
     // wall. At l0 = 0.01 m the rounding of |0.205 - 0.16| <= 0.045 leaves the top one out: 9
