@@ -19,8 +19,12 @@ add_library(wcmps_engine
   validation.cpp
   oscillation.cpp
   ppe_solver.cpp
-  step_mps.cpp
-  step_iisph.cpp
+  step_state.cpp
+  solvers/solver.cpp
+  solvers/stages.cpp
+  solvers/wcmps.cpp
+  solvers/implicit_mps.cpp
+  solvers/iisph.cpp
   io/snapshot_writer.cpp
   io/checkpoint.cpp
 )

@@ -7,6 +7,7 @@ add_library(wcmps_kernels
   collision.cpp
   ppe.cpp
   iisph.cpp
+  integrate.cpp
   detail/neighbor_blocks.cpp
 )
 target_include_directories(wcmps_kernels PUBLIC ${PROJECT_SOURCE_DIR})

@@ -426,4 +426,43 @@ void boundary_pressure(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_
     wall_pressure_from_fluid(n, x, y, p, kind, cells, w, prm.rho0 * g, Real(0), true, p_out);
 }
 
+void density_to_fields(Index n, const std::int32_t* kind, const Real* rho, Real rho0, Real n0,
+                       Real beta, Real* nd, std::int32_t* surf) {
+#pragma omp parallel for default(none) firstprivate(n, kind, rho, rho0, n0, beta, nd, surf) \
+    schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const bool fluid = kind[i] == kFluid;
+        nd[i] = fluid ? n0 * rho[i] / rho0 : n0;
+        surf[i] = (fluid && rho[i] < beta * rho0) ? 1 : 0;
+    }
+}
+
+void add_to_fluid_velocity(Index n, const std::int32_t* kind, const Real* sx, const Real* sy,
+                           Real f, Real* usw, Real* vsw) {
+#pragma omp parallel for default(none) firstprivate(n, kind, sx, sy, usw, vsw, f) schedule(static)
+    for (Index i = 0; i < n; ++i)
+        if (kind[i] == kFluid) {
+            usw[i] += f * sx[i];
+            vsw[i] += f * sy[i];
+        }
+}
+
+void symplectic_euler(Index n, const std::int32_t* kind, Real* x, Real* y, Real* u, Real* v,
+                      const Real* xs, const Real* ys, const Real* us, const Real* vs,
+                      const Real* axp, const Real* ayp, Real dt) {
+#pragma omp parallel for default(none) \
+    firstprivate(n, x, y, u, v, xs, ys, us, vs, kind, axp, ayp, dt) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] == kFluid) {
+            u[i] = us[i] + dt * axp[i];
+            v[i] = vs[i] + dt * ayp[i];
+            x[i] += dt * u[i];
+            y[i] += dt * v[i];
+        } else {
+            x[i] = xs[i];
+            y[i] = ys[i];
+        }
+    }
+}
+
 }  // namespace wcmps::kernels::iisph

@@ -74,8 +74,9 @@ struct Params {
     /// Stop measure of the Jacobi iteration: true, the mean of |err_i| over the particles with
     /// p > 0; false, the signed mean of err_i (Ihmsen et al. 2014). With the signed mean the
     /// expanding particles next to the surface (p > 0, err < 0) cancel the compressed rows over
-    /// the floor: in a still tank (docs/notebook/2026-12-13-comparators.md) the test passed after 2 iterations with
-    /// the bottom pressure at 5-25 % of hydrostatic, and the tank sloshed at up to 2.6 m/s.
+    /// the floor: in a still tank (docs/notebook/2026-12-13-comparators.md) the test passed after 2
+    /// iterations with the bottom pressure at 5-25 % of hydrostatic, and the tank sloshed at up
+    /// to 2.6 m/s.
     bool absolute_error = true;
 };
 
@@ -214,5 +215,21 @@ void xsph_velocity_change(Index n, const Real* x, const Real* y, const Real* u, 
 void boundary_pressure(Index n, const Real* x, const Real* y, const Real* kind,
                        const CellListView& cells, const CubicSpline2D& w, const Params& prm, Real g,
                        const Real* p, Real* p_out);
+
+/// Number density and free-surface flag from the SPH density, so that the checks, the snapshots
+/// and the statistics read the same fields for every method: n = n0 rho / rho0 for the fluid
+/// (n0 elsewhere), surface where rho < beta rho0.
+void density_to_fields(Index n, const std::int32_t* kind, const Real* rho, Real rho0, Real n0,
+                       Real beta, Real* nd, std::int32_t* surf);
+
+/// (u, v) += f (ax, ay) on the fluid: a non-pressure term added to the advected velocity.
+void add_to_fluid_velocity(Index n, const std::int32_t* kind, const Real* ax, const Real* ay,
+                           Real f, Real* u, Real* v);
+
+/// Symplectic Euler (method.md §5 step 10): u = v_adv + dt a_p, r += dt u for the fluid;
+/// boundary particles move to their prescribed r*.
+void symplectic_euler(Index n, const std::int32_t* kind, Real* x, Real* y, Real* u, Real* v,
+                      const Real* xs, const Real* ys, const Real* us, const Real* vs,
+                      const Real* axp, const Real* ayp, Real dt);
 
 }  // namespace wcmps::kernels::iisph
