@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace wcmps::kernels {
 
@@ -34,7 +35,9 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
     // within reach = l0 by default). The boxes cost an O(n) pass (0.35 ns per particle), which
     // a few flagged targets (a real step) would not repay: then the plain loop.
     const bool culled = static_cast<long long>(count_i) * 64 >= static_cast<long long>(n);
-    const detail::BlockBoxes* bbp = culled ? &detail::block_boxes(x, y, n) : nullptr;
+    std::optional<detail::CulledPass> pass;
+    if (culled) pass.emplace(x, y, n);
+    detail::CulledPass* bbp = culled ? &*pass : nullptr;
     // The pair count is summed per thread and added atomically: a reduction clause on the
     // parallel loop keeps GCC 12 from vectorising the inner block loop.
 #pragma omp parallel default(none)                                                              \

@@ -57,7 +57,8 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
     constexpr bool kRate = kExtra == MomentsExtra::Rate;
     const Real* WCMPS_RESTRICT u = out.u;
     const Real* WCMPS_RESTRICT v = out.v;
-    const detail::BlockBoxes* bbp = &detail::block_boxes(x, y, n);
+    detail::CulledPass pass(x, y, n);
+    detail::CulledPass* bbp = &pass;
 #pragma omp parallel for default(none) \
     firstprivate(n, x, y, kind, cells, w, n_out, out, u, v, bbp) schedule(static)
     for (Index i = 0; i < n; ++i) {
@@ -190,7 +191,8 @@ void renormalised_gradient(Index n, const Real* WCMPS_RESTRICT x, const Real* WC
                            const CellListView& cells, const Weight& w, Real max_kind, Real n0,
                            Real* WCMPS_RESTRICT gx, Real* WCMPS_RESTRICT gy) {
     const Real tiny = w.tiny_r2(), inv_n0 = 1 / n0;
-    const detail::BlockBoxes* bbp = &detail::block_boxes(x, y, n);
+    detail::CulledPass pass(x, y, n);
+    detail::CulledPass* bbp = &pass;
 #pragma omp parallel for default(none) \
     firstprivate(n, x, y, kind, f, cells, w, max_kind, inv_n0, gx, gy, tiny, bbp) schedule(static)
     for (Index i = 0; i < n; ++i) {

@@ -222,7 +222,8 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
             q[i] = p[i] / nd[i];
     }
     // Blocks beyond re add nothing: w = 0, the minimum and the flag test r2 < re^2 themselves.
-    const detail::BlockBoxes* bbp = &detail::block_boxes(x, y, n);
+    detail::CulledPass pass(x, y, n);
+    detail::CulledPass* bbp = &pass;
 #pragma omp parallel for default(none)                                                           \
     firstprivate(n, x, y, p, h_in, nd, kind, cells, w, coef, gx, gy, tiny, min_re2, kInf, near2, \
                  h_out, near_flag, q, bbp) schedule(static)

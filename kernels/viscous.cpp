@@ -32,7 +32,8 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
     // Largest kind that takes part in the diffusion and in grad nu_t (fluid 0, wall 1, dummy 2).
     const Real kdiff = out.diffusion_walls ? Real(kWall) : Real(kFluid);
     const Real knut = out.nut_fluid_only ? Real(kFluid) : Real(kDummy);
-    const detail::BlockBoxes* bbp = &detail::block_boxes(x, y, n);
+    detail::CulledPass pass(x, y, n);
+    detail::CulledPass* bbp = &pass;
 #pragma omp parallel for default(none)                                                             \
     firstprivate(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, tiny, lgx, lgy, nut, kr, \
                  nc, hc, ca, kdiff, knut, bbp) schedule(static)

@@ -59,7 +59,7 @@ static void BM_CandidateBlocks(benchmark::State& state) {
     // within re, and the share that the bounding-box test keeps.
     Block& b = block(state);
     const CellListView v = b.cells.view();
-    const kernels::detail::BlockBoxes& bb = kernels::detail::block_boxes(b.x(), b.y(), b.size());
+    kernels::detail::CulledPass bb(b.x(), b.y(), b.size());
     double blocks = 0, empty = 0, kept = 0, candidates = 0, within = 0;
     for (Index i = 0; i < b.size(); ++i) {
         const Real xi = b.x()[i], yi = b.y()[i];

@@ -1,13 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/detail/neighbor_blocks.hpp"
 
-#include <atomic>
+#include <omp.h>
 
 namespace wcmps::kernels::detail {
-
-namespace {
-std::atomic<std::uint64_t> g_generation{0};
-}  // namespace
 
 // GCC 12's AVX-512 reduce intrinsics start from _mm512_undefined_pd (a false
 // maybe-uninitialized warning at every use).
@@ -17,7 +13,6 @@ void BlockBoxes::build(const Real* x, const Real* y, Index n) {
     const Index nb = (n + kLanes - 1) / kLanes;
     const auto sz = static_cast<std::size_t>(nb);
     x0.resize(sz), x1.resize(sz), y0.resize(sz), y1.resize(sz);
-    generation = ++g_generation;
     Real* WCMPS_RESTRICT a = x0.data();
     Real* WCMPS_RESTRICT b = x1.data();
     Real* WCMPS_RESTRICT c = y0.data();
@@ -53,7 +48,6 @@ void BlockBoxes::build(const Real* x, const Real* y, Index n) {
 #pragma GCC diagnostic pop
 
 void StencilBlocks::load(const CellListView& cells, const BlockBoxes& bb, Index c) {
-    generation = bb.generation;
     cell = c;
     tail_begin = tail_end = 0;
     const std::span<const IndexRange> st = cells.cell_stencil(c);
@@ -102,10 +96,13 @@ void StencilBlocks::load(const CellListView& cells, const BlockBoxes& bb, Index 
     nblocks = static_cast<int>(m);
 }
 
-const BlockBoxes& block_boxes(const Real* x, const Real* y, Index n) {
-    static thread_local BlockBoxes boxes;
-    boxes.build(x, y, n);
-    return boxes;
+CulledPass::CulledPass(const Real* x, const Real* y, Index n)
+    : blocks_(static_cast<std::size_t>(omp_get_max_threads())) {
+    boxes_.build(x, y, n);
+}
+
+StencilBlocks& CulledPass::blocks_of_this_thread() {
+    return blocks_[static_cast<std::size_t>(omp_get_thread_num())];
 }
 
 }  // namespace wcmps::kernels::detail

@@ -55,20 +55,13 @@ inline __attribute__((always_inline)) void for_each_candidate(const CellListView
 /// for for_each_candidate_culled.
 struct BlockBoxes {
     std::vector<Real> x0, x1, y0, y1;
-    std::uint64_t generation = 0;  ///< unique per build (the stencil caches key on it)
     void build(const Real* x, const Real* y, Index n);
 };
-
-/// The boxes of x, y (n particles) in a scratch of the calling thread, rebuilt at every call:
-/// a kernel computes them from the very positions it is given (an O(n) pass, under 1 % of a
-/// neighbour pass: 35 us at 10^5 particles on 1 thread), so they can never be stale.
-const BlockBoxes& block_boxes(const Real* x, const Real* y, Index n);
 
 /// The whole blocks of one cell's stencil with their boxes packed contiguously, and the
 /// leftovers at the array end: shared by the targets of that cell (they are consecutive in
 /// the sorted order), one per thread.
-struct StencilBlocks {
-    std::uint64_t generation = 0;
+struct alignas(64) StencilBlocks {
     Index cell = -1;
     int nblocks = 0;
     std::vector<Index> block;            ///< first particle of each whole block, ascending
@@ -76,6 +69,23 @@ struct StencilBlocks {
     std::vector<Index> kept;             ///< scratch: the kept blocks of one target
     Index tail_begin = 0, tail_end = 0;  ///< leftover candidates (end of the arrays)
     void load(const CellListView& cells, const BlockBoxes& bb, Index c);
+};
+
+/// The scratch of one culled neighbour pass, made by the kernel for that call (kernels keep
+/// nothing between calls): the block boxes of the very positions the pass is given (an O(n)
+/// pass, under 1 % of a neighbour pass: 35 us at 10^5 particles on 1 thread), so they can never
+/// be stale, and one StencilBlocks per OpenMP thread.
+class CulledPass {
+  public:
+    CulledPass(const Real* x, const Real* y, Index n);
+    const BlockBoxes& boxes() const { return boxes_; }
+    /// The StencilBlocks of the calling thread (omp_get_thread_num(); 0 outside a parallel
+    /// region).
+    StencilBlocks& blocks_of_this_thread();
+
+  private:
+    BlockBoxes boxes_;
+    std::vector<StencilBlocks> blocks_;
 };
 
 /// As for_each_candidate, but the body runs only for the blocks whose bounding box comes
@@ -95,12 +105,12 @@ struct StencilBlocks {
 /// every block (the unordered compare), so its sums stay NaN.
 template <class Body>
 inline __attribute__((always_inline)) void for_each_candidate_culled(const CellListView& cells,
-                                                                     const BlockBoxes& bb, Index i,
+                                                                     CulledPass& pass, Index i,
                                                                      Real xi, Real yi, Real reach2,
                                                                      Body&& body) {
-    static thread_local StencilBlocks sb;
+    StencilBlocks& sb = pass.blocks_of_this_thread();
     const Index c = cells.cell_of[i];
-    if (c != sb.cell || sb.generation != bb.generation) sb.load(cells, bb, c);
+    if (c != sb.cell) sb.load(cells, pass.boxes(), c);
     const Real* WCMPS_RESTRICT bx0 = sb.x0.data();
     const Real* WCMPS_RESTRICT bx1 = sb.x1.data();
     const Real* WCMPS_RESTRICT by0 = sb.y0.data();

@@ -44,7 +44,7 @@ struct Sums {
 };
 
 template <bool kCulled>
-Sums sum_of(const Cloud& cl, const BlockBoxes& bb, Index i, Real xi, Real yi) {
+Sums sum_of(const Cloud& cl, CulledPass& bb, Index i, Real xi, Real yi) {
     const Real* x = cl.x();
     const Real* y = cl.y();
     const Real r2max = cl.reach * cl.reach;
@@ -70,7 +70,7 @@ TEST(NeighborBlocks, CulledLoopGivesTheSameNeighboursAndBitIdenticalSums) {
     const Cloud cl(20003, 3000);
     const Index n = cl.store.size();
     ASSERT_NE(n % kLanes, 0);
-    const BlockBoxes& bb = block_boxes(cl.x(), cl.y(), n);
+    CulledPass bb(cl.x(), cl.y(), n);
     int max_count = 0;
     for (Index i = 0; i < n; ++i) {
         const Sums a = sum_of<false>(cl, bb, i, cl.x()[i], cl.y()[i]);
@@ -87,7 +87,7 @@ TEST(NeighborBlocks, CulledLoopGivesTheSameNeighboursAndBitIdenticalSums) {
 TEST(NeighborBlocks, BruteForceNeighbourCountMatches) {
     const Cloud cl(3001, 0);
     const Index n = cl.store.size();
-    const BlockBoxes& bb = block_boxes(cl.x(), cl.y(), n);
+    CulledPass bb(cl.x(), cl.y(), n);
     for (Index i = 0; i < n; i += 7) {
         int brute = 0;
         for (Index j = 0; j < n; ++j) {
@@ -103,7 +103,7 @@ TEST(NeighborBlocks, NanTargetKeepsEveryBlockAndNanBoxesAreKept) {
     const Index n = cl.store.size();
     const Real nan = std::numeric_limits<Real>::quiet_NaN();
     // A NaN target visits every candidate: a sum with a NaN term per candidate stays NaN.
-    const BlockBoxes& bb = block_boxes(cl.x(), cl.y(), n);
+    CulledPass bb(cl.x(), cl.y(), n);
     Acc acc;
     int visited = 0, candidates = 0;
     for (const IndexRange r : cl.cells.view().stencil(100))
@@ -116,24 +116,24 @@ TEST(NeighborBlocks, NanTargetKeepsEveryBlockAndNanBoxesAreKept) {
     // A particle with a NaN coordinate makes its block's box NaN: every target keeps it.
     Real* x = cl.store.data(RealField::X);
     x[37] = nan;
-    const BlockBoxes& bb2 = block_boxes(cl.x(), cl.y(), n);
+    CulledPass bb2(cl.x(), cl.y(), n);
     const std::size_t k = 37 / kLanes;
-    EXPECT_TRUE(std::isnan(bb2.x0[k]) && std::isnan(bb2.x1[k]) && std::isnan(bb2.y0[k]) &&
-                std::isnan(bb2.y1[k]));
-    EXPECT_FALSE(std::isnan(bb2.x0[k + 1]));
+    EXPECT_TRUE(std::isnan(bb2.boxes().x0[k]) && std::isnan(bb2.boxes().x1[k]) &&
+                std::isnan(bb2.boxes().y0[k]) && std::isnan(bb2.boxes().y1[k]));
+    EXPECT_FALSE(std::isnan(bb2.boxes().x0[k + 1]));
 }
 
 TEST(NeighborBlocks, BoxesBoundTheirBlocks) {
     const Cloud cl(1003, 0);
     const Index n = cl.store.size();
-    const BlockBoxes& bb = block_boxes(cl.x(), cl.y(), n);
-    ASSERT_EQ(bb.x0.size(), static_cast<std::size_t>((n + kLanes - 1) / kLanes));
+    CulledPass bb(cl.x(), cl.y(), n);
+    ASSERT_EQ(bb.boxes().x0.size(), static_cast<std::size_t>((n + kLanes - 1) / kLanes));
     for (Index j = 0; j < n; ++j) {
         const std::size_t k = static_cast<std::size_t>(j / kLanes);
-        EXPECT_LE(bb.x0[k], cl.x()[j]);
-        EXPECT_GE(bb.x1[k], cl.x()[j]);
-        EXPECT_LE(bb.y0[k], cl.y()[j]);
-        EXPECT_GE(bb.y1[k], cl.y()[j]);
+        EXPECT_LE(bb.boxes().x0[k], cl.x()[j]);
+        EXPECT_GE(bb.boxes().x1[k], cl.x()[j]);
+        EXPECT_LE(bb.boxes().y0[k], cl.y()[j]);
+        EXPECT_GE(bb.boxes().y1[k], cl.y()[j]);
     }
 }
 
