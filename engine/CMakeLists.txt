@@ -5,6 +5,7 @@ add_library(wcmps_engine
   case_schema.cpp
   case_loader.cpp
   scene.cpp
+  dam_break_front.cpp
   simulation.cpp
   probes.cpp
   run.cpp
@@ -23,6 +24,8 @@ add_library(wcmps_engine
   step_iisph.cpp
   io/snapshot_writer.cpp
   io/checkpoint.cpp
+  io/series_csv.cpp
+  io/atomic_file.cpp
 )
 add_library(wcmps::engine ALIAS wcmps_engine)
 target_include_directories(wcmps_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -2,7 +2,7 @@
 #include "engine/case_loader.hpp"
 
 #include "engine/case_schema.hpp"
-#include "engine/validation.hpp"
+#include "engine/io/series_csv.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"
 

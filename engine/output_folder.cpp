@@ -3,7 +3,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cerrno>
 #include <cstdlib>
 #include <fstream>
 #include <pwd.h>
@@ -133,25 +132,6 @@ fs::path unused(const fs::path& base) {
 }
 
 }  // namespace
-
-void throw_output_error(const std::string& message, const std::error_code& ec) {
-    throw OutputError(message + ": " + ec.message());
-}
-
-void write_file_atomic(const fs::path& path, const std::string& text) {
-    const fs::path tmp = path.string() + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << text;
-        out.flush();
-        if (!out)
-            throw_output_error("cannot write " + tmp.string(),
-                               std::error_code(errno, std::generic_category()));
-    }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) throw_output_error("cannot rename " + tmp.string() + " to " + path.string(), ec);
-}
 
 void check_replaceable(const fs::path& dir, const std::string& what) {
     std::error_code ec;

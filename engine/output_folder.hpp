@@ -11,6 +11,8 @@
 /// working folder or one above it, the home folder) is refused before anything is touched.
 #pragma once
 
+#include "engine/io/atomic_file.hpp"
+
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -24,12 +26,6 @@ struct OutputRefused : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-/// A file or folder could not be written (exit status 4); the message names the path and the
-/// system error.
-struct OutputError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-
 /// Name of the marker file in every folder a run writes.
 inline constexpr const char* kOutputMarker = ".wcmps-output";
 
@@ -37,13 +33,6 @@ inline constexpr const char* kOutputMarker = ".wcmps-output";
 /// symbolic link, ...), or a non-empty folder without the marker, or holds an entry that a run
 /// does not write. `what` names the folder's role in the message ("the output folder").
 void check_replaceable(const std::filesystem::path& dir, const std::string& what);
-
-/// `message` + ": " + the system's text for `ec`, as an OutputError.
-[[noreturn]] void throw_output_error(const std::string& message, const std::error_code& ec);
-
-/// Writes `text` to `path` under a temporary name and renames it, so that a killed run never
-/// leaves a truncated file under the final name. Throws OutputError.
-void write_file_atomic(const std::filesystem::path& path, const std::string& text);
 
 class OutputFolder {
   public:

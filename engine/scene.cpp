@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/scene.hpp"
 
-#include "engine/shallow_water.hpp"
+#include "engine/dam_break_front.hpp"
 #include "engine/stop.hpp"
 
 #include <algorithm>
@@ -65,9 +65,9 @@ void channel(const CaseConfig& c, Real re, SceneInfo& s) {
     // bed. 20 % and 2 re of margin cover the non-hydrostatic start and the kernel support.
     s.length = c.tank.length;
     if (c.tank.truncate) {
-        const shallow_water::DamBreak dam(
-            s.water_height, std::min(s.downstream_depth, 0.999 * s.water_height), s.dam_x, c.g);
-        const Real speed = dam.front_speed();
+        const DamBreakFront front = dam_break_front(
+            s.water_height, std::min(s.downstream_depth, 0.999 * s.water_height), c.g);
+        const Real speed = front.speed;
         const Real reach = s.dam_x + 1.2 * speed * t_end + 2 * re;
         const Real cut = std::ceil(reach / l0) * l0;
         if (cut < c.tank.length) {
@@ -75,7 +75,7 @@ void channel(const CaseConfig& c, Real re, SceneInfo& s) {
             s.truncated = true;
             std::ostringstream os;
             os << "channel truncated from " << c.tank.length << " m to " << cut << " m: the "
-               << (dam.wet() ? "bore (Stoker" : "front (Ritter") << ", " << speed
+               << (front.wet ? "bore (Stoker" : "front (Ritter") << ", " << speed
                << " m/s, with 20 % margin) cannot pass x = " << reach << " m before t = " << t_end
                << " s";
             s.truncation_note = os.str();

@@ -1,31 +1,18 @@
 // SPDX-License-Identifier: MIT
 #include "engine/shallow_water.hpp"
 
+#include "engine/dam_break_front.hpp"
+
 #include <cmath>
-#include <stdexcept>
 
 namespace wcmps::shallow_water {
 
 DamBreak::DamBreak(double h0, double h1, double x0, double g)
     : h0_(h0), h1_(h1), x0_(x0), g_(g), c0_(std::sqrt(g * h0)) {
-    if (!(h0 > 0) || h1 < 0 || !(h1 < h0) || !(g > 0))
-        throw std::invalid_argument("DamBreak: need h0 > h1 >= 0 and g > 0");
-    if (h1 == 0) {
-        speed_ = 2 * c0_;
-        return;
-    }
-    // Bisection on h2 in (h1, h0): f(h2) = u2 + 2 sqrt(g h2) - 2 c0 rises from
-    // 2 sqrt(g h1) - 2 c0 < 0 at h2 = h1 to u2(h0) > 0 at h2 = h0.
-    double lo = h1, hi = h0;
-    for (int k = 0; k < 200; ++k) {
-        const double h2 = 0.5 * (lo + hi);
-        const double s = std::sqrt(g * h2 * (h2 + h1) / (2 * h1));
-        const double u2 = s * (1 - h1 / h2);
-        (u2 + 2 * std::sqrt(g * h2) - 2 * c0_ > 0 ? hi : lo) = h2;
-    }
-    h2_ = 0.5 * (lo + hi);
-    speed_ = std::sqrt(g * h2_ * (h2_ + h1) / (2 * h1));
-    u2_ = speed_ * (1 - h1 / h2_);
+    const DamBreakFront f = dam_break_front(h0, h1, g);  // throws on bad arguments
+    h2_ = f.h2;
+    u2_ = f.u2;
+    speed_ = f.speed;
 }
 
 State DamBreak::at(double x, double t) const {

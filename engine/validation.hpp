@@ -4,6 +4,7 @@
 /// analytic shallow-water solutions (engine/shallow_water.hpp), in SI units.
 #pragma once
 
+#include "engine/io/series_csv.hpp"
 #include "engine/probes.hpp"
 #include "engine/shallow_water.hpp"
 
@@ -11,16 +12,6 @@
 #include <vector>
 
 namespace wcmps::validation {
-
-/// A reference series in simulation time and SI units: t = t_csv * t_scale - origin,
-/// v = v_csv * value_scale. The file has a header line, then rows "time, value" (comma or blank
-/// separated; further columns ignored; blank lines skipped): at least two, time increasing
-/// strictly. Throws std::runtime_error naming the file (and the line) when it is missing or
-/// malformed; the case loader calls it for every reference a case names.
-struct Series {
-    std::vector<double> t, v;
-};
-Series read_reference(const std::string& path, double t_scale, double value_scale, double origin);
 
 /// Errors of a simulated series (uniformly sampled, t_sim[0] = 0) against a reference, on the
 /// reference points with 0 <= t <= t_max. The low-passed signal is the zero-phase 4th-order

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/io/snapshot_writer.hpp"
 
+#include "engine/io/atomic_file.hpp"
 #include "engine/io/hdf5_handle.hpp"
-#include "engine/output_folder.hpp"
 
 #include <hdf5.h>
 

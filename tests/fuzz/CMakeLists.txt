@@ -11,7 +11,7 @@ endif()
 find_package(tomlplusplus REQUIRED)
 get_filename_component(root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 add_executable(case_loader_fuzz case_loader_fuzz.cpp ${root}/engine/case_loader.cpp
-                                ${root}/engine/case_schema.cpp)
+                                ${root}/engine/case_schema.cpp ${root}/engine/io/series_csv.cpp)
 target_include_directories(case_loader_fuzz PRIVATE ${root})
 target_compile_options(case_loader_fuzz PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined
                                                 -fno-sanitize-recover=undefined -Wall -Wextra)
