@@ -14,7 +14,7 @@ function(wcmps_embed_case target case_name)
 endfunction()
 
 add_library(wcmps_app_common STATIC common/app_main.cpp)
-target_link_libraries(wcmps_app_common PUBLIC wcmps::engine CLI11::CLI11 PRIVATE wcmps_warnings)
+target_link_libraries(wcmps_app_common PUBLIC wcmps::driver CLI11::CLI11 PRIVATE wcmps_warnings)
 target_compile_definitions(wcmps_app_common PRIVATE
   WCMPS_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools" WCMPS_PYTHON="${WCMPS_PYTHON}")
 

@@ -1,4 +1,5 @@
-# Engine: data structures, case loading, scene, time loop, probes and output.
+# Engine: the simulation (data structures, case loading, scene, the time step, snapshots and
+# checkpoints in io/). It sees kernels/ and core/, never analysis/ or driver/ (ARCHITECTURE.md).
 add_library(wcmps_engine
   particle_store.cpp
   cell_list.cpp
@@ -7,18 +8,7 @@ add_library(wcmps_engine
   scene.cpp
   dam_break_front.cpp
   simulation.cpp
-  probes.cpp
-  run.cpp
-  run_report.cpp
-  restart.cpp
-  output_folder.cpp
-  probe_recorder.cpp
-  resources.cpp
   stop.cpp
-  signal.cpp
-  shallow_water.cpp
-  validation.cpp
-  oscillation.cpp
   ppe_solver.cpp
   step_mps.cpp
   step_iisph.cpp
@@ -32,3 +22,6 @@ target_include_directories(wcmps_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wcmps_engine
   PUBLIC wcmps_kernels wcmps_options tomlplusplus::tomlplusplus Eigen3::Eigen
   PRIVATE wcmps_warnings hdf5::hdf5 nlohmann_json::nlohmann_json)
+
+add_subdirectory(analysis)
+add_subdirectory(driver)

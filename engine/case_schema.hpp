@@ -30,7 +30,7 @@ struct KeySpec {
 
 std::span<const KeySpec> case_schema();
 
-/// Which probe kinds use a key `probes.<name>.<key>` (from engine/probes.cpp, run.cpp and
+/// Which probe kinds use a key `probes.<name>.<key>` (from engine/analysis/probes.cpp, run.cpp and
 /// tools/plot_run.py). The loader requires the key for the kinds in `required`, fills its
 /// schema default for those in `optional`, and refuses it, like an unknown key, for every other
 /// kind: a key that would have no effect is a mistake the user should hear of. The key table

@@ -1,4 +1,6 @@
-# GoogleTest suite; tests mirror the source tree (tests/engine/x_test.cpp tests engine/x.cpp).
+# GoogleTest suite; tests mirror the source tree (tests/engine/x_test.cpp tests engine/x.cpp,
+# tests/engine/analysis/x_test.cpp engine/analysis/x.cpp). Every test links the driver, which
+# brings the analysis, the engine and the kernels.
 # Labels: unit (fast, also under the sanitizers), physics (short simulations), app (runs the
 # executables), validation (long; not in the default suite).
 include(GoogleTest)
@@ -12,7 +14,7 @@ target_compile_definitions(wcmps_test_support INTERFACE
 function(wcmps_add_test unit label)
   string(REPLACE "/" "_" target "test_${unit}")
   add_executable(${target} ${unit}_test.cpp)
-  target_link_libraries(${target} PRIVATE wcmps::engine wcmps_test_support GTest::gtest_main
+  target_link_libraries(${target} PRIVATE wcmps::driver wcmps_test_support GTest::gtest_main
                                           wcmps_warnings hdf5::hdf5 nlohmann_json::nlohmann_json)
   # One OpenMP thread per test and ctest -j2: two tests fill the two cores. Two 2-thread tests
   # at once put four spinning OpenMP threads on two cores, and libgomp's busy-wait barriers then
@@ -32,16 +34,16 @@ wcmps_add_test(engine/particle_store unit)
 wcmps_add_test(engine/cell_list unit)
 wcmps_add_test(engine/case_loader unit)
 wcmps_add_test(engine/scene unit)
-wcmps_add_test(engine/probes unit)
+wcmps_add_test(engine/analysis/probes unit)
 wcmps_add_test(engine/io/snapshot_writer unit)
 wcmps_add_test(engine/io/checkpoint physics)
-wcmps_add_test(engine/output_folder unit)
-wcmps_add_test(engine/resources unit)
-wcmps_add_test(engine/run physics)
+wcmps_add_test(engine/driver/output_folder unit)
+wcmps_add_test(engine/driver/resources unit)
+wcmps_add_test(engine/driver/run physics)
 wcmps_add_test(engine/golden_runs physics)
-wcmps_add_test(engine/signal unit)
-wcmps_add_test(engine/shallow_water unit)
-wcmps_add_test(engine/oscillation unit)
+wcmps_add_test(engine/analysis/signal unit)
+wcmps_add_test(engine/analysis/shallow_water unit)
+wcmps_add_test(engine/analysis/oscillation unit)
 wcmps_add_test(engine/ppe_solver unit)
 wcmps_add_test(kernels/lattice unit)
 wcmps_add_test(kernels/number_density unit)
@@ -55,8 +57,8 @@ wcmps_add_test(kernels/detail/neighbor_blocks unit)
 wcmps_add_test(engine/simulation physics)
 wcmps_add_test(engine/methods physics)
 wcmps_add_test(engine/stability physics)
-wcmps_add_test(engine/oscillation_regression physics)
-wcmps_add_test(engine/probes_physics physics)
+wcmps_add_test(engine/analysis/oscillation_regression physics)
+wcmps_add_test(engine/analysis/probes_physics physics)
 
 # The apps, run as a user runs them (exit status, messages, outputs).
 wcmps_add_test(apps/dambreak_dry app)

@@ -3,11 +3,11 @@
 
 #include "engine/case_loader.hpp"
 #include "engine/case_schema.hpp"
+#include "engine/driver/output_folder.hpp"
+#include "engine/driver/resources.hpp"
+#include "engine/driver/run.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/snapshot_writer.hpp"
-#include "engine/output_folder.hpp"
-#include "engine/resources.hpp"
-#include "engine/run.hpp"
 #include "engine/simulation.hpp"
 
 #include <CLI/CLI.hpp>

@@ -2,9 +2,9 @@
 // apps/dambreak_dry as a user runs it: exit status, messages and outputs.
 #include "engine/case_loader.hpp"
 #include "engine/core/fields.hpp"
+#include "engine/driver/resources.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/snapshot_writer.hpp"
-#include "engine/resources.hpp"
 #include "tests/support/files.hpp"
 #include "tests/support/scratch.hpp"
 
@@ -528,7 +528,7 @@ TEST(DambreakDry, TheBannerStatesTheEstimatesAndWarnsOfMoreThreadsThanCores) {
 }
 
 TEST(DambreakDry, MemoryEstimateBoundsTheMeasuredPeak) {
-    // The banner's estimate (engine/resources.cpp) against the peak resident size of the run
+    // The banner's estimate (engine/driver/resources.cpp) against the peak resident size of the run
     // (getrusage of the child): never below it, at most 1.5 times it (measured 1.32 x at
     // 31,700 particles, where the process's own 32 MB weigh most; 1.03-1.27 x above 10^5).
     for (const std::string& sets :

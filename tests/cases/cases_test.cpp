@@ -4,7 +4,7 @@
 // fails), below a ceiling from the physics, stated with it. The full resolutions and the report:
 // tools/run_validation.sh (ctest label `validation`).
 #include "engine/case_loader.hpp"
-#include "engine/run.hpp"
+#include "engine/driver/run.hpp"
 #include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
@@ -92,10 +92,10 @@ TEST(Zhou1999, CoarseGaugesAndWallPressure) {
 // with c0 + 0, 1e-4 ... 5e-4 m/s (other rounding) measured: surface 0.0153 (0.0148-0.0156) m
 // and 0.0122 (0.0119-0.0124) m at 0.5 and 1 s; velocity 0.168 (0.165-0.170) m/s at 0.5 s (a
 // 0.25 m column of 13 layers: the first 0.5 s are far from shallow water, cases/larocque_2013
-// cases/larocque_2013/README.md, "Why the velocity departs from Ritter") and 0.054 (0.040-0.077) m/s at 1 s, where
-// the profile has 3-5 layers and scatters. Plain WC-MPS (remedies.preset = none) in the same
-// six: 0.0165 / 0.0125 m, 0.127 / 0.094 (0.080-0.113) m/s. Ceiling for the surface: 0.1 H. The
-// bounds are those set for plain (1.5x its errors), which the preset's runs keep with margin
+// cases/larocque_2013/README.md, "Why the velocity departs from Ritter") and 0.054 (0.040-0.077)
+// m/s at 1 s, where the profile has 3-5 layers and scatters. Plain WC-MPS (remedies.preset = none)
+// in the same six: 0.0165 / 0.0125 m, 0.127 / 0.094 (0.080-0.113) m/s. Ceiling for the surface: 0.1
+// H. The bounds are those set for plain (1.5x its errors), which the preset's runs keep with margin
 // except the velocity at 0.5 s (0.18 against at most 0.170, steady to 3 %): a doubled error
 // fails each of them (0.105 at 1 s is below twice the six runs' mean, 0.108).
 TEST(LaRocque2013, CoarseSurfaceAndVelocityAgainstRitter) {

@@ -12,8 +12,8 @@
 // AVX-512, any thread count: Threads.* checks that); another compiler or instruction set changes
 // the last bits of every run.
 #include "engine/case_loader.hpp"
+#include "engine/driver/run.hpp"
 #include "engine/io/snapshot_writer.hpp"
-#include "engine/run.hpp"
 #include "tests/support/files.hpp"
 #include "tests/support/scratch.hpp"
 

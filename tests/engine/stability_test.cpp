@@ -4,7 +4,7 @@
 // diagnosis, and runs just inside it must be stable and accurate. All on the Zhou dam break at
 // l0 = 0.02 m, where the maps were drawn.
 #include "engine/case_loader.hpp"
-#include "engine/run.hpp"
+#include "engine/driver/run.hpp"
 #include "engine/simulation.hpp"
 #include "tests/support/cases.hpp"
 #include "tests/support/scratch.hpp"

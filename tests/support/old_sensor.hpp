@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 /// \file
-/// \brief Test support: the wall-pressure sensor before the interpolated ones (engine/probes.cpp),
-/// kept for the tests that compare with it: the plain mean of the wall-layer particles (tank body)
-/// whose centre lies within |y_j - y| <= d/2 [Pa], 0 Pa when none does (a face shorter than l0
-/// often holds none).
+/// \brief Test support: the wall-pressure sensor before the interpolated ones
+/// (engine/analysis/probes.cpp), kept for the tests that compare with it: the plain mean of the
+/// wall-layer particles (tank body) whose centre lies within |y_j - y| <= d/2 [Pa], 0 Pa when none
+/// does (a face shorter than l0 often holds none).
 #pragma once
 
+#include "engine/analysis/probes.hpp"
 #include "engine/particle_store.hpp"
-#include "engine/probes.hpp"
 
 #include <cmath>
 

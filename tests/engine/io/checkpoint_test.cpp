@@ -5,8 +5,8 @@
 #include "engine/io/checkpoint.hpp"
 
 #include "engine/case_loader.hpp"
+#include "engine/driver/run.hpp"
 #include "engine/io/snapshot_writer.hpp"
-#include "engine/run.hpp"
 #include "engine/simulation.hpp"
 #include "tests/support/cases.hpp"
 #include "tests/support/files.hpp"

@@ -6,7 +6,7 @@
 /// recomputed from probes.csv as written).
 #pragma once
 
-#include "engine/probes.hpp"
+#include "engine/analysis/probes.hpp"
 
 #include <cstdio>
 #include <filesystem>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/restart.hpp"
+#include "engine/driver/restart.hpp"
 
 #include "engine/case_loader.hpp"
 #include "engine/scene.hpp"

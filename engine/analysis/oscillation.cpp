@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "engine/oscillation.hpp"
+#include "engine/analysis/oscillation.hpp"
 
-#include "engine/signal.hpp"
+#include "engine/analysis/signal.hpp"
 #include "kernels/weight.hpp"
 
 #include <algorithm>

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-// The wall pressure sensors (engine/probes.cpp: the wall layer's pressure interpolated along the
-// wall, the default, and the fluid's interpolated onto the face) in short simulations: in a
-// still tank, sensors of any diameter at any height read the hydrostatic pressure within the
+// The wall pressure sensors (engine/analysis/probes.cpp: the wall layer's pressure interpolated
+// along the wall, the default, and the fluid's interpolated onto the face) in short simulations: in
+// a still tank, sensors of any diameter at any height read the hydrostatic pressure within the
 // particle field's own departure from it; on the Zhou case the interpolated wall sensor and the
 // plain mean of the wall-layer centres it replaced, evaluated on the same particle states.
+#include "engine/analysis/probes.hpp"
+#include "engine/analysis/signal.hpp"
 #include "engine/case_loader.hpp"
-#include "engine/probes.hpp"
-#include "engine/signal.hpp"
 #include "engine/simulation.hpp"
 #include "tests/support/cases.hpp"
 #include "tests/support/old_sensor.hpp"

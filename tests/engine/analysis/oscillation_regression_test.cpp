@@ -8,9 +8,9 @@
 // the same for the Zhou case's default, the quiet preset.
 //
 // Record the baselines (after a deliberate change of the scheme, stating why in the commit):
-//   WCMPS_RECORD=1 build/release/tests/test_engine_oscillation_regression
+//   WCMPS_RECORD=1 build/release/tests/test_engine_analysis_oscillation_regression
 #include "engine/case_loader.hpp"
-#include "engine/run.hpp"
+#include "engine/driver/run.hpp"
 #include "tests/support/cases.hpp"
 #include "tests/support/scratch.hpp"
 
@@ -93,13 +93,14 @@ struct Runs {
     /// with other rounding, for the first-peak check (c), whose single-run value scatters.
     std::vector<nlohmann::json> zhou35;
     /// The same five c0 = 35 m/s runs with the quietest remedy that keeps H1 and the first
-    /// peak (docs/notebook/2026-12-13-oscillations.md, "Continuity PND with particle shifting"), for check (e).
+    /// peak (docs/notebook/2026-12-13-oscillations.md, "Continuity PND with particle shifting"),
+    /// for check (e).
     std::vector<nlohmann::json> remedy35;
-    /// The same five with the balanced remedy (docs/notebook/2026-12-13-oscillations.md, "The walls' own delta and the time
-    /// step"), for check (f).
+    /// The same five with the balanced remedy (docs/notebook/2026-12-13-oscillations.md, "The
+    /// walls' own delta and the time step"), for check (f).
     std::vector<nlohmann::json> balanced35;
-    /// The same five with the Zhou case as shipped, remedies.preset = "quiet" (docs/notebook/2026-12-13-oscillations.md, "The
-    /// quiet preset"), for check (g).
+    /// The same five with the Zhou case as shipped, remedies.preset = "quiet"
+    /// (docs/notebook/2026-12-13-oscillations.md, "The quiet preset"), for check (g).
     std::vector<nlohmann::json> quiet35;
     Runs() {
         const std::string zhou = std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
@@ -169,7 +170,8 @@ TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
     // independent), so the band only has to absorb compiler differences.
     if (std::getenv("WCMPS_RECORD")) {
         nlohmann::json j;
-        j["command"] = "WCMPS_RECORD=1 build/release/tests/test_engine_oscillation_regression";
+        j["command"] =
+            "WCMPS_RECORD=1 build/release/tests/test_engine_analysis_oscillation_regression";
         j["runs"] = v;
         std::ofstream(kBaselines) << j.dump(2) << "\n";
         std::cout << "baselines recorded in " << kBaselines << "\n";
@@ -225,18 +227,19 @@ TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
     // of (c). Measured: noise 0.062-0.080 against plain's 0.295-0.356 (4.6x on the means),
     // first peak -0.361 (standard error 0.036) against plain's -0.477, arrival +0.059 s. The
     // bound fails if the remedy stops quieting (plain's noise is 3x the bound; without the PND
-    // diffusion the noise is 4x plain's: 0.53 against 0.12 at l0 = 0.01 m, docs/notebook/2026-12-13-oscillations.md) or if it
-    // quiets by damping (the damped signal of (c), -0.695, fails the first-peak bound).
+    // diffusion the noise is 4x plain's: 0.53 against 0.12 at l0 = 0.01 m,
+    // docs/notebook/2026-12-13-oscillations.md) or if it quiets by damping (the damped signal of
+    // (c), -0.695, fails the first-peak bound).
     const Sums plain = sums(runs().zhou35), remedy = sums(runs().remedy35);
     EXPECT_LT(remedy.noise, plain.noise / 3);
     EXPECT_LT(std::abs(remedy.peak / static_cast<double>(runs().remedy35.size())), 0.62);
 
     // (f) The balanced remedy (continuity 0.6, the walls' delta 1 + shifting 2 + corrected
     // gradient), which at l0 = 0.01 m wins on noise and on every accuracy measure against
-    // plain in an ensemble (docs/oscillations.md), on the same five runs: a third of plain's noise at 10 Hz
-    // (measured 0.065-0.084 against 0.295-0.356, 4.1x on the means: a doubling fails), a first
-    // peak no lower than plain's (measured -0.285, standard error 0.036, against -0.477, 0.058),
-    // and H1 and H2 no worse than plain's within 10 % (measured 0.0148 / 0.0197 m against
+    // plain in an ensemble (docs/oscillations.md), on the same five runs: a third of plain's noise
+    // at 10 Hz (measured 0.065-0.084 against 0.295-0.356, 4.1x on the means: a doubling fails), a
+    // first peak no lower than plain's (measured -0.285, standard error 0.036, against -0.477,
+    // 0.058), and H1 and H2 no worse than plain's within 10 % (measured 0.0148 / 0.0197 m against
     // 0.0153 / 0.0201, standard errors 0.0005 / 0.0003: the margin is two of them on H1; to
     // t = 1.2 s the depths hold the surge, not the reflected bore).
     const Sums bal = sums(runs().balanced35);
@@ -248,8 +251,8 @@ TEST(OscillationRegression, OrderingBaselinesFirstPeakEnergyAndTheCure) {
     // (g) The Zhou case's default, the quiet preset (the balanced remedy with the corrected
     // gradient where det M > 0.9 of its lattice value, over the symmetric gradient), which at
     // l0 = 0.01 m has 3.0x less noise than plain and smaller H1, H2, first-peak and pressure
-    // errors on ten runs (docs/oscillations.md), on the same five coarse runs: a third of plain's noise at
-    // 10 Hz (measured 0.0756 against 0.320 on the means, 4.2x; 0.069-0.092 per run with
+    // errors on ten runs (docs/oscillations.md), on the same five coarse runs: a third of plain's
+    // noise at 10 Hz (measured 0.0756 against 0.320 on the means, 4.2x; 0.069-0.092 per run with
     // snapshots off), a first peak no lower than plain's (measured -0.260 against -0.477), and
     // H1 and H2 no worse than plain's (measured 0.0142 / 0.0180 m against 0.0153 / 0.0201: a
     // margin of 7 and 10 %). A preset that stops quieting, damps the impact or slows the surge

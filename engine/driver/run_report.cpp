@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "engine/run_report.hpp"
+#include "engine/driver/run_report.hpp"
 
-#include "engine/oscillation.hpp"
-#include "engine/output_folder.hpp"
-#include "engine/shallow_water.hpp"
-#include "engine/validation.hpp"
+#include "engine/analysis/oscillation.hpp"
+#include "engine/analysis/shallow_water.hpp"
+#include "engine/analysis/validation.hpp"
+#include "engine/driver/output_folder.hpp"
 
 #include <omp.h>
 #include <toml++/toml.h>

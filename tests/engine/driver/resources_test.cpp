@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// What a run takes, estimated before anything is allocated (engine/resources.hpp), and the
+// What a run takes, estimated before anything is allocated (engine/driver/resources.hpp), and the
 // refusal of runs that cannot fit or cannot end, naming the key that drives the figure.
-#include "engine/resources.hpp"
+#include "engine/driver/resources.hpp"
 
 #include "engine/case_loader.hpp"
 #include "engine/scene.hpp"

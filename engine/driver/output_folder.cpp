@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/output_folder.hpp"
+#include "engine/driver/output_folder.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/shallow_water.hpp"
+#include "engine/analysis/shallow_water.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/signal.hpp"
+#include "engine/analysis/signal.hpp"
 
 #include <algorithm>
 #include <cmath>

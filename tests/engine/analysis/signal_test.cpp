@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Signal processing on synthetic signals with known answers.
-#include "engine/signal.hpp"
+#include "engine/analysis/signal.hpp"
 
 #include <gtest/gtest.h>
 

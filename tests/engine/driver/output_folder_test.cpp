@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The output folder's rule (engine/output_folder.hpp): the program replaces only a folder that it
-// wrote itself; everything else is refused before anything on disk is touched.
-#include "engine/output_folder.hpp"
+// The output folder's rule (engine/driver/output_folder.hpp): the program replaces only a folder
+// that it wrote itself; everything else is refused before anything on disk is touched.
+#include "engine/driver/output_folder.hpp"
 
 #include "tests/support/files.hpp"
 #include "tests/support/scratch.hpp"

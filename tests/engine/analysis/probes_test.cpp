@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/probes.hpp"
+#include "engine/analysis/probes.hpp"
 
 #include "tests/support/old_sensor.hpp"
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/resources.hpp"
+#include "engine/driver/resources.hpp"
 
 #include "engine/case_loader.hpp"
 #include "engine/core/fields.hpp"

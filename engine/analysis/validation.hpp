@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 /// \file
 /// \brief Errors of a run against its references (issue 3): measured time series (CSV) and the
-/// analytic shallow-water solutions (engine/shallow_water.hpp), in SI units.
+/// analytic shallow-water solutions (engine/analysis/shallow_water.hpp), in SI units.
 #pragma once
 
+#include "engine/analysis/probes.hpp"
+#include "engine/analysis/shallow_water.hpp"
 #include "engine/io/series_csv.hpp"
-#include "engine/probes.hpp"
-#include "engine/shallow_water.hpp"
 
 #include <string>
 #include <vector>

@@ -6,8 +6,8 @@
 /// every figure can be recomputed from the files.
 #pragma once
 
+#include "engine/analysis/probes.hpp"
 #include "engine/case_config.hpp"
-#include "engine/probes.hpp"
 #include "engine/simulation.hpp"
 
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "engine/validation.hpp"
+#include "engine/analysis/validation.hpp"
 
-#include "engine/signal.hpp"
+#include "engine/analysis/signal.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-// run_case (engine/run.cpp): continuing a run into the longer channel that a later time.end
+// run_case (engine/driver/run.cpp): continuing a run into the longer channel that a later time.end
 // models, the refusals of a restart, snapshots that hold only computed fields, stop requests in
 // every phase, and the progress line's durations.
-#include "engine/run.hpp"
+#include "engine/driver/run.hpp"
 
+#include "engine/analysis/signal.hpp"
 #include "engine/case_loader.hpp"
 #include "engine/io/checkpoint.hpp"
-#include "engine/signal.hpp"
 #include "tests/support/cases.hpp"
 #include "tests/support/files.hpp"
 #include "tests/support/scratch.hpp"
@@ -97,7 +97,7 @@ double rms_difference(const std::vector<double>& t, const std::vector<double>& a
 TEST(Run, ContinuedIntoTheLongerChannelOfALaterEndTimeItStaysWithinTheEnsembleScatter) {
     // With tank.truncate (the default) a run to 0.2 s models 2.54 m of the 3.22 m Zhou tank;
     // its continuation to 1.0 s needs the whole tank. The particles are placed into the longer
-    // scene (engine/restart.hpp), so the continued run is the uninterrupted one up to the
+    // scene (engine/driver/restart.hpp), so the continued run is the uninterrupted one up to the
     // round-off of a different particle set (the kernels' lane sums depend on where a particle
     // sits in the arrays, so even the first 0.2 s of two runs with other walls differ in the
     // last bits, and the flow amplifies that). The agreement reached, and tested: the continued

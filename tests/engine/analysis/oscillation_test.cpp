@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Oscillation statistics on synthetic signals and fields whose answers are known.
-#include "engine/oscillation.hpp"
+#include "engine/analysis/oscillation.hpp"
 
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/probes.hpp"
+#include "engine/analysis/probes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -77,8 +77,8 @@ SensorFace sensor_face(WallSide wall, Real length, Real top, Real yc, Real d) {
 // particle pressures are themselves kernel estimates over re (the number density); a smaller
 // support averages fewer particles: re = 2 l0 raised the noise of the Zhou sensor by 12 %. A
 // face point next to a fluid lattice sees about 25 particles (half of a full support's 50).
-// Limits, measured on the Zhou case (tests/engine/probes_physics_test.cpp): where the flow turns
-// up the wall, p falls away from it (its curvature) and (1) reads about 90 Pa (3 %) below the
+// Limits, measured on the Zhou case (tests/engine/analysis/probes_physics_test.cpp): where the flow
+// turns up the wall, p falls away from it (its curvature) and (1) reads about 90 Pa (3 %) below the
 // fluid's profile extrapolated to the wall (and 140 Pa below the wall layer's own pressure); a
 // fit p = a + c dx^2 (the curvature, with the zero normal gradient) recovered 30 Pa of the 140
 // and raised the noise by 9 %, and is not used. In a
@@ -154,7 +154,7 @@ Real probe_wall_pressure(const ParticleStore& s, const SensorFace& f, Real l0, R
 // (the average of the particle centres inside it read exactly 0 Pa when no centre fell inside:
 // a 4 mm sensor at l0 = 10 mm). A face of many l0 weighs its particles as the trapezoidal rule
 // does: on the Zhou sensor (9 l0) the reading differs from the plain mean of the 9 to 10
-// centres inside it by end weights only (tests/engine/probes_physics_test.cpp).
+// centres inside it by end weights only (tests/engine/analysis/probes_physics_test.cpp).
 // Above the top particle and below the corner particle the interpolant is held constant.
 // Reading the fluid interpolated onto the face instead (source = "fluid", probe_wall_pressure)
 // misses the impact: a sheet of free-surface particles (p = 0) runs up the wall in front of the

@@ -3,7 +3,7 @@
 /// \brief Runs a case to its end time with probes, snapshots, a progress line and a summary.
 /// The output folder appears only when the run is complete; a failed run is kept beside it as
 /// <out>.failed and an interrupted one as <out>.interrupted, so neither destroys an earlier
-/// result (engine/output_folder.hpp has the rule of what may be replaced).
+/// result (engine/driver/output_folder.hpp has the rule of what may be replaced).
 #pragma once
 
 #include "engine/case_config.hpp"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "engine/probe_recorder.hpp"
+#include "engine/driver/probe_recorder.hpp"
 
-#include "engine/output_folder.hpp"
+#include "engine/driver/output_folder.hpp"
 
 #include <cerrno>
 #include <cstdlib>
