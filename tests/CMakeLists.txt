@@ -76,15 +76,22 @@ set_tests_properties(validation.full_suite PROPERTIES LABELS validation TIMEOUT 
                      ENVIRONMENT "WCMPS_BIN=${PROJECT_BINARY_DIR}/apps;OMP_NUM_THREADS=2")
 
 # The layers (ARCHITECTURE.md): no #include may point the wrong way; and the check itself must
-# fail on a tree that breaks the rule (tests/tools/layers_bad).
+# fail on each tree that breaks a rule: a kernel that includes the engine (tests/tools/layers_bad,
+# with a core header that includes a kernel), an engine file that includes the analysis
+# (layers_bad_engine) and an analysis file that includes the driver (layers_bad_analysis).
 add_test(NAME Layers.IncludesPointOneWay
          COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
-add_test(NAME Layers.TheCheckRefusesAKernelThatIncludesTheEngine
-         COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
-                 ${PROJECT_SOURCE_DIR}/tests/tools/layers_bad)
-set_tests_properties(Layers.IncludesPointOneWay Layers.TheCheckRefusesAKernelThatIncludesTheEngine
-                     PROPERTIES LABELS unit)
-set_tests_properties(Layers.TheCheckRefusesAKernelThatIncludesTheEngine PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(Layers.IncludesPointOneWay PROPERTIES LABELS unit)
+foreach(bad IN ITEMS "AKernelThatIncludesTheEngine;layers_bad"
+                     "AnEngineFileThatIncludesTheAnalysis;layers_bad_engine"
+                     "AnAnalysisFileThatIncludesTheDriver;layers_bad_analysis")
+  list(GET bad 0 what)
+  list(GET bad 1 tree)
+  add_test(NAME Layers.TheCheckRefuses${what}
+           COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
+                   ${PROJECT_SOURCE_DIR}/tests/tools/${tree})
+  set_tests_properties(Layers.TheCheckRefuses${what} PROPERTIES LABELS unit WILL_FAIL TRUE)
+endforeach()
 
 # Every method.md citation names a section of docs/method.md; every relative Markdown link
 # points at something that exists.

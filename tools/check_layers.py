@@ -3,11 +3,15 @@
 
 Usage: tools/check_layers.py [ROOT]   (default: the repository this script is in)
 
-The layers, each allowed to include only itself and those after it:
-  apps/          -> engine/, kernels/, engine/core/
-  engine/ (not core/) -> engine/, kernels/, engine/core/
-  kernels/       -> kernels/, engine/core/
-  engine/core/   -> engine/core/
+The layers, lowest first; each may include only itself and the layers below it:
+  engine/core/      (header-only)    -> engine/core/
+  kernels/          (wcmps_kernels)  -> kernels/, engine/core/
+  engine/ (the rest: the simulation, engine/io/; wcmps_engine)
+                                     -> engine/, kernels/, engine/core/
+  engine/analysis/  (wcmps_analysis) -> engine/analysis/, engine/, kernels/, engine/core/
+  engine/driver/    (wcmps_driver)   -> engine/driver/, engine/analysis/, engine/, kernels/,
+                                        engine/core/
+  apps/             (the programs)   -> everything above
 Only project headers ("engine/...", "kernels/...", "apps/...") are checked; system and
 third-party headers are anyone's. Prints every offending line as file:line: include, and exits 1
 if there is one.
@@ -19,22 +23,21 @@ import sys
 INCLUDE = re.compile(r'^\s*#\s*include\s+"((?:engine|kernels|apps)/[^"]+)"')
 
 
+LAYERS = ("core", "kernels", "engine", "analysis", "driver", "apps")  # lowest first
+
+
 def layer(path):
     """The layer of a file or include target by its path relative to the root."""
-    if path.startswith("engine/core/"):
-        return "core"
-    for top in ("engine", "kernels", "apps"):
-        if path.startswith(top + "/"):
-            return top
+    for prefix, name in (("engine/core/", "core"), ("engine/analysis/", "analysis"),
+                         ("engine/driver/", "driver"), ("engine/", "engine"),
+                         ("kernels/", "kernels"), ("apps/", "apps")):
+        if path.startswith(prefix):
+            return name
     return None
 
 
-ALLOWED = {
-    "core": {"core"},
-    "kernels": {"kernels", "core"},
-    "engine": {"engine", "kernels", "core"},
-    "apps": {"apps", "engine", "kernels", "core"},
-}
+# Each layer may include itself and every layer below it.
+ALLOWED = {name: set(LAYERS[:k + 1]) for k, name in enumerate(LAYERS)}
 
 
 def main():
