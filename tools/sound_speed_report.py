@@ -118,8 +118,8 @@ def main():
     plt.close(fig)
     md = ["# Sound-speed study (Zhou 1999 wall pressure)", "",
           "Runs of `tools/sound_speed_study.sh`; statistics from each run's summary.json "
-          "(`engine/oscillation.cpp`, method.md §6): window from the first rise of the wall "
-          "pressure to t = 2 s. c0 = 48.5 m/s is the derived 10 u_max rule.", ""] + table + [
+          "(`engine/analysis/oscillation.cpp`, method.md §6): window from the first rise of "
+          "the wall pressure to t = 2 s. c0 = 48.5 m/s is the derived 10 u_max rule.", ""] + table + [
           "", "![pressure](sound_speed_pressure.png)", "", "![statistics](sound_speed_stats.png)", ""]
     with open(os.path.join(a.study, "sound_speed.md"), "w") as f:
         f.write("\n".join(md))
