@@ -1,4 +1,6 @@
-# GoogleTest suite; tests mirror the source tree (tests/engine/x_test.cpp tests engine/x.cpp).
+# GoogleTest suite; tests mirror the source tree (tests/engine/x_test.cpp tests engine/x.cpp,
+# tests/engine/analysis/x_test.cpp engine/analysis/x.cpp). Every test links the driver, which
+# brings the analysis, the engine and the kernels.
 # Labels: unit (fast, also under the sanitizers), physics (short simulations), app (runs the
 # executables), validation (long; not in the default suite).
 include(GoogleTest)
@@ -12,7 +14,7 @@ target_compile_definitions(wcmps_test_support INTERFACE
 function(wcmps_add_test unit label)
   string(REPLACE "/" "_" target "test_${unit}")
   add_executable(${target} ${unit}_test.cpp)
-  target_link_libraries(${target} PRIVATE wcmps::engine wcmps_test_support GTest::gtest_main
+  target_link_libraries(${target} PRIVATE wcmps::driver wcmps_test_support GTest::gtest_main
                                           wcmps_warnings hdf5::hdf5 nlohmann_json::nlohmann_json)
   # One OpenMP thread per test and ctest -j2: two tests fill the two cores. Two 2-thread tests
   # at once put four spinning OpenMP threads on two cores, and libgomp's busy-wait barriers then
@@ -32,16 +34,16 @@ wcmps_add_test(engine/particle_store unit)
 wcmps_add_test(engine/cell_list unit)
 wcmps_add_test(engine/case_loader unit)
 wcmps_add_test(engine/scene unit)
-wcmps_add_test(engine/probes unit)
+wcmps_add_test(engine/analysis/probes unit)
 wcmps_add_test(engine/io/snapshot_writer unit)
 wcmps_add_test(engine/io/checkpoint physics)
-wcmps_add_test(engine/output_folder unit)
-wcmps_add_test(engine/resources unit)
-wcmps_add_test(engine/run physics)
+wcmps_add_test(engine/driver/output_folder unit)
+wcmps_add_test(engine/driver/resources unit)
+wcmps_add_test(engine/driver/run physics)
 wcmps_add_test(engine/golden_runs physics)
-wcmps_add_test(engine/signal unit)
-wcmps_add_test(engine/shallow_water unit)
-wcmps_add_test(engine/oscillation unit)
+wcmps_add_test(engine/analysis/signal unit)
+wcmps_add_test(engine/analysis/shallow_water unit)
+wcmps_add_test(engine/analysis/oscillation unit)
 wcmps_add_test(engine/ppe_solver unit)
 wcmps_add_test(kernels/lattice unit)
 wcmps_add_test(kernels/number_density unit)
@@ -55,8 +57,8 @@ wcmps_add_test(kernels/detail/neighbor_blocks unit)
 wcmps_add_test(engine/simulation physics)
 wcmps_add_test(engine/methods physics)
 wcmps_add_test(engine/stability physics)
-wcmps_add_test(engine/oscillation_regression physics)
-wcmps_add_test(engine/probes_physics physics)
+wcmps_add_test(engine/analysis/oscillation_regression physics)
+wcmps_add_test(engine/analysis/probes_physics physics)
 
 # The apps, run as a user runs them (exit status, messages, outputs).
 wcmps_add_test(apps/dambreak_dry app)
@@ -74,15 +76,22 @@ set_tests_properties(validation.full_suite PROPERTIES LABELS validation TIMEOUT 
                      ENVIRONMENT "WCMPS_BIN=${PROJECT_BINARY_DIR}/apps;OMP_NUM_THREADS=2")
 
 # The layers (ARCHITECTURE.md): no #include may point the wrong way; and the check itself must
-# fail on a tree that breaks the rule (tests/tools/layers_bad).
+# fail on each tree that breaks a rule: a kernel that includes the engine (tests/tools/layers_bad,
+# with a core header that includes a kernel), an engine file that includes the analysis
+# (layers_bad_engine) and an analysis file that includes the driver (layers_bad_analysis).
 add_test(NAME Layers.IncludesPointOneWay
          COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
-add_test(NAME Layers.TheCheckRefusesAKernelThatIncludesTheEngine
-         COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
-                 ${PROJECT_SOURCE_DIR}/tests/tools/layers_bad)
-set_tests_properties(Layers.IncludesPointOneWay Layers.TheCheckRefusesAKernelThatIncludesTheEngine
-                     PROPERTIES LABELS unit)
-set_tests_properties(Layers.TheCheckRefusesAKernelThatIncludesTheEngine PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(Layers.IncludesPointOneWay PROPERTIES LABELS unit)
+foreach(bad IN ITEMS "AKernelThatIncludesTheEngine;layers_bad"
+                     "AnEngineFileThatIncludesTheAnalysis;layers_bad_engine"
+                     "AnAnalysisFileThatIncludesTheDriver;layers_bad_analysis")
+  list(GET bad 0 what)
+  list(GET bad 1 tree)
+  add_test(NAME Layers.TheCheckRefuses${what}
+           COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
+                   ${PROJECT_SOURCE_DIR}/tests/tools/${tree})
+  set_tests_properties(Layers.TheCheckRefuses${what} PROPERTIES LABELS unit WILL_FAIL TRUE)
+endforeach()
 
 # Every method.md citation names a section of docs/method.md; every relative Markdown link
 # points at something that exists.
