@@ -9,7 +9,6 @@ add_library(wcmps_engine
   dam_break_front.cpp
   simulation.cpp
   stop.cpp
-  ppe_solver.cpp
   step_state.cpp
   solvers/solver.cpp
   solvers/stages.cpp

@@ -8,6 +8,8 @@ add_library(wcmps_kernels
   ppe.cpp
   iisph.cpp
   integrate.cpp
+  linear/ppe_cg.cpp
+  linear/iisph_jacobi.cpp
   detail/neighbor_blocks.cpp
 )
 target_include_directories(wcmps_kernels PUBLIC ${PROJECT_SOURCE_DIR})

@@ -90,13 +90,10 @@ void neighbour_min(Index n, const Real* x, const Real* y, const Real* p, const C
 struct GradientExtras {
     Real* p_min_out = nullptr;          ///< p-hat_i [Pa] (computed in the pass for MinI, CmpsI)
     std::int32_t* near_flag = nullptr;  ///< 1 if a collision may concern i (see below), else 0
-    const Real* wall_nx = nullptr;      ///< wall-layer outward normals (needed with near_flag)
-    const Real* wall_ny = nullptr;
     /// PndWeighted only, and required by it: n Real of scratch. The pass fills it with p / n
     /// first, so that the pair loop needs no second division (bit-identical to dividing there).
     Real* p_over_n = nullptr;  ///< [Pa]
     Real near = 0;             ///< flag pairs closer than this [m]
-    Real wall_reach = 0;       ///< flag wall-layer neighbours within this whose line is < near [m]
 };
 
 /// True for the forms that need p-hat of the neighbours (Cmps): neighbour_min must run first.

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 // The kernels of the comparator methods (issue 6) on the benchmark block: the assembly of the
 // pressure Poisson equation of implicit MPS (kernels/ppe.hpp) and its CG solve
-// (engine/ppe_solver.hpp), and one relaxed Jacobi sweep of IISPH (kernels/iisph.hpp).
+// (kernels/linear/ppe_cg.hpp), and one relaxed Jacobi sweep of IISPH
+// (kernels/linear/iisph_jacobi.hpp).
 #include "bench/support/fixtures.hpp"
-#include "engine/ppe_solver.hpp"
 #include "kernels/iisph.hpp"
 #include "kernels/kinds.hpp"
+#include "kernels/linear/iisph_jacobi.hpp"
+#include "kernels/linear/ppe_cg.hpp"
 #include "kernels/number_density.hpp"
 #include "kernels/ppe.hpp"
 
@@ -59,12 +61,12 @@ static void BM_PpeSolve(benchmark::State& state) {
     kernels::ppe::System sys;
     kernels::ppe::assemble(p.b.size(), p.b.x(), p.b.y(), nullptr, nullptr, p.nd.data(), p.b.kind(),
                            p.surface.data(), p.b.cells.view(), p.b.w, p.b.w, p.prm, sys);
-    PpeSolveOptions opt;
+    kernels::linear::PpeSolveOptions opt;
     opt.incomplete_cholesky = state.range(2) == 1;
-    PpeSolveStats st;
+    kernels::linear::PpeSolveStats st;
     for (auto _ : state) {
         Eigen::VectorXd x;
-        st = solve_ppe(sys.matrix, sys.rhs, x, 1e-9, 100000, opt);
+        st = kernels::linear::solve_ppe(sys.matrix, sys.rhs, x, 1e-9, 100000, opt);
         benchmark::DoNotOptimize(x.data());
     }
     state.counters["iterations"] = st.iterations;
@@ -104,9 +106,10 @@ static void BM_IisphJacobiSweep(benchmark::State& state) {
     std::copy(b.store.data(RealField::P), b.store.data(RealField::P) + n, p.begin());
     const kernels::iisph::JacobiScratch scratch{sx.data(), sy.data(), err.data()};
     for (auto _ : state) {
-        benchmark::DoNotOptimize(kernels::iisph::jacobi_iteration(
-            b.size(), b.x(), b.y(), kr, vb.data(), rho.data(), dx.data(), dy.data(), radv.data(),
-            aii.data(), p.data(), cl, w, prm, scratch, q.data()));
+        benchmark::DoNotOptimize(
+            kernels::iisph::jacobi_iteration({b.size(), b.x(), b.y(), kr, vb.data(), rho.data()},
+                                             {dx.data(), dy.data(), radv.data(), aii.data()},
+                                             p.data(), cl, w, prm, scratch, q.data()));
     }
     // Pairs within the support 2h = 2 l0 (not the fixture's re = 4 l0): two passes per sweep.
     double pairs = 0;

@@ -137,12 +137,17 @@ bool Iisph::solve(StepState& s, Real dt, int attempt) {
             st.data(RealField::JSx), st.data(RealField::JSy), st.data(RealField::JErr)};
         kernels::iisph::SolveControl control = control_;
         if (s.interruptible) control.between_iterations = [] { poll_stop("the IISPH iteration"); };
-        r = kernels::iisph::solve_pressure(
-            st.size(), st.data(RealField::X), st.data(RealField::Y), st.data(RealField::KindR),
-            st.data(RealField::Vb), st.data(RealField::Rho), st.data(RealField::DiiX),
-            st.data(RealField::DiiY), st.data(RealField::RhoAdv), st.data(RealField::Aii),
-            s.cells.view(), spline_, prm_, control, scratch, st.data(RealField::PTmp),
-            st.data(RealField::P));
+        const kernels::iisph::Particles pt{st.size(),
+                                           st.data(RealField::X),
+                                           st.data(RealField::Y),
+                                           st.data(RealField::KindR),
+                                           st.data(RealField::Vb),
+                                           st.data(RealField::Rho)};
+        const kernels::iisph::PressureSystem sys{st.data(RealField::DiiX), st.data(RealField::DiiY),
+                                                 st.data(RealField::RhoAdv),
+                                                 st.data(RealField::Aii)};
+        r = kernels::iisph::solve_pressure(pt, sys, s.cells.view(), spline_, prm_, control, scratch,
+                                           st.data(RealField::PTmp), st.data(RealField::P));
     }
     SolverStats& stats = s.solver;
     ++stats.solves;

@@ -7,6 +7,7 @@
 
 #include "engine/solvers/solver.hpp"
 #include "kernels/iisph.hpp"
+#include "kernels/linear/iisph_jacobi.hpp"
 #include "kernels/weight.hpp"
 
 #include <vector>

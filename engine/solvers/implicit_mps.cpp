@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "engine/solvers/implicit_mps.hpp"
 
-#include "engine/ppe_solver.hpp"
 #include "engine/solvers/stages.hpp"
 #include "kernels/integrate.hpp"
 #include "kernels/lattice.hpp"
+#include "kernels/linear/ppe_cg.hpp"
 #include "kernels/number_density.hpp"
 
 #include <algorithm>
@@ -95,10 +95,10 @@ void ImplicitMps::solve_pressure(StepState& s, Real dt) {
         kernels::ppe::gather_guess(system_, st.data(RealField::P), solution_);
     }
     s.poll("the Poisson assembly");
-    PpeSolveOptions opt;
+    kernels::linear::PpeSolveOptions opt;
     opt.incomplete_cholesky = c.incomplete_cholesky;
-    const PpeSolveStats r =
-        solve_ppe(system_.matrix, system_.rhs, solution_, c.tolerance, c.max_iterations, opt);
+    const kernels::linear::PpeSolveStats r = kernels::linear::solve_ppe(
+        system_.matrix, system_.rhs, solution_, c.tolerance, c.max_iterations, opt);
     s.times.ppe_setup += r.setup_seconds;
     s.times.ppe_solve += r.solve_seconds;
     SolverStats& stats = s.solver;

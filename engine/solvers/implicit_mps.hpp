@@ -2,7 +2,7 @@
 /// \file
 /// \brief Implicit (standard) MPS (Koshizuka & Oka 1996; method.md §3.1): the WC-MPS predictor
 /// and corrector around a pressure Poisson equation in place of the equation of state, solved
-/// by conjugate gradients (engine/ppe_solver.hpp). Keys implicit_mps.*.
+/// by conjugate gradients (kernels/linear/ppe_cg.hpp). Keys implicit_mps.*.
 #pragma once
 
 #include "engine/solvers/solver.hpp"

@@ -4,6 +4,7 @@
 #include "engine/cell_list.hpp"
 #include "engine/particle_store.hpp"
 #include "kernels/kinds.hpp"
+#include "kernels/linear/iisph_jacobi.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -115,8 +116,8 @@ struct Solve {
                         sc.w, sc.prm, dx.data(), dy.data(), radv.data());
         a_ii(n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data(), dx.data(), dy.data(), cv, sc.w,
              sc.prm, aii.data());
-        st = solve_pressure(n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data(), dx.data(),
-                            dy.data(), radv.data(), aii.data(), cv, sc.w, sc.prm, ctl,
+        st = solve_pressure({n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data()},
+                            {dx.data(), dy.data(), radv.data(), aii.data()}, cv, sc.w, sc.prm, ctl,
                             {sx.data(), sy.data(), err.data()}, ptmp.data(), p.data());
         pressure_acceleration(n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data(), p.data(), cv,
                               sc.w, sc.prm, ax.data(), ay.data());
@@ -344,16 +345,16 @@ TEST(IisphAlgebra, TermsMatchBruteForceAndTheResidualIsTheDensityChangeOfThePres
     // engine's default stop test) must be its absolute value, and leave p alone.
     Params signed_prm = prm;
     signed_prm.absolute_error = false;
-    jacobi_iteration(n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data(), dx.data(), dy.data(),
-                     radv.data(), aii.data(), p.data(), cv, sc.w, signed_prm,
-                     {sx.data(), sy.data(), err.data()}, pout.data());
+    jacobi_iteration({n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data()},
+                     {dx.data(), dy.data(), radv.data(), aii.data()}, p.data(), cv, sc.w,
+                     signed_prm, {sx.data(), sy.data(), err.data()}, pout.data());
     {
         std::vector<Real> err_abs = sc.zeros(), pout_abs = sc.zeros();
         Params abs_prm = prm;
         abs_prm.absolute_error = true;
-        jacobi_iteration(n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data(), dx.data(), dy.data(),
-                         radv.data(), aii.data(), p.data(), cv, sc.w, abs_prm,
-                         {sx.data(), sy.data(), err_abs.data()}, pout_abs.data());
+        jacobi_iteration({n, sc.x(), sc.y(), sc.kind(), vb.data(), rho.data()},
+                         {dx.data(), dy.data(), radv.data(), aii.data()}, p.data(), cv, sc.w,
+                         abs_prm, {sx.data(), sy.data(), err_abs.data()}, pout_abs.data());
         int negative = 0;
         for (std::size_t i = 0; i < un; ++i) {
             EXPECT_EQ(err_abs[i], std::abs(err[i]));

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Solution of the assembled pressure Poisson equation (method.md §3.2: ICCG, BiCGSTAB fallback).
-#include "engine/ppe_solver.hpp"
+#include "kernels/linear/ppe_cg.hpp"
 
 #include "kernels/lattice.hpp"
 #include "kernels/ppe.hpp"
@@ -21,6 +21,7 @@ namespace wcmps {
 namespace {
 
 namespace ppe = kernels::ppe;
+using namespace kernels::linear;
 
 constexpr Real kL0 = 0.0078125;  // 2^-7 m
 constexpr Real kRho0 = 1000;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// \file
-/// \brief Iterative solution of the pressure Poisson equation (-A) p = -b assembled by
+/// \brief The linear solvers live in kernels/linear/ (this one and IISPH's relaxed Jacobi,
+/// iisph_jacobi.hpp). Iterative solution of the pressure Poisson equation (-A) p = -b assembled by
 /// kernels/ppe.hpp (method.md §3.2: ICCG, with BiCGSTAB as the fallback).
 ///
 /// Attempts, in order, each with up to `max_iter` iterations from the warm start:
@@ -31,7 +32,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-namespace wcmps {
+namespace wcmps::kernels::linear {
 
 /// Which solver produced the returned x.
 enum class PpeMethod {
@@ -68,4 +69,4 @@ PpeSolveStats solve_ppe(const kernels::ppe::Matrix& m, const Eigen::VectorXd& rh
                         Eigen::VectorXd& x, double rel_tol, int max_iter,
                         const PpeSolveOptions& options = {});
 
-}  // namespace wcmps
+}  // namespace wcmps::kernels::linear

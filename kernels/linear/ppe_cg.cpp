@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/ppe_solver.hpp"
+#include "kernels/linear/ppe_cg.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/OrderingMethods>
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace wcmps {
+namespace wcmps::kernels::linear {
 
 namespace {
 
@@ -148,4 +148,4 @@ PpeSolveStats solve_ppe(const Matrix& m, const Eigen::VectorXd& rhs, Eigen::Vect
     return st;
 }
 
-}  // namespace wcmps
+}  // namespace wcmps::kernels::linear
