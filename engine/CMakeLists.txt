@@ -4,6 +4,12 @@ add_library(wcmps_engine
   cell_list.cpp
   case_schema.cpp
   case_loader.cpp
+  case_presets.cpp
+  case_resolve.cpp
+  case_build.cpp
+  case_geometry.cpp
+  case_probes.cpp
+  case_toml.cpp
   scene.cpp
   simulation.cpp
   probes.cpp
@@ -29,3 +35,8 @@ target_include_directories(wcmps_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wcmps_engine
   PUBLIC wcmps_kernels wcmps_options tomlplusplus::tomlplusplus Eigen3::Eigen
   PRIVATE wcmps_warnings hdf5::hdf5 nlohmann_json::nlohmann_json)
+
+# The remedies presets (cases/presets/*.toml) embedded for the loader: case_presets_data.hpp.
+include(${PROJECT_SOURCE_DIR}/cmake/wcmps_presets.cmake)
+wcmps_generate_presets(${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(wcmps_engine PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

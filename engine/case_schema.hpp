@@ -23,8 +23,10 @@ struct KeySpec {
     std::string_view def;   ///< default as TOML literal; "" = required; "-" = optional, no default
     double min = -std::numeric_limits<double>::infinity();
     double max = std::numeric_limits<double>::infinity();
-    bool min_open = false;     ///< min excluded
-    std::string_view choices;  ///< for strings: "a|b|c" ("" = any)
+    bool min_open = false;  ///< min excluded
+    /// For strings: the allowed values (empty: any), from the key's {name, value} table in
+    /// case_config.hpp (or the preset files, for remedies.preset).
+    std::span<const std::string_view> choices;
     std::string_view doc;
 };
 

@@ -114,9 +114,7 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
                           {"iisph_iterations", pt.iisph_solve}};
     const SolverStats& ss = sim.solver_stats();
     j["solver"] = {
-        {"method", cfg.method == Method::Mps     ? "mps"
-                   : cfg.method == Method::Iisph ? "iisph"
-                                                 : "wcmps"},
+        {"method", std::string(name_of(kMethods, cfg.method))},
         {"solves", ss.solves},
         {"iterations", ss.iterations},
         {"mean_iterations",
@@ -367,11 +365,10 @@ nlohmann::json errors_json(const CaseConfig& cfg, const Derived& d, const ProbeS
     for (std::size_t k = 0; k < probes.profiles().size(); ++k) {
         const ProbeConfig& p = probes.profiles()[k];
         if (p.reference != "shallow_water") continue;
-        json e{
-            {"reference", "shallow_water"},
-            {"solution", dam.wet() ? "Stoker 1957" : "Ritter 1892"},
-            {"kind", p.kind == ProbeKind::SurfaceProfile ? "surface_profile" : "velocity_profile"},
-            {"norm", H}};
+        json e{{"reference", "shallow_water"},
+               {"solution", dam.wet() ? "Stoker 1957" : "Ritter 1892"},
+               {"kind", std::string(name_of(kProbeKinds, p.kind))},
+               {"norm", H}};
         json times = json::array();
         for (const auto& [tk, prof] : profiles[k]) {
             if (tk <= 0) continue;

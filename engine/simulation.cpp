@@ -60,7 +60,6 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
     eos_.n0 = d_.n0;
     eos_.beta = cfg_.mps.beta;
     eos_.clip_negative = cfg_.mps.clip_negative;
-    eos_.dummy_pressure = cfg_.walls.dummy_pressure == DummyPressure::Eos;
     eos_.walls_continuity =
         cfg_.remedies.pnd_walls;  // the loader requires continuity + kernel rate
 
@@ -77,12 +76,8 @@ Simulation::Simulation(const CaseConfig& cfg) : cfg_(cfg) {
         compute_pressure(store_.data(RealField::X), store_.data(RealField::Y));
     } else if (cfg_.method == Method::Mps) {
         // p = 0 at rest on the uncompressed lattice: the first solve builds the pressure.
-        if (cfg_.implicit_mps.cubic_weight)
-            kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
-                                    cells_.view(), wdc_, store_.data(RealField::N));
-        else
-            kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
-                                    cells_.view(), wd_, store_.data(RealField::N));
+        kernels::number_density(n, store_.data(RealField::X), store_.data(RealField::Y),
+                                cells_.view(), wdc_, store_.data(RealField::N));
         hydrostatic_guess();
     } else {
         init_iisph();
@@ -94,20 +89,14 @@ void Simulation::derive() {
     d_.l0 = cfg_.spacing;
     Real reach = 0;  // largest interaction radius of the method [m]
     if (cfg_.method == Method::Mps) {
-        // method.md §3.1: w = re/r - 1 with re = 2.1 l0 for n, grad and the sources, 4.0 l0 for
-        // the Laplacian (Poisson equation and viscosity); or the WC-MPS weight (1 - r/re)^3
-        // (implicit_mps.weight = "cubic"), finite at r = 0.
+        // method.md §3.1: the WC-MPS weight (1 - r/re)^3, finite at r = 0, with re_density for
+        // n, grad and the sources and re_laplacian for the Laplacian (Poisson equation and
+        // viscosity). Koshizuka-Oka's re/r - 1 was removed: notebook/2026-12-18-removed-options.md.
         d_.re = effective_radius(cfg_);
-        wd_ = kernels::KoshizukaWeight(d_.re);
-        wl_ = kernels::KoshizukaWeight(cfg_.implicit_mps.re_laplacian * d_.l0);
         wdc_ = kernels::CubicWeight(d_.re);
         wlc_ = kernels::CubicWeight(cfg_.implicit_mps.re_laplacian * d_.l0);
-        const auto ld = cfg_.implicit_mps.cubic_weight
-                            ? kernels::square_lattice_constants(wdc_, d_.l0)
-                            : kernels::square_lattice_constants(wd_, d_.l0);
-        const auto ll = cfg_.implicit_mps.cubic_weight
-                            ? kernels::square_lattice_constants(wlc_, d_.l0)
-                            : kernels::square_lattice_constants(wl_, d_.l0);
+        const auto ld = kernels::square_lattice_constants(wdc_, d_.l0);
+        const auto ll = kernels::square_lattice_constants(wlc_, d_.l0);
         d_.n0 = ld.n0;
         d_.lambda = ll.lambda;
         d_.lattice_neighbours = ld.neighbours;
@@ -115,7 +104,7 @@ void Simulation::derive() {
         d_.n0_lap = ll.n0;
         d_.lap_coef = 2 * kDim / (ll.lambda * ll.n0);
         w_ = kernels::CubicWeight(d_.re);  // not used by the step; keeps kappa defined
-        reach = wl_.re;
+        reach = wlc_.re;
     } else {
         // WC-MPS: the (1 - r/re)^3 weight (method.md §1.1). IISPH: its cubic spline has support
         // 2h; the viscous Laplacian (the MPS one, shared by the methods) uses re = 2h so that
@@ -467,7 +456,6 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
         kernels::VelocityDerivatives out{lapu, lapv, dudx, shear, dvdy};
         if (cfg_.sps.enabled) {
             out.nut = nut;
-            out.nut_fluid_only = !cfg_.sps.nut_gradient_all;  // sps.nut_gradient
             out.gx_nut = gxn;
             out.gy_nut = gyn;
         }
@@ -555,8 +543,6 @@ Real Simulation::predict(Real dt, const Weight& w, Real theta) {
 }
 
 template Real Simulation::predict<kernels::CubicWeight>(Real, const kernels::CubicWeight&, Real);
-template Real Simulation::predict<kernels::KoshizukaWeight>(Real, const kernels::KoshizukaWeight&,
-                                                            Real);
 
 void Simulation::step_wcmps(Real dt) {
     const Real disp2 = predict(dt, w_, cfg_.mps.theta);
@@ -585,9 +571,7 @@ void Simulation::step_wcmps(Real dt) {
             if (cfg_.remedies.pnd_continuity) {
                 mo.u = us;
                 mo.v = vs;
-                mo.div = store_.data(RealField::DivS);
-                mo.grad_coef = d_.grad_coef;
-                mo.pnd_rate = cfg_.remedies.pnd_kernel_rate;
+                mo.rate = store_.data(RealField::DivS);
             }
             kernels::number_density_moments(n, xs, ys, kind, cl2, w_, nd, mo);
             if (cfg_.remedies.pnd_walls) {
@@ -613,8 +597,7 @@ void Simulation::step_wcmps(Real dt) {
     if (cfg_.remedies.pnd_continuity) {
         // n^{n+1} = n^n + dt [ R + delta l0 c0 (2d/(lambda n0)) sum (n_j - n_i - n^H) w ] with the
         // rate R = sum w'(r) (r_j - r_i).(u*_j - u*_i) / r, the exact time derivative of the
-        // summation at r* (remedies.pnd_rate = "kernel"), or R = -n^n div u* (method.md §4.2,
-        // "divergence": it drifts from the particles where they are disordered).
+        // summation at r* (method.md §4.2).
         const Real* nc = store_.data(RealField::NC);
         Real* ncs = store_.data(RealField::NCs);
         const Real* dv = store_.data(RealField::DivS);
@@ -630,10 +613,9 @@ void Simulation::step_wcmps(Real dt) {
         // continuity PND is reset to n0, which keeps the cut support from accumulating error.
         const Real* nsum = store_.data(RealField::N);
         const Real n_surf = cfg_.mps.beta * d_.n0, n0 = d_.n0;
-        const bool rate = cfg_.remedies.pnd_kernel_rate;  // dv holds dn/dt itself, not div u
         const bool walls = cfg_.remedies.pnd_walls;
-#pragma omp parallel for default(none) firstprivate( \
-    n, kind, nc, ncs, dv, ds, coef, coef_w, dt, nsum, n_surf, n0, rate, walls) schedule(static)
+#pragma omp parallel for default(none) firstprivate(n, kind, nc, ncs, dv, ds, coef, coef_w, dt, \
+                                                    nsum, n_surf, n0, walls) schedule(static)
         for (Index i = 0; i < n; ++i) {
             if (walls && kind[i] == kWall) {
                 ncs[i] = nc[i] + dt * (dv[i] + coef_w * ds[i]);
@@ -642,8 +624,7 @@ void Simulation::step_wcmps(Real dt) {
             } else if (nsum[i] < n_surf) {
                 ncs[i] = n0;
             } else {
-                const Real rate_i = rate ? dv[i] : -nc[i] * dv[i];
-                ncs[i] = nc[i] + dt * (rate_i + coef * ds[i]);
+                ncs[i] = nc[i] + dt * (dv[i] + coef * ds[i]);
             }
         }
     }
@@ -801,8 +782,6 @@ void Simulation::gradient_and_corrector(Real dt, const Weight& w, Real theta, Re
 template void Simulation::gradient_and_corrector<kernels::CubicWeight>(Real,
                                                                        const kernels::CubicWeight&,
                                                                        Real, Real&, Real&);
-template void Simulation::gradient_and_corrector<kernels::KoshizukaWeight>(
-    Real, const kernels::KoshizukaWeight&, Real, Real&, Real&);
 
 void Simulation::collide(Real dt, Real disp2b, Real shift2) {
     // Collision (method.md §1.6 step 6) at r^{n+1}, on the particles flagged by the gradient pass.
@@ -968,7 +947,7 @@ void Simulation::compute_pressure(const Real* xs, const Real* ys) {
             eos_.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity(), false, tmp);
         std::copy(tmp, tmp + n, p);
     }
-    if (cfg_.walls.dummy_pressure == DummyPressure::Wall) dummy_pressure_from_walls(ys);
+    dummy_pressure_from_walls(ys);
 }
 
 void Simulation::dummy_pressure_from_walls(const Real* ys) {

@@ -219,10 +219,8 @@ class Simulation {
     CaseConfig cfg_;
     Derived d_;
     kernels::CubicWeight w_{1.0};
-    kernels::KoshizukaWeight wd_{1.0};  ///< implicit MPS: number density, gradient, sources
-    kernels::KoshizukaWeight wl_{1.0};  ///< implicit MPS: Laplacian
-    kernels::CubicWeight wdc_{1.0};     ///< the same with implicit_mps.weight = "cubic"
-    kernels::CubicWeight wlc_{1.0};
+    kernels::CubicWeight wdc_{1.0};  ///< implicit MPS: number density, gradient, sources
+    kernels::CubicWeight wlc_{1.0};  ///< implicit MPS: Laplacian
     std::unique_ptr<Implicit> implicit_;
     kernels::EosParams eos_;
     ParticleStore store_;

@@ -14,10 +14,7 @@
 namespace wcmps {
 
 void Simulation::step_mps(Real dt) {
-    if (cfg_.implicit_mps.cubic_weight)
-        step_mps_with(dt, wdc_, wlc_);
-    else
-        step_mps_with(dt, wd_, wl_);
+    step_mps_with(dt, wdc_, wlc_);
 }
 
 template <class Weight>
@@ -92,14 +89,7 @@ void Simulation::step_mps_with(Real dt, const Weight& wd, const Weight& wl) {
         ScopedTimer tm(times_.eos);
         // method.md §3.1 step 5: negative pressure clipped after the solve (mps.clip_negative).
         kernels::ppe::scatter_solution(im.system, im.solution, n, kind, cfg_.mps.clip_negative, p);
-        if (cfg_.walls.dummy_pressure == DummyPressure::Wall) {
-            dummy_pressure_from_walls(ys);
-        } else {
-            // Dummies are not unknowns: "eos" has no meaning here, so both other choices give 0.
-#pragma omp parallel for default(none) firstprivate(n, kind, p) schedule(static)
-            for (Index i = 0; i < n; ++i)
-                if (kind[i] == kDummy) p[i] = 0;
-        }
+        dummy_pressure_from_walls(ys);
     }
 
     // ---- Step 4: corrector u^{n+1} = u* - dt grad p^{n+1} / rho0 (gradient with re 2.1 l0) ----

@@ -44,16 +44,15 @@ void number_density_of_kind(Index n, const Real* x, const Real* y, const std::in
 }
 
 namespace {
-/// What the moments pass computes besides n, grad n and M: nothing, the corrected divergence
-/// of u, or the kernel rate of the continuity PND. Each is a template argument so that the
-/// block loop carries only its own accumulators (the pass is bound by its operation count).
-enum class MomentsExtra { None, Divergence, Rate };
+/// What the moments pass computes besides n, grad n and M: nothing, or the kernel rate of the
+/// continuity PND. A template argument so that the block loop carries only its own
+/// accumulators (the pass is bound by its operation count).
+enum class MomentsExtra { None, Rate };
 
 template <MomentsExtra kExtra, class Weight>
 void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                   const std::int32_t* WCMPS_RESTRICT kind, const CellListView& cells,
                   const Weight& w, Real* WCMPS_RESTRICT n_out, const DensityMoments& out) {
-    constexpr bool kDiv = kExtra == MomentsExtra::Divergence;
     constexpr bool kRate = kExtra == MomentsExtra::Rate;
     const Real* WCMPS_RESTRICT u = out.u;
     const Real* WCMPS_RESTRICT v = out.v;
@@ -64,13 +63,13 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
         if (kind[i] != kFluid) {
             n_out[i] = density_sum(i, x, y, cells, w);
             out.gnx[i] = out.gny[i] = out.mxx[i] = out.mxy[i] = out.myy[i] = 0;
-            if constexpr (kExtra != MomentsExtra::None) out.div[i] = 0;
+            if constexpr (kRate) out.rate[i] = 0;
             continue;
         }
         const Real xi = x[i], yi = y[i];
-        const Real ui = kExtra != MomentsExtra::None ? u[i] : Real(0);
-        const Real vi = kExtra != MomentsExtra::None ? v[i] : Real(0);
-        detail::Acc nn, gx, gy, sxx, sxy, gux, guy, gvx, gvy, rate;
+        const Real ui = kRate ? u[i] : Real(0);
+        const Real vi = kRate ? v[i] : Real(0);
+        detail::Acc nn, gx, gy, sxx, sxy, rate;
         // Blocks beyond re add exactly 0 to every sum (t = 0 there).
         detail::for_each_candidate_culled(
             cells, *bbp, i, xi, yi, w.re2, [&](Index j, int l) __attribute__((always_inline)) {
@@ -86,14 +85,6 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
                 const Real sx = t.w_over_r2 * dx;
                 sxx.v[l] += sx * dx;
                 sxy.v[l] += sx * dy;
-                if constexpr (kDiv) {
-                    const Real sy = t.w_over_r2 * dy;
-                    const Real du = u[j] - ui, dvv = v[j] - vi;
-                    gux.v[l] += du * sx;
-                    guy.v[l] += du * sy;
-                    gvx.v[l] += dvv * sx;
-                    gvy.v[l] += dvv * sy;
-                }
                 // sum g (r_j - r_i).(u_j - u_i) = sum g (r_j - r_i).u_j + u_i.grad n (below):
                 // the u_i part reuses the grad n sums, two subtractions fewer per candidate.
                 if constexpr (kRate) rate.v[l] += g * (dx * u[j] + dy * v[j]);
@@ -108,18 +99,7 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
         out.mxx[i] = sxx_sum * out.inv_n0;
         out.mxy[i] = sxy.sum() * out.inv_n0;
         out.myy[i] = (nsum - sxx_sum) * out.inv_n0;
-        if constexpr (kRate) out.div[i] = rate.sum() + ui * out.gnx[i] + vi * out.gny[i];
-        // Corrected divergence: tr(G M^-1) with G = (1/n0) sum (u_j - u_i) (r_j - r_i)^T w / r^2,
-        // exact for a linear velocity field also where the support is cut (near the free
-        // surface and walls); the plain (d/n0) tr G where M is near singular.
-        if constexpr (kDiv) {
-            const Real a = out.mxx[i], b = out.mxy[i], c = out.myy[i];
-            const Real det = a * c - b * b;
-            const Real g11 = gux.sum() * out.inv_n0, g12 = guy.sum() * out.inv_n0;
-            const Real g21 = gvx.sum() * out.inv_n0, g22 = gvy.sum() * out.inv_n0;
-            out.div[i] = det > Real(0.02) ? (g11 * c - g12 * b - g21 * b + g22 * a) / det
-                                          : out.grad_coef / out.inv_n0 * (g11 + g22);
-        }
+        if constexpr (kRate) out.rate[i] = rate.sum() + ui * out.gnx[i] + vi * out.gny[i];
     }
 }
 }  // namespace
@@ -128,12 +108,10 @@ template <class Weight>
 void number_density_moments(Index n, const Real* x, const Real* y, const std::int32_t* kind,
                             const CellListView& cells, const Weight& w, Real* n_out,
                             const DensityMoments& out) {
-    if (!out.div)
+    if (!out.rate)
         moments_impl<MomentsExtra::None>(n, x, y, kind, cells, w, n_out, out);
-    else if (out.pnd_rate)
-        moments_impl<MomentsExtra::Rate>(n, x, y, kind, cells, w, n_out, out);
     else
-        moments_impl<MomentsExtra::Divergence>(n, x, y, kind, cells, w, n_out, out);
+        moments_impl<MomentsExtra::Rate>(n, x, y, kind, cells, w, n_out, out);
 }
 
 namespace {

@@ -32,20 +32,16 @@ struct DensityMoments {
     Real* mxy;
     Real* myy;
     Real inv_n0;  ///< 1 / n0
-    /// Optional: the divergence of a velocity field [1/s] for the continuity equation of the
-    /// PND, corrected by the moment matrix, tr(G M^-1) with G = (1/n0) sum (u_j - u_i)
-    /// (r_j - r_i)^T w_ij / r_ij^2, so that a cut support near the free surface and walls stays
-    /// exact for linear fields; where det M < 0.02 the plain MPS divergence (grad_coef = d/n0).
-    const Real* u = nullptr;
-    const Real* v = nullptr;
-    Real* div = nullptr;
-    Real grad_coef = 0;
-    /// With `pnd_rate`, `div` receives instead the exact time derivative of the summation PND
-    /// for the velocities u, v (walls enter with theirs):
+    /// Optional (with `rate`): the exact time derivative of the summation PND for the
+    /// velocities u, v (walls enter with theirs), the rate of the continuity PND:
     ///   dn_i/dt = sum_j w'(r_ij) (r_j - r_i).(u_j - u_i) / r_ij                  [1/s]
     /// A continuity PND advanced with it stays equal to the summation of the particles it
     /// moves, up to the time error (and whatever else is added), also in a disordered clump.
-    bool pnd_rate = false;
+    /// (The corrected MPS divergence -n div u in its place drifted from the positions:
+    /// docs/notebook/2026-12-18-removed-options.md.)
+    const Real* u = nullptr;
+    const Real* v = nullptr;
+    Real* rate = nullptr;
 };
 
 /// Number density of every particle and, for fluid targets, the density gradient (particle

@@ -30,14 +30,13 @@ void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const 
     const Real inv_n0 = 1 / eos.n0;
     const Real beta = eos.beta;
     const Real pmin = eos.clip_negative ? Real(0) : -std::numeric_limits<Real>::infinity();
-    const bool dummy_p = eos.dummy_pressure;
     const Real gamma = eos.gamma;
-#pragma omp parallel for default(none) firstprivate( \
-    n, nd, kind, p, surface, b, inv_n0, beta, pmin, dummy_p, gamma, n_fluid) schedule(static)
+#pragma omp parallel for default(none) \
+    firstprivate(n, nd, kind, p, surface, b, inv_n0, beta, pmin, gamma, n_fluid) schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Real rs = nd[i] * inv_n0;
         const Real r = (n_fluid && kind[i] == kFluid) ? n_fluid[i] * inv_n0 : rs;
-        const bool carries = kind[i] != kDummy || dummy_p;
+        const bool carries = kind[i] != kDummy;
         const bool free_surface = rs < beta;
         Real pi = b * (pow_gamma(r, gamma) - Real(1));
         pi = pi > pmin ? pi : pmin;

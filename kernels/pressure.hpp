@@ -23,7 +23,6 @@ struct EosParams {
     Real n0 = 1;       ///< lattice number density [1]
     Real beta = 0.97;  ///< free-surface threshold on n*/n0 [1]
     bool clip_negative = true;
-    bool dummy_pressure = true;     ///< dummies get EOS pressure too (else p = 0)
     bool walls_continuity = false;  ///< wall-layer particles also take n_fluid (if given)
 
     Real stiffness() const { return rho0 * c0 * c0 / gamma; }  ///< B [Pa]
@@ -33,7 +32,8 @@ struct EosParams {
 Real tait_pressure(Real n_over_n0, const EosParams& eos);
 
 /// Pressure and free-surface flag of every particle from its number density.
-/// Fluid and wall particles (and dummies if eos.dummy_pressure) get EOS pressure. If `n_fluid`
+/// Fluid and wall particles get EOS pressure; dummies get 0 (the caller gives them their wall
+/// parent's, dummy_pressure_from_parent). If `n_fluid`
 /// is given, fluid particles take their EOS density from it (the continuity PND), while the
 /// free-surface rule still reads the summation `nd`.
 void equation_of_state(Index n, const Real* nd, const std::int32_t* kind, const EosParams& eos,

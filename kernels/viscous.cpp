@@ -29,13 +29,12 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
     const Real* WCMPS_RESTRICT nc = out.nc;
     const Real hc = out.hydro_coef;
     const bool ca = out.av_compressive_only;
-    // Largest kind that takes part in the diffusion and in grad nu_t (fluid 0, wall 1, dummy 2).
+    // Largest kind that takes part in the diffusion (fluid 0, wall 1, dummy 2).
     const Real kdiff = out.diffusion_walls ? Real(kWall) : Real(kFluid);
-    const Real knut = out.nut_fluid_only ? Real(kFluid) : Real(kDummy);
     const detail::BlockBoxes* bbp = &detail::block_boxes(x, y, n);
 #pragma omp parallel for default(none)                                                             \
     firstprivate(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, tiny, lgx, lgy, nut, kr, \
-                 nc, hc, ca, kdiff, knut, bbp) schedule(static)
+                 nc, hc, ca, kdiff, bbp) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
             out.lap_u[i] = out.lap_v[i] = 0;
@@ -68,9 +67,10 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                 gsh.v[l] += (du * dy + dv * dx) * s;
                 gyy.v[l] += dv * dy * s;
                 if constexpr (kWithNut) {
-                    // Fluid neighbours only, unless !nut_fluid_only (VelocityDerivatives).
+                    // Fluid neighbours only (VelocityDerivatives).
                     const Real dnu = nut[j] - nui;
-                    const Real dn = (kr[j] <= knut ? dnu : Real(0)) * s;  // |s| <= 1e30 / re^2
+                    const Real dn =
+                        (kr[j] <= Real(kFluid) ? dnu : Real(0)) * s;  // |s| <= 1e30 / re^2
                     nx.v[l] += dn * dx;
                     ny.v[l] += dn * dy;
                 }

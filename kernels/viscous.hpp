@@ -21,13 +21,11 @@ struct VelocityDerivatives {
     Real* dvdy;
     /// Optional: the MPS gradient of a scalar (the eddy viscosity of the previous step) in the
     /// same pass, <grad nu_t>_i = (d/n0) sum_j (nu_j - nu_i)(r_j - r_i)/r_ij^2 w_ij  [m/s].
-    /// With nut_fluid_only (sps.nut_gradient = "fluid", the default) only fluid neighbours
-    /// enter it: nu_t is not defined on the walls. Their stored 0 made the gradient point away
-    /// from the wall, and 2 S.grad(nu_t) then pushed a particle sliding over the bed along its
-    /// shear, with a force that grows as u nu_t ~ u^2 (method.md §2; an IISPH run of LaRocque at
-    /// l0 = 0.02 m blew up that way, and WC-MPS gained energy from it at the bed).
+    /// Only fluid neighbours enter it: nu_t is not defined on the walls. Their stored 0 made the
+    /// gradient point away from the wall, and 2 S.grad(nu_t) then pushed a particle sliding over
+    /// the bed along its shear, with a force that grows as u nu_t ~ u^2 (method.md §2; an IISPH run
+    /// of LaRocque at l0 = 0.02 m blew up that way, and WC-MPS gained energy from it at the bed).
     const Real* nut = nullptr;
-    bool nut_fluid_only = true;
     Real* gx_nut = nullptr;
     Real* gy_nut = nullptr;
     /// Optional: the hydrostatic-corrected Laplacian sum of the continuity number density over

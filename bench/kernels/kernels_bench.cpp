@@ -91,23 +91,19 @@ static void BM_CandidateBlocks(benchmark::State& state) {
 }
 
 static void BM_NumberDensityMoments(benchmark::State& state) {
-    // The three forms of the pass (kernels/number_density.cpp, MomentsExtra): n, grad n and M
+    // The two forms of the pass (kernels/number_density.cpp, MomentsExtra): n, grad n and M
     // only (particle shifting, corrected gradient: 6 sums); + the kernel rate of the continuity
-    // PND (remedies.pnd_rate = "kernel", the engine's continuity remedy: 7 sums); + the
-    // velocity-gradient tensor of the corrected divergence (remedies.pnd_rate = "divergence":
-    // 10 sums).
+    // PND (remedies.pnd = "continuity": 7 sums).
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
-    static const char* names[] = {"n, grad n, M", "+ kernel rate", "+ corrected divergence"};
+    static const char* names[] = {"n, grad n, M", "+ kernel rate"};
     state.SetLabel(names[state.range(2)]);
     kernels::DensityMoments mo{b.out_b.data(), b.out_c.data(), b.out_d.data(),
                                b.out_e.data(), b.out_f.data(), 1 / b.n0};
     if (state.range(2) > 0) {
         mo.u = b.store.data(RealField::U);
         mo.v = b.store.data(RealField::V);
-        mo.div = b.out_g.data();
-        mo.grad_coef = b.grad_coef();
-        mo.pnd_rate = state.range(2) == 1;
+        mo.rate = b.out_g.data();
     }
     for (auto _ : state) {
         kernels::number_density_moments(b.size(), b.x(), b.y(), b.kind(), b.cells.view(), b.w,
@@ -319,7 +315,7 @@ static void BM_Collision(benchmark::State& state) {
         ->Unit(benchmark::kMicrosecond)
 WCMPS_KERNEL_BENCH(BM_NumberDensity);
 BENCHMARK(BM_NumberDensityMoments)
-    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1}})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 WCMPS_KERNEL_BENCH(BM_RenormalisedGradient);

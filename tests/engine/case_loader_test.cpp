@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/case_loader.hpp"
 
+#include "engine/case_presets.hpp"
 #include "engine/case_schema.hpp"
 #include "tests/support/scratch.hpp"
 
@@ -54,11 +55,18 @@ std::string source_dir() {
 std::vector<std::string> shipped_cases() {
     std::vector<std::string> out;
     for (const auto& d : std::filesystem::directory_iterator(source_dir() + "/cases"))
-        if (d.is_directory())
+        if (d.is_directory() && d.path().filename() != "presets")  // presets: no cases
             for (const auto& f : std::filesystem::directory_iterator(d.path()))
                 if (f.path().extension() == ".toml") out.push_back(f.path().string());
     std::sort(out.begin(), out.end());
     return out;
+}
+
+/// A TOML value as text (with its type: 1 and 1.0 differ).
+std::string node_text(const toml::node& n) {
+    std::ostringstream os;
+    n.visit([&os](const auto& v) { os << v; });
+    return std::string(n.is_floating_point() ? "float " : "") + os.str();
 }
 
 /// The CaseError message for `text` (fails the test if it loads).
@@ -118,7 +126,6 @@ TEST(CaseLoader, QuietPresetFillsTheUnsetRemedyKeys) {
 
     const CaseConfig q = load(kMinimal, {"remedies.preset=quiet"});
     EXPECT_TRUE(q.remedies.pnd_continuity);
-    EXPECT_TRUE(q.remedies.pnd_kernel_rate);
     EXPECT_TRUE(q.remedies.pnd_walls);
     EXPECT_DOUBLE_EQ(q.remedies.pnd_diffusion, 0.6);
     EXPECT_DOUBLE_EQ(q.remedies.pnd_diffusion_walls, 1.0);
@@ -158,6 +165,220 @@ TEST(CaseLoader, QuietPresetFillsTheUnsetRemedyKeys) {
     }
     EXPECT_NE(error_of(kMinimal, {"remedies.preset=loud"}).find("remedies.preset"),
               std::string::npos);
+}
+
+// The options removed on 2026-12-18 (docs/notebook/2026-12-18-removed-options.md): a case or
+// a --set that asks for a removed value is refused, saying so and what to do; the value the
+// engine now always uses loads (old resolved cases and checkpoints list it) and is dropped.
+TEST(CaseLoader, RemovedOptionsAreRefusedWithTheReasonAndTheNotebook) {
+    const std::vector<std::pair<std::string, std::string>> removed{
+        {"implicit_mps.weight", "koshizuka"}, {"sps.nut_gradient", "all"},
+        {"walls.dummy_pressure", "eos"},      {"walls.dummy_pressure", "none"},
+        {"remedies.pnd_rate", "divergence"},
+    };
+    const std::vector<std::pair<std::string, std::string>> kept{
+        {"implicit_mps.weight", "cubic"},
+        {"sps.nut_gradient", "fluid"},
+        {"walls.dummy_pressure", "wall"},
+        {"remedies.pnd_rate", "kernel"},
+    };
+    for (const auto& [key, value] : removed) {
+        const std::string set = key + "=" + value;
+        const std::string m = error_of(kMinimal, {set});
+        EXPECT_EQ(m.find("--set " + set + ": key '" + key + "': \"" + value +
+                         "\" was removed in this version: "),
+                  0u)
+            << m;
+        EXPECT_NE(m.find("delete the key; see docs/notebook/2026-12-18-removed-options.md"),
+                  std::string::npos)
+            << m;
+        // In the file: located at its line.
+        const auto dot = key.find('.');
+        const std::string file = kMinimal + "[" + key.substr(0, dot) + "]\n" + key.substr(dot + 1) +
+                                 " = \"" + value + "\"\n";
+        const std::string f = error_of(file);
+        EXPECT_EQ(f.find("test.toml:16: key '" + key + "': \"" + value + "\" was removed"), 0u)
+            << f;
+    }
+    const CaseConfig plain = load(kMinimal);
+    for (const auto& [key, value] : kept) {
+        const CaseConfig c = load(kMinimal, {key + "=" + value});
+        EXPECT_EQ(c.toml_text, plain.toml_text) << key;
+        const auto dot = key.find('.');
+        EXPECT_EQ(c.toml_text.find(key.substr(dot + 1) + " = "), std::string::npos) << key;
+    }
+    // Not a string: refused as removed too.
+    EXPECT_NE(error_of(kMinimal, {"sps.nut_gradient=3"}).find("this value was removed"),
+              std::string::npos);
+}
+
+// Item 4 of the configuration work: the schema is the one place of each default. A minimal
+// case resolves every key that has a default to exactly that default, and default_config()
+// (for code that builds a configuration by hand) equals the minimal case's configuration.
+TEST(CaseLoader, MinimalCaseResolvesEveryKeyToItsSchemaDefault) {
+    const CaseConfig c = load(kMinimal + "[probes.f]\nkind = \"front\"\n");
+    const toml::table resolved = toml::parse(c.toml_text);
+    int checked = 0;
+    for (const KeySpec& k : case_schema()) {
+        if (k.def.empty() || k.def == "-") continue;
+        std::string path(k.path);
+        if (path.starts_with("water.*.")) path.replace(0, 8, "water.a.");
+        if (path.starts_with("probes.*.")) {
+            const std::string leaf = path.substr(9);
+            const ProbeKeyUse* use = probe_key_use(leaf);
+            if (use && !kind_in(use->optional, "front")) continue;  // front refuses it
+            if (use && use->csv_reference_only) continue;           // no CSV reference
+            path = "probes.f." + leaf;
+        }
+        if (path.starts_with("gate.")) continue;  // no [gate]: none of its keys
+        const toml::table d = toml::parse("v = " + std::string(k.def));
+        const toml::node* got = resolved.at_path(path).node();
+        ASSERT_NE(got, nullptr) << path;
+        EXPECT_EQ(node_text(*got), node_text(*d.get("v"))) << path;
+        ++checked;
+    }
+    EXPECT_GT(checked, 70);
+
+    const CaseConfig m = load(kMinimal);
+    const CaseConfig d = default_config();
+    EXPECT_EQ(d.mps, m.mps);
+    EXPECT_EQ(d.walls, m.walls);
+    EXPECT_EQ(d.remedies, m.remedies);
+    EXPECT_EQ(d.implicit_mps, m.implicit_mps);
+    EXPECT_EQ(d.iisph, m.iisph);
+    EXPECT_EQ(d.sps, m.sps);
+    EXPECT_EQ(d.method, m.method);
+    for (const auto& [a, b] : {std::pair{d.rho0, m.rho0},
+                               {d.nu, m.nu},
+                               {d.g, m.g},
+                               {d.gamma, m.gamma},
+                               {d.courant, m.courant},
+                               {d.dt_max, m.dt_max},
+                               {d.snapshot_interval, m.snapshot_interval},
+                               {d.probe_interval, m.probe_interval},
+                               {d.max_density_error, m.max_density_error},
+                               {d.reference_lowpass_hz, m.reference_lowpass_hz}})
+        EXPECT_EQ(a, b);
+    EXPECT_EQ(d.osc_cutoffs_hz, m.osc_cutoffs_hz);
+    EXPECT_EQ(d.tank.right, m.tank.right);
+    EXPECT_EQ(d.tank.truncate, m.tank.truncate);
+    EXPECT_EQ(d.hydrostatic_init, m.hydrostatic_init);
+    // A probe's defaults: those the loader gives a kind that takes them all.
+    const CaseConfig w =
+        load(kMinimal, {"probes.p.kind=wall_pressure", "probes.p.y=0.1", "probes.p.diameter=0"});
+    ProbeConfig p = default_probe();
+    p.name = "p";
+    p.kind = ProbeKind::WallPressure;
+    p.y = 0.1;
+    EXPECT_EQ(w.probes.at(0), p);
+}
+
+// One table of {name, value} per key that takes a name: the schema lists its names, the
+// loader parses with it, and the printers name values with it.
+TEST(CaseSchema, NamedKeysTakeTheNamesOfTheirTable) {
+    const auto check = [](std::string_view path, const auto& table) {
+        const KeySpec* spec = nullptr;
+        for (const KeySpec& k : case_schema())
+            if (k.path == path) spec = &k;
+        ASSERT_NE(spec, nullptr) << path;
+        ASSERT_EQ(spec->choices.size(), table.size()) << path;
+        for (std::size_t i = 0; i < table.size(); ++i) {
+            EXPECT_EQ(spec->choices[i], table[i].name) << path;
+            EXPECT_EQ(value_of(table, table[i].name), table[i].value) << path;
+            EXPECT_EQ(name_of(table, table[i].value), table[i].name) << path;
+            for (std::size_t j = 0; j < i; ++j)
+                EXPECT_FALSE(table[i].value == table[j].value) << path << " " << table[i].name;
+        }
+    };
+    check("tank.right", kEndKinds);
+    check("solver.method", kMethods);
+    check("mps.gradient", kGradientForms);
+    check("implicit_mps.source", kPpeSources);
+    check("implicit_mps.laplacian", kPpeLaplacians);
+    check("implicit_mps.preconditioner", kPreconditioners);
+    check("iisph.error_measure", kErrorMeasures);
+    check("iisph.boundary_volume", kBoundaryVolumes);
+    check("remedies.pnd", kPndModes);
+    check("remedies.pnd_diffusion_correction", kPndDiffusionCorrections);
+    check("remedies.wall_pressure", kWallPressures);
+    check("remedies.artificial_viscosity_pairs", kViscosityPairs);
+    check("probes.*.kind", kProbeKinds);
+    check("probes.*.wall", kWallSides);
+    check("probes.*.method", kDepthMethods);
+    check("probes.*.source", kPressureSources);
+    EXPECT_STREQ(method_name(Method::Wcmps), "WC-MPS");
+    EXPECT_STREQ(method_name(Method::Mps), "implicit MPS");
+    EXPECT_STREQ(method_name(Method::Iisph), "IISPH");
+    // Every enumerator is in its table: each loads by its name.
+    for (const auto& e : kGradientForms)
+        EXPECT_EQ(load(kMinimal, {"mps.gradient=" + std::string(e.name)}).mps.gradient, e.value);
+    for (const auto& e : kMethods)
+        EXPECT_EQ(load(kMinimal, {"solver.method=" + std::string(e.name)}).method, e.value);
+}
+
+// Presets are the files cases/presets/<name>.toml, embedded at build time: the embedded text is
+// the file's, remedies.preset takes "none" and their names, an unknown name is refused naming
+// them, and a preset fills exactly its file's keys where the case leaves them unset.
+TEST(CaseLoader, PresetsAreTheEmbeddedPresetFiles) {
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(source_dir() + "/cases/presets"))
+        if (e.path().extension() == ".toml") files.push_back(e.path().stem().string());
+    std::sort(files.begin(), files.end());
+    ASSERT_FALSE(files.empty());
+    const auto choices = preset_choices();
+    ASSERT_EQ(choices.size(), files.size() + 1);
+    EXPECT_EQ(choices[0], "none");
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        EXPECT_EQ(choices[i + 1], files[i]);
+        EXPECT_EQ(preset_text(files[i]).value(),
+                  read_file(source_dir() + "/cases/presets/" + files[i] + ".toml"))
+            << files[i] << ": rebuild (cmake re-embeds the presets)";
+    }
+    const std::string m = error_of(kMinimal, {"remedies.preset=loud"});
+    EXPECT_EQ(m.find("--set remedies.preset=loud: key 'remedies.preset': 'loud' is not a preset; "
+                     "the presets are none, quiet"),
+              0u)
+        << m;
+    // quiet fills its file's values and nothing else.
+    const toml::table preset = toml::parse(preset_text("quiet").value());
+    const toml::table plain = toml::parse(load(kMinimal).toml_text);
+    const toml::table quiet = toml::parse(load(kMinimal, {"remedies.preset=quiet"}).toml_text);
+    int filled = 0;
+    for (const auto& [section, keys] : preset)
+        for (const auto& [key, value] : *keys.as_table()) {
+            const std::string path = std::string(section.str()) + "." + std::string(key.str());
+            ASSERT_NE(quiet.at_path(path).node(), nullptr) << path;
+            EXPECT_EQ(node_text(*quiet.at_path(path).node()), node_text(value)) << path;
+            ++filled;
+        }
+    EXPECT_EQ(filled, 8);
+    toml::table a = quiet, b = plain;
+    for (const auto& [section, keys] : preset)
+        for (const auto& [key, value] : *keys.as_table()) {
+            a[section.str()].as_table()->erase(key.str());
+            b[section.str()].as_table()->erase(key.str());
+        }
+    a["remedies"].as_table()->erase("preset");
+    b["remedies"].as_table()->erase("preset");
+    std::ostringstream sa, sb;
+    sa << a;
+    sb << b;
+    EXPECT_EQ(sa.str(), sb.str());
+    // The walls' two keys stay unfilled with remedies.wall_pressure = "fluid" (explicit rule of
+    // the loader), and with pnd_walls = false set by the case; the rest of the preset stays.
+    const CaseConfig wf = load(kMinimal, {"remedies.preset=quiet", "remedies.wall_pressure=fluid"});
+    EXPECT_FALSE(wf.remedies.pnd_walls);
+    EXPECT_DOUBLE_EQ(wf.remedies.pnd_diffusion_walls, 0.6);  // follows the fluid's: unset
+    EXPECT_EQ(wf.toml_text.find("pnd_diffusion_walls"), std::string::npos);
+    EXPECT_DOUBLE_EQ(wf.remedies.shifting, 2.0);
+    const CaseConfig off = load(kMinimal, {"remedies.preset=quiet", "remedies.pnd_walls=false"});
+    EXPECT_FALSE(off.remedies.pnd_walls);
+    EXPECT_EQ(off.toml_text.find("pnd_diffusion_walls"), std::string::npos);
+    // A key set to the preset's own value is the case's: an error in it names the --set.
+    EXPECT_EQ(error_of(kMinimal, {"remedies.preset=quiet", "time.courant=0.4",
+                                  "remedies.pnd_diffusion_walls=3"})
+                  .find("--set remedies.pnd_diffusion_walls=3"),
+              0u);
 }
 
 TEST(CaseLoader, EverySchemaDefaultParsesAndRespectsItsRange) {
@@ -232,9 +453,6 @@ TEST(CaseLoader, ImpossibleValuesNameKeyAndProblem) {
         {{"probes.p.kind=wall_pressure", "probes.p.y=0.1"}, "probes.p.diameter", "required"},
         {{"particles.spacing=1e-7"}, "tank.length", "200000 particle spacings"},
         {{"remedies.pnd_walls=true"}, "remedies.pnd_walls", "needs remedies.pnd"},
-        {{"remedies.pnd=continuity", "remedies.pnd_rate=divergence", "remedies.pnd_walls=true"},
-         "remedies.pnd_walls",
-         "needs remedies.pnd"},
         {{"remedies.pnd=continuity", "remedies.pnd_diffusion_walls=1"},
          "remedies.pnd_diffusion_walls",
          "needs remedies.pnd_walls"},
@@ -510,8 +728,8 @@ TEST(CaseLoader, EveryProbeKindTakesTheKeysItUsesAndRefusesTheRest) {
     for (const KeySpec& k : case_schema())
         if (k.path == "probes.*.kind") kind_spec = &k;
     ASSERT_NE(kind_spec, nullptr);
-    std::stringstream kinds{std::string(kind_spec->choices)};
-    for (std::string kind; std::getline(kinds, kind, '|');) {
+    for (const std::string_view kind_name : kind_spec->choices) {
+        const std::string kind(kind_name);
         EXPECT_NO_THROW(load(kMinimal, probe_of(kind))) << kind;
         for (const ProbeKeyUse& u : probe_key_uses()) {
             const std::string key(u.key);

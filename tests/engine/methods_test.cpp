@@ -60,14 +60,14 @@ TEST(MethodKeys, ImplicitMethodsRejectTheWcmpsRemedies) {
     EXPECT_EQ(c.method, Method::Iisph);
 }
 
-TEST(ImplicitMps, DerivesTheKoshizukaLatticeAndHasNoAcousticLimit) {
-    const Simulation sim(
-        load_case_text(kStill, "still", ".",
-                       {"solver.method=mps", "implicit_mps.weight=koshizuka",
-                        "implicit_mps.re_density=2.1", "implicit_mps.re_laplacian=2.1"}));
-    // w = re/r - 1 at re = 2.1 l0 on the square lattice: 4 (2.1 - 1) + 4 (2.1/sqrt 2 - 1)
-    // + 4 (2.1/2 - 1) = 6.5397 (neighbours at l0, sqrt(2) l0 and 2 l0).
-    EXPECT_NEAR(sim.derived().n0, 4 * 1.1 + 4 * (2.1 / std::sqrt(2.0) - 1) + 4 * 0.05, 1e-12);
+TEST(ImplicitMps, DerivesTheCubicLatticeAndHasNoAcousticLimit) {
+    const Simulation sim(load_case_text(
+        kStill, "still", ".",
+        {"solver.method=mps", "implicit_mps.re_density=2.1", "implicit_mps.re_laplacian=2.1"}));
+    // w = (1 - r/re)^3 at re = 2.1 l0 on the square lattice: neighbours at l0, sqrt(2) l0 and
+    // 2 l0, four of each.
+    const auto w = [](double r) { return std::pow(1 - r / 2.1, 3); };
+    EXPECT_NEAR(sim.derived().n0, 4 * (w(1) + w(std::sqrt(2.0)) + w(2)), 1e-12);
     EXPECT_TRUE(std::isinf(sim.derived().dt_acoustic));
     // At rest only the body-force limit 0.25 sqrt(l0/g) = 8e-3 s and time.dt_max = 1e-3 s act.
     EXPECT_DOUBLE_EQ(sim.next_dt(), 1e-3);

@@ -53,7 +53,7 @@ StillTankSensors run_still_tank(Real l0, Real t_end) {
         for (const WallSide wall : {WallSide::Left, WallSide::Right})
             for (const Real d : {0.2, 0.5, 1.0, 3.0})
                 for (const Real y : {0.5, 1.0, 3.0, 10.0}) {
-                    ProbeConfig p;
+                    ProbeConfig p = default_probe();
                     p.name = "P" + std::to_string(c.probes.size());
                     p.kind = ProbeKind::WallPressure;
                     p.source = src;
@@ -238,7 +238,7 @@ TEST(ProbesPhysics, StillTankSensorsOfAnyDiameterReadHydrostaticAtL0Of5mm) {
 TEST(ProbesPhysics, ZhouSensorReadsTheOldSeriesOnTheOldFaceWithinTheStillTankTolerance) {
     CaseConfig c =
         load_case_file(test::zhou_case_path(), {"particles.spacing=0.01", "time.end=1.0"});
-    ProbeConfig small;  // a 4 mm sensor at the centre of the 90 mm one
+    ProbeConfig small = default_probe();  // a 4 mm sensor at the centre of the 90 mm one
     small.name = "P4";
     small.kind = ProbeKind::WallPressure;
     small.wall = WallSide::Right;

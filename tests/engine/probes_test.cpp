@@ -186,7 +186,7 @@ TEST(Probes, FluidSensorReadsZeroAboveTheWaterAndOnADryWall) {
 TEST(Probes, SmallWallPressureSensorReadsTheWaterWhereItIsWet) {
     const Real l0 = 0.01, L = 0.3, H = 0.2;
     const ParticleStore s = hydrostatic_tank(L, H, l0);
-    CaseConfig c;
+    CaseConfig c = default_config();
     c.spacing = l0;
     c.rho0 = kRho0;
     c.g = kG;
@@ -194,7 +194,7 @@ TEST(Probes, SmallWallPressureSensorReadsTheWaterWhereItIsWet) {
     c.tank.height = 0.4;
     for (const PressureSource src : {PressureSource::Wall, PressureSource::Fluid})
         for (const WallSide wall : {WallSide::Left, WallSide::Right}) {
-            ProbeConfig p;
+            ProbeConfig p = default_probe();
             p.name = "P" + std::to_string(c.probes.size());
             p.kind = ProbeKind::WallPressure;
             p.source = src;
@@ -230,9 +230,9 @@ TEST(Probes, ColumnHeightReadsTheStripAtTheWall) {
     for (int j = 0; j < 5; ++j)
         for (int i = 6; i < 40; ++i)
             s.append(Kind::Fluid, (i + 0.5) * l0, (j + 0.5) * l0, -1);
-    CaseConfig c;
+    CaseConfig c = default_config();
     c.spacing = l0;
-    ProbeConfig h;
+    ProbeConfig h = default_probe();
     h.name = "H";
     h.kind = ProbeKind::ColumnHeight;
     h.wall = WallSide::Left;
@@ -256,13 +256,13 @@ TEST(Probes, DepthGaugeNearAWallReadsTheColumnHeight) {
     for (int j = 0; j < 17; ++j)
         for (int i = 0; i < 10; ++i)
             s.append(Kind::Fluid, L - (i + 0.5) * l0, (j + 0.5) * l0, -1);
-    CaseConfig c;
+    CaseConfig c = default_config();
     c.spacing = l0;
     std::vector<Real> expect;
     for (const DepthMethod m : {DepthMethod::Volume, DepthMethod::Surface})
         for (const Real d : {0.0, 0.25 * w, 0.5 * w}) {
             for (const bool left : {true, false}) {
-                ProbeConfig p;
+                ProbeConfig p = default_probe();
                 p.name = "H";
                 p.kind = ProbeKind::Depth;
                 p.method = m;
@@ -281,15 +281,15 @@ TEST(Probes, DepthGaugeNearAWallReadsTheColumnHeight) {
 }
 
 TEST(Probes, SetColumnsNameProbeQuantityAndUnit) {
-    CaseConfig c;
+    CaseConfig c = default_config();
     c.spacing = 0.01;
-    ProbeConfig a;
+    ProbeConfig a = default_probe();
     a.name = "H1";
     a.kind = ProbeKind::Depth;
-    ProbeConfig b;
+    ProbeConfig b = default_probe();
     b.name = "P";
     b.kind = ProbeKind::WallPressure;
-    ProbeConfig f;
+    ProbeConfig f = default_probe();
     f.name = "front";
     f.kind = ProbeKind::Front;
     c.probes = {a, b, f};
@@ -322,7 +322,7 @@ TEST(Probes, FluidEnergyOfAColumnIsRhoGLHSquaredOverTwo) {
     e = fluid_energy(s, m, g);
     EXPECT_NEAR(e.kinetic, rho0 * L * H * 12.5, 1e-9);  // 750 J/m
     // The probe set appends both, after the probes.
-    CaseConfig c;
+    CaseConfig c = default_config();
     c.spacing = l0;
     c.rho0 = rho0;
     c.g = g;

@@ -180,8 +180,9 @@ TEST(StillTank, SettlesToHydrostaticPressure) {
 // fails. The mean pressure within 2 % (measured 0.995). The top row (centres at 0.295 m at the
 // start) settles lower than plain's with either correction, averaged over 1.0-1.5 s 0.2905 m
 // (gradient) and 0.2906 m (hydrostatic) against plain's 0.2930 m, and oscillates by +-1.5 mm
-// about it; over 20 s the hydrostatic form ends at the start level (docs/notebook/2026-12-13-oscillations.md, still tank). Bound:
-// the average within 3/4 l0 of the start, 0.2875 m; a particle layer lost would fail it.
+// about it; over 20 s the hydrostatic form ends at the start level
+// (docs/notebook/2026-12-13-oscillations.md, still tank). Bound: the average within 3/4 l0 of the
+// start, 0.2875 m; a particle layer lost would fail it.
 TEST(StillTank, GradientCorrectedPndDiffusionKeepsHydrostatics) {
     const StillTankResult r =
         still_tank({"remedies.pnd=continuity", "remedies.pnd_walls=true",
@@ -206,9 +207,9 @@ TEST(StillTank, WallsOwnPndDiffusionKeepsHydrostatics) {
 // averaged over 1.0-1.5 s (plain 0.025, the continuity PND alone 0.005-0.006: shifting and the
 // corrected gradient keep the particles moving, 0.15 J/m of kinetic energy over 20 s); bound
 // 0.02, which a doubling fails and plain fails. Mean ratio 1.013 (within 2 %), top row averaged
-// over 1.0-1.5 s 0.2948 m (within 3/4 l0 of its start). Over 20 s (docs/oscillations.md, "The quiet preset")
-// the RMS departure is 0.026 in the case's own measure (plain 0.087) and the wall heights stay
-// at 0.286-0.291 m.
+// over 1.0-1.5 s 0.2948 m (within 3/4 l0 of its start). Over 20 s (docs/oscillations.md, "The quiet
+// preset") the RMS departure is 0.026 in the case's own measure (plain 0.087) and the wall heights
+// stay at 0.286-0.291 m.
 TEST(StillTank, QuietPresetKeepsHydrostatics) {
     expect_continuity_hydrostatics(still_tank({"remedies.preset=quiet"}), 0.02);
 }
@@ -386,20 +387,16 @@ TEST(ContinuityPnd, KernelRateStaysWithTheParticlesWhereTheDivergenceDrifts) {
     // summation n* is taken at the same r*. With the kernel rate (the exact time derivative of
     // the summation) the two part only where a particle left the surface (reset to n0), by the
     // collisions and by the time error: the run completes and n_c stays with the particles.
-    // With the corrected MPS divergence n_c drifts where the particles are disordered until a
-    // clump on the bed sits at p = 0 and the run stops (as the Zhou run at l0 = 0.01 m did).
+    // (With the corrected MPS divergence, removed, n_c drifted where the particles are
+    // disordered until the run stopped at 0.178 s: docs/notebook/2026-12-18-removed-options.md.)
     auto run = [](Simulation& sim, Real t_end) {
         while (sim.time() < t_end - 1e-9)
             sim.step();
     };
-    auto config = [](const std::string& rate) {
-        return load_case_file(
-            zhou_path(),
-            {"particles.spacing=0.02", "time.end=0.5", "remedies.preset=none",
-             "remedies.pnd=continuity", "remedies.pnd_diffusion=0", "remedies.pnd_rate=" + rate});
-    };
     {
-        const CaseConfig c = config("kernel");
+        const CaseConfig c = load_case_file(
+            zhou_path(), {"particles.spacing=0.02", "time.end=0.5", "remedies.preset=none",
+                          "remedies.pnd=continuity", "remedies.pnd_diffusion=0"});
         Simulation sim(c);
         ASSERT_NO_THROW(run(sim, c.t_end));
         EXPECT_LT(sim.peak_density_error(), 0.1);
@@ -415,17 +412,6 @@ TEST(ContinuityPnd, KernelRateStaysWithTheParticlesWhereTheDivergenceDrifts) {
         // 1 - beta = 0.03, are in the top tenth).
         EXPECT_LT(d[d.size() / 2], 0.002);
         EXPECT_LT(d[d.size() * 9 / 10], 0.015);
-    }
-    {
-        const CaseConfig c = config("divergence");
-        Simulation sim(c);
-        try {
-            run(sim, c.t_end);
-            FAIL() << "the divergence rate completed: update this test and the key's help";
-        } catch (const SimulationFailure& e) {
-            EXPECT_EQ(e.failure().kind, "density");
-            EXPECT_LT(e.failure().t, 0.3);  // measured: 0.178 s
-        }
     }
 }
 

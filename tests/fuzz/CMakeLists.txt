@@ -10,9 +10,14 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 find_package(tomlplusplus REQUIRED)
 get_filename_component(root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
-add_executable(case_loader_fuzz case_loader_fuzz.cpp ${root}/engine/case_loader.cpp
-                                ${root}/engine/case_schema.cpp)
-target_include_directories(case_loader_fuzz PRIVATE ${root})
+set(loader case_loader case_presets case_resolve case_build case_geometry case_probes case_toml
+           case_schema)
+list(TRANSFORM loader PREPEND ${root}/engine/)
+list(TRANSFORM loader APPEND .cpp)
+add_executable(case_loader_fuzz case_loader_fuzz.cpp ${loader})
+include(${root}/cmake/wcmps_presets.cmake)
+wcmps_generate_presets(${root} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(case_loader_fuzz PRIVATE ${root} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_options(case_loader_fuzz PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined
                                                 -fno-sanitize-recover=undefined -Wall -Wextra)
 target_link_options(case_loader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

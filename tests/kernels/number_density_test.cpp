@@ -112,9 +112,7 @@ TEST(NumberDensityMoments, KernelRateIsTheTimeDerivativeOfTheSummation) {
     DensityMoments mo{gx.data(), gy.data(), m1.data(), m2.data(), m3.data(), 1 / n0};
     mo.u = u.data();
     mo.v = v.data();
-    mo.div = rate.data();
-    mo.grad_coef = 2 / n0;
-    mo.pnd_rate = true;
+    mo.rate = rate.data();
     number_density_moments(n, lat.x(), lat.y(), kind, lat.cells.view(), w, nd.data(), mo);
     const std::vector<Real> fd_rate = central_difference_rate(lat, u, v, w);
     int checked = 0;

@@ -37,7 +37,6 @@ TEST(Eos, FreeSurfaceClippingAndDummies) {
     const std::int32_t kind[5] = {kFluid, kFluid, kFluid, kWall, kDummy};
     Real p[5];
     std::int32_t surf[5];
-    e.dummy_pressure = false;
     equation_of_state(5, nd, kind, e, p, surf);
     EXPECT_NEAR(p[0], tait_pressure(1.01, e), 1e-9);
     EXPECT_EQ(surf[0], 0);
@@ -46,13 +45,12 @@ TEST(Eos, FreeSurfaceClippingAndDummies) {
     EXPECT_EQ(p[2], 0.0);  // beta n0 < n* < n0: negative pressure clipped
     EXPECT_EQ(surf[2], 0);
     EXPECT_NEAR(p[3], tait_pressure(1.01, e), 1e-9);  // wall layer: EOS
-    EXPECT_EQ(p[4], 0.0);                             // dummy without pressure
+    EXPECT_EQ(p[4], 0.0);  // dummies: 0 here, their wall parent's from dummy_pressure_from_parent
     e.clip_negative = false;
-    e.dummy_pressure = true;
     equation_of_state(5, nd, kind, e, p, surf);
     EXPECT_NEAR(p[2], tait_pressure(0.99, e), 1e-9);
     EXPECT_LT(p[2], 0.0);
-    EXPECT_NEAR(p[4], tait_pressure(1.01, e), 1e-9);
+    EXPECT_EQ(p[4], 0.0);
 }
 
 TEST(DummyPressure, ParentPlusHydrostaticIncrementWhereWetted) {

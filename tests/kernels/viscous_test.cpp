@@ -240,8 +240,9 @@ TEST(Sps, EddyViscosityOfSimpleShear) {
 // layer, 2.1 / 1.9 at 0.5 l0, 4.2 / 2.6 at 0.4 l0, 9.8 / 3.8 at 0.3 l0. The push grows as
 // u nu_t ~ u^2 and as 1/h^2. That is how an IISPH run of LaRocque (l0 = 0.02 m) blew up: a
 // particle on the bed at 0.47-0.73 l0 above the wall layer went from 3.6 to 39 m/s with
-// nu_t = 0.047 m^2/s. With fluid neighbours only (the engine's mask) the SPS term of a film
-// vanishes and the drag remains, at every height.
+// nu_t = 0.047 m^2/s. With fluid neighbours only (the kernel's mask; the form with the walls
+// was removed, docs/notebook/2026-12-18-removed-options.md) the SPS term of a film vanishes and
+// the drag remains, at every height.
 TEST(Sps, AFilmSlidingOverAWallIsSlowedDownNotPushed) {
     const Real l0 = 0.01, U = 1.0, nu = 1e-6, cs = 0.15;
     test::Lattice lat(24, 5, l0, 4.2 * l0);
@@ -267,11 +268,10 @@ TEST(Sps, AFilmSlidingOverAWallIsSlowedDownNotPushed) {
     velocity_derivatives(n, lat.x(), lat.y(), u.data(), v.data(), kind, lat.cells.view(), w, lap,
                          grad, first);
     sps_eddy_viscosity(n, kind, a.data(), b.data(), d.data(), cs, l0, nut.data());
-    for (const bool fluid_only : {true, false}) {
+    {
         VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
         out.nut = nut.data();
         out.kind_real = kind_real.data();
-        out.nut_fluid_only = fluid_only;
         out.gx_nut = gx.data();
         out.gy_nut = gy.data();
         velocity_derivatives(n, lat.x(), lat.y(), u.data(), v.data(), kind, lat.cells.view(), w,
@@ -284,10 +284,7 @@ TEST(Sps, AFilmSlidingOverAWallIsSlowedDownNotPushed) {
             const auto k = static_cast<std::size_t>(i);
             ASSERT_GT(nut[k], 50 * nu);  // the SPS term dominates the laminar one
             const Real total = (nu + nut[k]) * lu[k] + ax[k];
-            if (fluid_only)
-                EXPECT_LT(total, 0) << "x = " << lat.x()[i];
-            else
-                EXPECT_GT(total, 0) << "x = " << lat.x()[i];  // the old, energy-making form
+            EXPECT_LT(total, 0) << "x = " << lat.x()[i];
             ++checked;
         }
         EXPECT_EQ(checked, 14);
