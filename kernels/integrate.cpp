@@ -210,12 +210,6 @@ void free_surface_flags(Index n, const std::int32_t* kind, const Real* nd, Real 
         surf[i] = (kind[i] != kDummy && nd[i] < n_surf) ? 1 : 0;
 }
 
-void zero_dummy_pressure(Index n, const std::int32_t* kind, Real* p) {
-#pragma omp parallel for default(none) firstprivate(n, kind, p) schedule(static)
-    for (Index i = 0; i < n; ++i)
-        if (kind[i] == kDummy) p[i] = 0;
-}
-
 Real max_value(Index n, const Real* a) {
     Real m = 0;
 #pragma omp parallel for default(none) shared(n, a) reduction(max : m) schedule(static)

@@ -111,8 +111,6 @@ void apply_corrective_matrix(Index n, const std::int32_t* kind, const std::int32
 /// surface[i] = 1 for fluid and wall-layer particles with n[i] < n_surface, else 0.
 void free_surface_flags(Index n, const std::int32_t* kind, const Real* nd, Real n_surface,
                         std::int32_t* surface);
-/// p = 0 on the dummy particles.
-void zero_dummy_pressure(Index n, const std::int32_t* kind, Real* p);
 
 /// max_i a[i] (0 for n = 0 or if every value is below 0).
 Real max_value(Index n, const Real* a);

@@ -127,10 +127,7 @@ void ImplicitMps::scatter_pressure(StepState& s) {
     // method.md §3.1 step 5: negative pressure clipped after the solve (mps.clip_negative).
     kernels::ppe::scatter_solution(system_, solution_, n, st.data(IntField::Kind),
                                    s.cfg.mps.clip_negative, st.data(RealField::P));
-    if (s.cfg.walls.dummy_pressure == DummyPressure::Wall)
-        stages::dummy_pressure_from_walls(s, st.data(RealField::Ys));
-    else  // dummies are not unknowns: without their walls' pressure they have none
-        kernels::zero_dummy_pressure(n, st.data(IntField::Kind), st.data(RealField::P));
+    stages::dummy_pressure_from_walls(s, st.data(RealField::Ys));
 }
 
 }  // namespace wcmps

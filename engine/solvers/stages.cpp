@@ -35,8 +35,7 @@ void velocity_derivatives(StepState& s, const Weight& w) {
                                      st.data(RealField::Dvdy)};
     if (s.cfg.sps.enabled) {
         out.nut = st.data(RealField::NuT);
-        out.nut_fluid_only = !s.cfg.sps.nut_gradient_all;  // sps.nut_gradient
-        out.gx_nut = st.data(RealField::DU);               // scratch: grad nu_t
+        out.gx_nut = st.data(RealField::DU);  // scratch: grad nu_t
         out.gy_nut = st.data(RealField::DV);
     }
     if (rm.pnd_continuity && rm.pnd_diffusion > 0) {

@@ -31,7 +31,6 @@ void Wcmps::start(StepState& s) {
     eos_.n0 = s.d.n0;
     eos_.beta = s.cfg.mps.beta;
     eos_.clip_negative = s.cfg.mps.clip_negative;
-    eos_.dummy_pressure = s.cfg.walls.dummy_pressure == DummyPressure::Eos;
     eos_.walls_continuity = s.cfg.remedies.pnd_walls;  // the loader requires the continuity PND
     // Initial pressure: from the lattice number density (zero inside, as the lattice is n0).
     const Real* x = s.store.data(RealField::X);
@@ -90,9 +89,7 @@ void Wcmps::number_density(StepState& s) {
     if (rm.pnd_continuity) {
         mo.u = us;
         mo.v = vs;
-        mo.div = st.data(RealField::DivS);
-        mo.grad_coef = s.d.grad_coef;
-        mo.pnd_rate = rm.pnd_kernel_rate;
+        mo.rate = st.data(RealField::DivS);
     }
     kernels::number_density_moments(n, xs, ys, st.data(IntField::Kind), cl, w_, nd, mo);
     if (!rm.pnd_walls) return;
@@ -157,7 +154,7 @@ void Wcmps::pressure(StepState& s, const Real* xs, const Real* ys) {
                                           w_, s.cfg.rho0 * s.cfg.g, p_floor, false, tmp);
         std::copy(tmp, tmp + n, p);
     }
-    if (s.cfg.walls.dummy_pressure == DummyPressure::Wall) stages::dummy_pressure_from_walls(s, ys);
+    stages::dummy_pressure_from_walls(s, ys);
 }
 
 void Wcmps::collision(StepState& s, Real dt, Real disp2b, Real shift2) {

@@ -191,9 +191,6 @@ TEST(Integrate, ReductionsAndFlags) {
     std::vector<std::int32_t> k2{kFluid, kFluid, kWall, kDummy}, surf(4, -1);
     free_surface_flags(4, k2.data(), nd.data(), 19.4, surf.data());
     EXPECT_EQ(surf, (std::vector<std::int32_t>{1, 0, 1, 0}));
-    std::vector<Real> p{1, 2, 3, 4};
-    zero_dummy_pressure(4, k2.data(), p.data());
-    EXPECT_EQ(p, (std::vector<Real>{1, 2, 3, 0}));
     std::vector<std::int32_t> id{3, 0, 2};
     std::vector<Index> inv(4, -1);
     invert_ids(3, id.data(), inv.data());
