@@ -237,14 +237,19 @@ namespace wcmps {
 
 CaseConfig default_config() {
     using namespace case_detail;
-    // Every key with a default at it; a required key at zero or empty; no water, gate, probes.
+    // The default preset's keys first (remedies.preset unset: its default), then every other key
+    // with a default at it; a required key at zero or empty; no water, gate, probes. So the
+    // configuration equals that of a minimal case file.
     toml::table t;
+    Origins origins;
+    apply_preset(t, origins);
     for (const KeySpec& k : case_schema()) {
         const auto segs = split_path(k.path);
         if (k.def == "-" || segs[0] == "gate" || segs[0] == "water" || segs[0] == "probes")
             continue;
         if (!t.contains(segs[0])) t.insert(segs[0], toml::table{});
         toml::table& sect = *t[segs[0]].as_table();
+        if (sect.contains(segs[1])) continue;  // filled by the preset
         if (!k.def.empty())
             sect.insert(segs[1], *toml::parse("v = " + std::string(k.def)).get("v"));
         else if (k.type == KeyType::Text)

@@ -89,7 +89,10 @@ bool walls_may_take_continuity(const toml::table& root) {
 }  // namespace
 
 void apply_preset(toml::table& root, Origins& o) {
-    const auto name = root.at_path("remedies.preset").value<std::string>();
+    // An unset preset is the schema's default (docs/defaults.md: the quiet preset).
+    const toml::node* set = root.at_path("remedies.preset").node();
+    const std::optional<std::string> name =
+        set ? set->value<std::string>() : std::optional(default_text("remedies.preset"));
     if (!name || *name == preset_choices()[0]) return;  // not a string: resolve() says so
     const auto text = preset_text(*name);
     if (!text) {

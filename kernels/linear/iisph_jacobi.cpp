@@ -15,30 +15,18 @@ using checks::kNeedDt;
 using checks::kNeedMass;
 using checks::validate;
 
-Real jacobi_iteration(const Particles& pt, const PressureSystem& sys,
-                      const Real* WCMPS_RESTRICT p_in, const CellListView& cells,
-                      const CubicSpline2D& w, const Params& prm, const JacobiScratch& scratch,
-                      Real* WCMPS_RESTRICT p_out) {
+namespace {
+
+/// §5 step 8, first pass: S_i = sum_j d_ij p_j^l = -dt^2 sum_{j fluid} (m/rho_j^2) p_j grad W_ij.
+void displacement_sums(const Particles& pt, const Real* WCMPS_RESTRICT p_in,
+                       const CellListView& cells, const CubicSpline2D& w, const Params& prm,
+                       Real* WCMPS_RESTRICT sx, Real* WCMPS_RESTRICT sy) {
     const Index n = pt.n;
     const Real* WCMPS_RESTRICT x = pt.x;
     const Real* WCMPS_RESTRICT y = pt.y;
     const Real* WCMPS_RESTRICT kind = pt.kind;
-    const Real* WCMPS_RESTRICT vb = pt.vb;
     const Real* WCMPS_RESTRICT rho = pt.rho;
-    const Real* WCMPS_RESTRICT dii_x = sys.dii_x;
-    const Real* WCMPS_RESTRICT dii_y = sys.dii_y;
-    const Real* WCMPS_RESTRICT rho_adv = sys.rho_adv;
-    const Real* WCMPS_RESTRICT aii = sys.aii;
-    validate(w, prm, kNeedMass | kNeedDt);
-    const Real m = prm.mass, rho0 = prm.rho0, dt = prm.dt, omega = prm.omega;
-    const bool absolute = prm.absolute_error;
-    const Real tiny = kTinyAii * dt * dt * w.inv_h * w.inv_h;
-    Real* WCMPS_RESTRICT sx = scratch.sx;
-    Real* WCMPS_RESTRICT sy = scratch.sy;
-    Real* WCMPS_RESTRICT err = scratch.err;
-
-    // §5 step 8, first pass: S_i = sum_j d_ij p_j^l = -dt^2 sum_{j fluid} (m/rho_j^2) p_j grad
-    // W_ij.
+    const Real dt = prm.dt, m = prm.mass;
     const Real ks = -dt * dt * m;
 #pragma omp parallel for default(none) \
     firstprivate(n, x, y, kind, rho, p_in, cells, w, ks, sx, sy) schedule(static)
@@ -63,8 +51,29 @@ Real jacobi_iteration(const Particles& pt, const PressureSystem& sys,
         sx[i] = ks * ax.sum();
         sy[i] = ks * ay.sum();
     }
+}
 
-    // §5 step 8, second pass: sigma_i, then the relaxed Jacobi update and the predicted error.
+/// §5 step 8, second pass: sigma_i, the relaxed Jacobi update p^{l+1} and the predicted density
+/// error err_i.
+void jacobi_update(const Particles& pt, const PressureSystem& sys, const Real* WCMPS_RESTRICT p_in,
+                   const CellListView& cells, const CubicSpline2D& w, const Params& prm,
+                   const JacobiScratch& scratch, Real* WCMPS_RESTRICT p_out) {
+    const Index n = pt.n;
+    const Real* WCMPS_RESTRICT x = pt.x;
+    const Real* WCMPS_RESTRICT y = pt.y;
+    const Real* WCMPS_RESTRICT kind = pt.kind;
+    const Real* WCMPS_RESTRICT vb = pt.vb;
+    const Real* WCMPS_RESTRICT rho = pt.rho;
+    const Real* WCMPS_RESTRICT dii_x = sys.dii_x;
+    const Real* WCMPS_RESTRICT dii_y = sys.dii_y;
+    const Real* WCMPS_RESTRICT rho_adv = sys.rho_adv;
+    const Real* WCMPS_RESTRICT aii = sys.aii;
+    const Real m = prm.mass, rho0 = prm.rho0, dt = prm.dt, omega = prm.omega;
+    const bool absolute = prm.absolute_error;
+    const Real tiny = kTinyAii * dt * dt * w.inv_h * w.inv_h;
+    const Real* WCMPS_RESTRICT sx = scratch.sx;
+    const Real* WCMPS_RESTRICT sy = scratch.sy;
+    Real* WCMPS_RESTRICT err = scratch.err;
 #pragma omp parallel for default(none)                                                            \
     firstprivate(n, x, y, kind, vb, rho, dii_x, dii_y, rho_adv, aii, p_in, cells, w, m, rho0, dt, \
                  omega, tiny, sx, sy, err, p_out, absolute) schedule(static)
@@ -105,8 +114,19 @@ Real jacobi_iteration(const Particles& pt, const PressureSystem& sys,
         const Real e = rho_adv[i] + a * pn + sigma - rho0;
         err[i] = absolute ? std::abs(e) : e;
     }
+}
+
+}  // namespace
+
+Real jacobi_iteration(const Particles& pt, const PressureSystem& sys,
+                      const Real* WCMPS_RESTRICT p_in, const CellListView& cells,
+                      const CubicSpline2D& w, const Params& prm, const JacobiScratch& scratch,
+                      Real* WCMPS_RESTRICT p_out) {
+    validate(w, prm, kNeedMass | kNeedDt);
+    displacement_sums(pt, p_in, cells, w, prm, scratch.sx, scratch.sy);
+    jacobi_update(pt, sys, p_in, cells, w, prm, scratch, p_out);
     // Averaged over the particles with p > 0 (PySPH; method.md §5 step 8), relative to rho0.
-    return average_over_compressed(n, err, p_out, kind) / rho0;
+    return average_over_compressed(pt.n, scratch.err, p_out, pt.kind) / prm.rho0;
 }
 
 SolveStats solve_pressure(const Particles& pt, const PressureSystem& sys, const CellListView& cells,

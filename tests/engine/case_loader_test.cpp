@@ -93,7 +93,11 @@ TEST(CaseLoader, MinimalCaseGetsTheDocumentedDefaults) {
     EXPECT_DOUBLE_EQ(c.courant, 0.2);
     EXPECT_DOUBLE_EQ(c.mps.theta, 1.0);
     EXPECT_DOUBLE_EQ(c.sps.cs, 0.15);
-    EXPECT_EQ(c.mps.gradient, kernels::GradientForm::CmpsI);
+    // The engine's default remedies: the quiet preset (docs/defaults.md), which puts the
+    // symmetric gradient under the corrected one; without it the schema's cmps_i.
+    EXPECT_TRUE(c.remedies.pnd_continuity);
+    EXPECT_EQ(c.mps.gradient, kernels::GradientForm::Symmetric);
+    EXPECT_EQ(load(kMinimal, {"remedies.preset=none"}).mps.gradient, kernels::GradientForm::CmpsI);
     EXPECT_FALSE(c.sound_speed.has_value());
     EXPECT_TRUE(c.mps.collision);
     ASSERT_EQ(c.water.size(), 1u);
@@ -104,8 +108,8 @@ TEST(CaseLoader, MinimalCaseGetsTheDocumentedDefaults) {
 
 // The walls' delta follows the fluid's unless it is set (remedies.pnd_diffusion_walls).
 TEST(CaseLoader, WallsPndDiffusionFollowsTheFluidsUnlessSet) {
-    const std::vector<std::string> on{"remedies.pnd=continuity", "remedies.pnd_walls=true",
-                                      "remedies.pnd_diffusion=0.6"};
+    const std::vector<std::string> on{"remedies.preset=none", "remedies.pnd=continuity",
+                                      "remedies.pnd_walls=true", "remedies.pnd_diffusion=0.6"};
     const CaseConfig a = load(kMinimal, on);
     EXPECT_DOUBLE_EQ(a.remedies.pnd_diffusion, 0.6);
     EXPECT_DOUBLE_EQ(a.remedies.pnd_diffusion_walls, 0.6);
@@ -120,9 +124,11 @@ TEST(CaseLoader, WallsPndDiffusionFollowsTheFluidsUnlessSet) {
 // quiet preset"), a key that is set wins, and the implicit solvers get none of them.
 TEST(CaseLoader, QuietPresetFillsTheUnsetRemedyKeys) {
     using GF = kernels::GradientForm;
-    const CaseConfig none = load(kMinimal);
+    const CaseConfig none = load(kMinimal, {"remedies.preset=none"});
     EXPECT_FALSE(none.remedies.pnd_continuity);
     EXPECT_EQ(none.mps.gradient, GF::CmpsI);
+    // Unset, the preset is the schema's default, quiet (docs/defaults.md).
+    EXPECT_EQ(load(kMinimal).remedies, load(kMinimal, {"remedies.preset=quiet"}).remedies);
 
     const CaseConfig q = load(kMinimal, {"remedies.preset=quiet"});
     EXPECT_TRUE(q.remedies.pnd_continuity);
@@ -216,7 +222,10 @@ TEST(CaseLoader, RemovedOptionsAreRefusedWithTheReasonAndTheNotebook) {
 // case resolves every key that has a default to exactly that default, and default_config()
 // (for code that builds a configuration by hand) equals the minimal case's configuration.
 TEST(CaseLoader, MinimalCaseResolvesEveryKeyToItsSchemaDefault) {
-    const CaseConfig c = load(kMinimal + "[probes.f]\nkind = \"front\"\n");
+    // remedies.preset = "none": the default preset (quiet) fills its keys with its own values
+    // (QuietPresetFillsTheUnsetRemedyKeys); every other key is the same with it.
+    const CaseConfig c =
+        load(kMinimal + "[probes.f]\nkind = \"front\"\n[remedies]\npreset = \"none\"\n");
     const toml::table resolved = toml::parse(c.toml_text);
     int checked = 0;
     for (const KeySpec& k : case_schema()) {
@@ -231,6 +240,7 @@ TEST(CaseLoader, MinimalCaseResolvesEveryKeyToItsSchemaDefault) {
             path = "probes.f." + leaf;
         }
         if (path.starts_with("gate.")) continue;  // no [gate]: none of its keys
+        if (path == "remedies.preset") continue;  // set to none above
         const toml::table d = toml::parse("v = " + std::string(k.def));
         const toml::node* got = resolved.at_path(path).node();
         ASSERT_NE(got, nullptr) << path;
@@ -474,7 +484,10 @@ TEST(CaseLoader, ImpossibleValuesNameKeyAndProblem) {
          "unstable"},
     };
     for (const Case& c : cases) {
-        const std::string m = error_of(kMinimal, c.sets);
+        // The remedies as set, without the default preset's.
+        auto sets = c.sets;
+        sets.insert(sets.begin(), "remedies.preset=none");
+        const std::string m = error_of(kMinimal, sets);
         EXPECT_NE(m.find("'" + c.key + "'"), std::string::npos) << c.sets[0] << ": " << m;
         EXPECT_NE(m.find(c.problem), std::string::npos) << c.sets[0] << ": " << m;
     }
@@ -938,8 +951,14 @@ TEST(CaseLoader, CasesResolvedBeforeIssue22StillLoadAndMatchTheirCaseFile) {
         const std::string dir = source_dir() + "/cases/" + name;
         const CaseConfig old_resolved = load_case_text(read_file(data + name + ".resolved.toml"),
                                                        std::string(name) + ".resolved", dir);
+        // These two case files ran plain WC-MPS then, the default before the quiet preset
+        // (docs/defaults.md); their resolved cases say so, and a restart of them stays plain.
+        const std::string n(name);
+        const std::vector<std::string> then = n == "martin_moyce_1952" || n == "janosi_2004"
+                                                  ? std::vector<std::string>{"remedies.preset=none"}
+                                                  : std::vector<std::string>{};
         const CaseConfig from_file =
-            load_case_text(read_file(data + name + ".case.toml"), std::string(name), dir);
+            load_case_text(read_file(data + name + ".case.toml"), std::string(name), dir, then);
         EXPECT_EQ(restart_signature(old_resolved), restart_signature(from_file)) << name;
         EXPECT_EQ(old_resolved.probes, from_file.probes) << name;
     }

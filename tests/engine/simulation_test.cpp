@@ -21,7 +21,8 @@
 namespace wcmps {
 
 namespace {
-const std::string& kStill = test::kStillTank;
+// Plain WC-MPS unless a test sets remedies (tests/support/cases.hpp).
+const std::string& kStill = test::kStillTankPlain;
 
 std::string zhou_path() {
     return test::zhou_case_path();

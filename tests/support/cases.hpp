@@ -27,6 +27,14 @@ sound_speed = 20.0
 end = 1.0
 )";
 
+/// The same tank with plain WC-MPS (remedies.preset = "none", not the engine's default quiet
+/// preset): the scheme the still-tank tests' bounds were measured with. A test that means the
+/// preset asks for it (--set remedies.preset=quiet wins over this).
+inline const std::string kStillTankPlain = kStillTank + R"(
+[remedies]
+preset = "none"
+)";
+
 /// The Zhou et al. (1999) case shipped in cases/.
 inline std::string zhou_case_path() {
     return std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";

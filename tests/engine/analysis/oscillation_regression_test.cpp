@@ -34,9 +34,10 @@ namespace wcmps {
 namespace {
 const std::string kBaselines = std::string(WCMPS_SOURCE_DIR) + "/tests/baselines/oscillation.json";
 
-/// The shared still tank (tests/support/cases.hpp) run to 1.5 s, with a wall-pressure probe
-/// near its bottom and the hydrostatic statistics over 0.5-1.5 s.
-const std::string kStill = test::kStillTank + R"(
+/// The shared still tank (tests/support/cases.hpp; plain WC-MPS, as the baseline was recorded) run
+/// to 1.5 s, with a wall-pressure probe near its bottom and the hydrostatic statistics over 0.5-1.5
+/// s.
+const std::string kStill = test::kStillTankPlain + R"(
 [output]
 snapshot_interval = 0.1
 [oscillation]
@@ -105,7 +106,7 @@ struct Runs {
     Runs() {
         const std::string zhou = std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
         for (const std::string c0 : {"20", "35", "35.0001", "34.9999", "35.0002", "34.9998"}) {
-            // The case ships with remedies.preset = "quiet": plain WC-MPS is asked for.
+            // The case runs the engine's default, the quiet preset: plain WC-MPS is asked for.
             std::vector<std::string> keys{"particles.spacing=0.02", "time.end=1.2",
                                           "eos.sound_speed=" + c0, "remedies.preset=none"};
             const auto s = run(load_case_file(zhou, keys), "zhou_c0_" + c0);
@@ -121,7 +122,7 @@ struct Runs {
                              "remedies.pnd_diffusion=0.6", "remedies.pnd_diffusion_walls=1",
                              "remedies.shifting=2", "remedies.corrected_gradient=true"});
             balanced35.push_back(run(load_case_file(zhou, balanced), "balanced_c0_" + c0));
-            // The case as shipped (its quiet preset), at the same resolution and c0.
+            // The case as shipped (the default quiet preset), at the same resolution and c0.
             quiet35.push_back(run(load_case_file(zhou, {"particles.spacing=0.02", "time.end=1.2",
                                                         "eos.sound_speed=" + c0}),
                                   "quiet_c0_" + c0));

@@ -43,10 +43,11 @@ StillTankSensors run_still_tank(Real l0, Real t_end) {
     // The shared still tank at the still_tank case's sound speed (cases/still_tank), on the
     // continuity PND with the walls and delta = 1 (the configuration whose particle field near
     // the floor is right; see the comment of the tests).
-    CaseConfig c = load_case_text(test::kStillTank, "still", ".",
-                                  {"eos.sound_speed=35", "particles.spacing=" + std::to_string(l0),
-                                   "time.end=" + std::to_string(t_end), "remedies.pnd=continuity",
-                                   "remedies.pnd_walls=true", "remedies.pnd_diffusion=1"});
+    CaseConfig c = load_case_text(
+        test::kStillTank, "still", ".",
+        {"eos.sound_speed=35", "particles.spacing=" + std::to_string(l0),
+         "time.end=" + std::to_string(t_end), "remedies.preset=none", "remedies.pnd=continuity",
+         "remedies.pnd_walls=true", "remedies.pnd_diffusion=1"});
     std::vector<Real> exact;
     StillTankSensors r;
     for (const PressureSource src : {PressureSource::Wall, PressureSource::Fluid})
