@@ -93,6 +93,16 @@ foreach(bad IN ITEMS "AKernelThatIncludesTheEngine;layers_bad"
   set_tests_properties(Layers.TheCheckRefuses${what} PROPERTIES LABELS unit WILL_FAIL TRUE)
 endforeach()
 
+# The lengths: no source file over 500 lines, no function over 80 (tables allowed by name in the
+# script); and the check must refuse a tree with one 90-line function (tests/tools/lengths_bad).
+add_test(NAME Lengths.FilesAndFunctionsStayShort
+         COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_lengths.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Lengths.FilesAndFunctionsStayShort PROPERTIES LABELS unit)
+add_test(NAME Lengths.TheCheckRefusesA90LineFunction
+         COMMAND ${WCMPS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_lengths.py
+                 ${PROJECT_SOURCE_DIR}/tests/tools/lengths_bad)
+set_tests_properties(Lengths.TheCheckRefusesA90LineFunction PROPERTIES LABELS unit WILL_FAIL TRUE)
+
 # Every method.md citation names a section of docs/method.md; every relative Markdown link
 # points at something that exists.
 add_test(NAME Docs.CitationsAndLinksResolve
