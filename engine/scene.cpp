@@ -92,33 +92,37 @@ SceneInfo scene_extent(const CaseConfig& c, Real re) {
     return s;
 }
 
-SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
-                      ParticleStore& store) {
-    SceneInfo s = scene_extent(c, re);
-    const Real l0 = c.spacing;
-    const int layers = s.wall_layers;
-    const Real L = s.length;
-    const Real H = c.tank.height;
-    const bool right_wall = c.tank.right == EndKind::Wall;
-
-    store.resize(0);
-    auto add = [&](Kind k, Real x, Real y, std::int32_t body) {
+namespace {
+/// Appends particles to the store and counts them in the scene's totals.
+struct Placer {
+    ParticleStore& store;
+    SceneInfo& s;
+    void add(Kind k, Real x, Real y, std::int32_t body) {
         store.append(k, x, y, body);
         if (k == Kind::Fluid) ++s.n_fluid;
         if (k == Kind::Wall) ++s.n_wall;
         if (k == Kind::Dummy) ++s.n_dummy;
         if (body == 1) ++s.n_gate;
-    };
+    }
+};
 
-    // Gate footprint: [gate.x, gate.x + layers l0] x [0, gate.height].
-    const Real gx0 = c.gate.x, gx1 = c.gate.x + layers * l0;
-    auto in_gate = [&](Real x, Real y) {
-        return c.gate.enabled && x > gx0 && x < gx1 && y < c.gate.height;
-    };
+/// Gate footprint: [gate.x, gate.x + layers l0] x [0, gate.height].
+struct GateFootprint {
+    bool enabled;
+    Real x0, x1, height;
+    bool contains(Real x, Real y) const { return enabled && x > x0 && x < x1 && y < height; }
+};
 
+GateFootprint gate_footprint(const CaseConfig& c, int layers) {
+    return {c.gate.enabled, c.gate.x, c.gate.x + layers * c.spacing, c.gate.height};
+}
+
+/// The water blocks, cut at the modelled length L and around the gate.
+void place_water(const CaseConfig& c, Real L, Real stiffness, Real kappa, const GateFootprint& gate,
+                 Placer& p) {
+    const Real l0 = c.spacing;
     // Fluid: each block on its own lattice, x = x_min + (i + 1/2) l0, so that its area is
     // n l0^2. Points of later blocks that coincide with earlier ones are skipped.
-    std::vector<std::pair<Real, Real>> placed;
     for (const WaterBlock& b : c.water) {
         const Index nx = lattice_count(std::min(b.x_max, L) - b.x_min, l0);
         const Index ny = lattice_count(b.y_max - b.y_min, l0);
@@ -130,23 +134,27 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
                 const Real x = b.x_min + (i + Real(0.5)) * l0;
                 const Real y = b.y_min + hydrostatic_row_height((j + Real(0.5)) * l0, depth, a,
                                                                 kappa * c.gamma);
-                if (x >= L || in_gate(x, y)) continue;
+                if (x >= L || gate.contains(x, y)) continue;
                 bool dup = false;
                 for (const WaterBlock& prev : c.water) {
                     if (&prev == &b) break;
                     dup = dup ||
                           (x > prev.x_min && x < prev.x_max && y > prev.y_min && y < prev.y_max);
                 }
-                if (!dup) add(Kind::Fluid, x, y, -1);
+                if (!dup) p.add(Kind::Fluid, x, y, -1);
             }
         }
     }
-    s.fluid_area = s.n_fluid * l0 * l0;
+}
 
+/// The floor and the side walls of the tank (the right one unless the right end is an outflow).
+void place_tank_walls(const CaseConfig& c, Real L, int layers, Placer& p) {
+    const Real l0 = c.spacing;
+    const bool right_wall = c.tank.right == EndKind::Wall;
     // Tank walls. Layer k = 1..layers outside the face; k = 1 is the wall layer (carries EOS
     // pressure), k > 1 are dummies. Corners take the larger of the two layer indices, so the
     // wall layer closes around the corner (method.md §9: a dummy corner leaks).
-    const Index ny_wall = lattice_count(H, l0);
+    const Index ny_wall = lattice_count(c.tank.height, l0);
     // Bottom, including the corner blocks below the side walls.
     std::vector<Real> xs;
     for (int k = layers; k >= 1; --k)
@@ -165,105 +173,119 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
             int layer = k;
             if (x < 0) layer = std::max(layer, static_cast<int>(std::lround(-x / l0 + 0.5)));
             if (x > L) layer = std::max(layer, static_cast<int>(std::lround((x - L) / l0 + 0.5)));
-            add(layer == 1 ? Kind::Wall : Kind::Dummy, x, y, 0);
+            p.add(layer == 1 ? Kind::Wall : Kind::Dummy, x, y, 0);
         }
     }
     // Side walls above the floor.
     for (Index j = 0; j < ny_wall; ++j) {
         const Real y = (j + Real(0.5)) * l0;
         for (int k = 1; k <= layers; ++k) {
-            add(k == 1 ? Kind::Wall : Kind::Dummy, -(k - Real(0.5)) * l0, y, 0);
-            if (right_wall) add(k == 1 ? Kind::Wall : Kind::Dummy, L + (k - Real(0.5)) * l0, y, 0);
+            p.add(k == 1 ? Kind::Wall : Kind::Dummy, -(k - Real(0.5)) * l0, y, 0);
+            if (right_wall)
+                p.add(k == 1 ? Kind::Wall : Kind::Dummy, L + (k - Real(0.5)) * l0, y, 0);
         }
     }
+}
+
+/// The gate (body 1), if the case has one.
+void place_gate(const CaseConfig& c, int layers, const GateFootprint& gate, Placer& p) {
+    const Real l0 = c.spacing;
     // Gate: a plate of `layers` columns, wall layers on both faces, dummies inside.
     if (c.gate.enabled) {
         const Index ny_gate = lattice_count(c.gate.height, l0);
         for (Index j = 0; j < ny_gate; ++j)
             for (int k = 1; k <= layers; ++k) {
                 const bool face = (k == 1 || k == layers);
-                add(face ? Kind::Wall : Kind::Dummy, gx0 + (k - Real(0.5)) * l0,
-                    (j + Real(0.5)) * l0, 1);
+                p.add(face ? Kind::Wall : Kind::Dummy, gate.x0 + (k - Real(0.5)) * l0,
+                      (j + Real(0.5)) * l0, 1);
             }
     }
+}
 
+/// WallNx, WallNy of every particle: the wall layer's outward normal, 0 elsewhere.
+void set_wall_normals(ParticleStore& store, Real l0, Real L, const GateFootprint& gate) {
     // Outward normals of the wall layer (from the fluid into the wall), for the wall-face
     // collision: floor -y, left wall -x, right wall +x, corners diagonal, gate faces +-x.
-    {
-        Real* nx = store.data(RealField::WallNx);
-        Real* ny = store.data(RealField::WallNy);
-        const Real* x = store.data(RealField::X);
-        const Real* y = store.data(RealField::Y);
-        const std::int32_t* kind = store.data(IntField::Kind);
-        const std::int32_t* body = store.data(IntField::Body);
-        const Real h = Real(0.5) * l0, r2 = std::sqrt(Real(0.5));
-        for (Index i = 0; i < store.size(); ++i) {
-            nx[i] = ny[i] = 0;
-            if (kind[i] != kWall) continue;
-            if (body[i] == 1) {
-                nx[i] = x[i] < gx0 + h + 1e-9 ? Real(1) : Real(-1);
-                continue;
-            }
-            const bool floor = y[i] < 0, left = x[i]<0, right = x[i]> L;
-            if (floor && left) {
-                nx[i] = -r2;
-                ny[i] = -r2;
-            } else if (floor && right) {
-                nx[i] = r2;
-                ny[i] = -r2;
-            } else if (floor) {
-                ny[i] = -1;
-            } else {
-                nx[i] = left ? Real(-1) : Real(1);
-            }
+    Real* nx = store.data(RealField::WallNx);
+    Real* ny = store.data(RealField::WallNy);
+    const Real* x = store.data(RealField::X);
+    const Real* y = store.data(RealField::Y);
+    const std::int32_t* kind = store.data(IntField::Kind);
+    const std::int32_t* body = store.data(IntField::Body);
+    const Real h = Real(0.5) * l0, r2 = std::sqrt(Real(0.5));
+    for (Index i = 0; i < store.size(); ++i) {
+        nx[i] = ny[i] = 0;
+        if (kind[i] != kWall) continue;
+        if (body[i] == 1) {
+            nx[i] = x[i] < gate.x0 + h + 1e-9 ? Real(1) : Real(-1);
+            continue;
+        }
+        const bool floor = y[i] < 0, left = x[i]<0, right = x[i]> L;
+        if (floor && left) {
+            nx[i] = -r2;
+            ny[i] = -r2;
+        } else if (floor && right) {
+            nx[i] = r2;
+            ny[i] = -r2;
+        } else if (floor) {
+            ny[i] = -1;
+        } else {
+            nx[i] = left ? Real(-1) : Real(1);
         }
     }
+}
 
+/// Parent of every particle: for a dummy the Id of its wall-layer particle, -1 for the others.
+void set_dummy_parents(ParticleStore& store, Real l0, int layers) {
     // Parent of each dummy: the nearest wall-layer particle of the same body, found on a
     // hash grid of cell l0 (a dummy lies at most `layers` spacings from its parent).
-    {
-        const Index n = store.size();
-        const Real* x = store.data(RealField::X);
-        const Real* y = store.data(RealField::Y);
-        const std::int32_t* kind = store.data(IntField::Kind);
-        const std::int32_t* body = store.data(IntField::Body);
-        std::int32_t* parent = store.data(IntField::Parent);
-        std::unordered_map<long long, std::vector<Index>> walls;
-        auto key = [&](long long cx, long long cy) { return cx * 4000037LL + cy; };
-        for (Index i = 0; i < n; ++i) {
-            parent[i] = -1;
-            if (kind[i] == kWall)
-                walls[key(std::llround(std::floor(x[i] / l0)), std::llround(std::floor(y[i] / l0)))]
-                    .push_back(i);
-        }
-        for (Index i = 0; i < n; ++i) {
-            if (kind[i] != kDummy) continue;
-            const long long cx = std::llround(std::floor(x[i] / l0));
-            const long long cy = std::llround(std::floor(y[i] / l0));
-            Real best = std::numeric_limits<Real>::infinity();
-            Index arg = -1;
-            for (long long a = -layers - 1; a <= layers + 1; ++a)
-                for (long long b = -layers - 1; b <= layers + 1; ++b) {
-                    auto it = walls.find(key(cx + a, cy + b));
-                    if (it == walls.end()) continue;
-                    for (const Index j : it->second) {
-                        if (body[j] != body[i]) continue;
-                        const Real d2 =
-                            (x[j] - x[i]) * (x[j] - x[i]) + (y[j] - y[i]) * (y[j] - y[i]);
-                        if (d2 < best - 1e-12 * l0 * l0) {
-                            best = d2;
-                            arg = j;
-                        }
+    const Index n = store.size();
+    const Real* x = store.data(RealField::X);
+    const Real* y = store.data(RealField::Y);
+    const std::int32_t* kind = store.data(IntField::Kind);
+    const std::int32_t* body = store.data(IntField::Body);
+    std::int32_t* parent = store.data(IntField::Parent);
+    std::unordered_map<long long, std::vector<Index>> walls;
+    auto key = [&](long long cx, long long cy) { return cx * 4000037LL + cy; };
+    for (Index i = 0; i < n; ++i) {
+        parent[i] = -1;
+        if (kind[i] == kWall)
+            walls[key(std::llround(std::floor(x[i] / l0)), std::llround(std::floor(y[i] / l0)))]
+                .push_back(i);
+    }
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kDummy) continue;
+        const long long cx = std::llround(std::floor(x[i] / l0));
+        const long long cy = std::llround(std::floor(y[i] / l0));
+        Real best = std::numeric_limits<Real>::infinity();
+        Index arg = -1;
+        for (long long a = -layers - 1; a <= layers + 1; ++a)
+            for (long long b = -layers - 1; b <= layers + 1; ++b) {
+                auto it = walls.find(key(cx + a, cy + b));
+                if (it == walls.end()) continue;
+                for (const Index j : it->second) {
+                    if (body[j] != body[i]) continue;
+                    const Real d2 = (x[j] - x[i]) * (x[j] - x[i]) + (y[j] - y[i]) * (y[j] - y[i]);
+                    if (d2 < best - 1e-12 * l0 * l0) {
+                        best = d2;
+                        arg = j;
                     }
                 }
-            if (arg < 0) throw std::logic_error("build_scene: a dummy particle has no wall parent");
-            parent[i] = store.data(IntField::Id)[arg];
-        }
+            }
+        if (arg < 0) throw std::logic_error("build_scene: a dummy particle has no wall parent");
+        parent[i] = store.data(IntField::Id)[arg];
     }
+}
 
+/// The grid box (s.grid_*) and the box a particle may not leave (s.x_lo .. s.y_hi).
+void set_boxes(const CaseConfig& c, Real re, SceneInfo& s) {
+    const Real l0 = c.spacing;
+    const Real L = s.length;
+    const Real H = c.tank.height;
+    const bool right_wall = c.tank.right == EndKind::Wall;
     // Grid box: walls plus one cell of margin; the ceiling at twice the wall height (and at
     // least 1 m above the water) leaves room for jets and splashes. The gate may rise into it.
-    const Real t = layers * l0;
+    const Real t = s.wall_layers * l0;
     const Real margin = re;
     s.grid_x0 = -t - margin;
     s.grid_x1 = L + t + margin;
@@ -273,6 +295,23 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
     s.x_hi = right_wall ? L + Real(0.5) * l0 : L;  // an outflow removes water past x = L
     s.y_lo = -Real(0.5) * l0;
     s.y_hi = H + t;
+}
+}  // namespace
+
+SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
+                      ParticleStore& store) {
+    SceneInfo s = scene_extent(c, re);
+    const Real l0 = c.spacing;
+    const GateFootprint gate = gate_footprint(c, s.wall_layers);
+    store.resize(0);
+    Placer p{store, s};
+    place_water(c, s.length, stiffness, kappa, gate, p);
+    s.fluid_area = s.n_fluid * l0 * l0;
+    place_tank_walls(c, s.length, s.wall_layers, p);
+    place_gate(c, s.wall_layers, gate, p);
+    set_wall_normals(store, l0, s.length, gate);
+    set_dummy_parents(store, l0, s.wall_layers);
+    set_boxes(c, re, s);
     return s;
 }
 
