@@ -27,22 +27,9 @@ nlohmann::json toml_to_json(const std::string& toml_text) {
     return nlohmann::json::parse(os.str());
 }
 
-}  // namespace
-
-nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double wall,
-                            long long particle_steps, const std::string& status,
-                            const Failure* failure, int snapshots) {
-    using nlohmann::json;
-    const Derived& d = sim.derived();
-    json j;
-    j["engine"] = {{"name", "wcmps"}, {"version", "0.1.0"}, {"method", method_name(cfg.method)}};
-    j["status"] = status;
-    j["case"] = {{"name", cfg.name},
-                 {"description", cfg.description},
-                 {"source", cfg.source_path},
-                 {"case_dir", cfg.case_dir}};
-    j["parameters"] = toml_to_json(cfg.toml_text);
-    j["derived"] = {
+/// summary.json "derived": the quantities the engine derives from the case.
+nlohmann::json derived_json(const CaseConfig& cfg, const Derived& d) {
+    return {
         {"l0_m", d.l0},
         {"re_m", d.re},
         {"re_over_l0", cfg.mps.re},
@@ -63,57 +50,73 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
         {"tank_truncated", d.scene.truncated},
         {"truncation_note", d.scene.truncation_note},
     };
-    j["particles"] = {{"fluid", d.scene.n_fluid},
-                      {"wall", d.scene.n_wall},
-                      {"dummy", d.scene.n_dummy},
-                      {"gate", d.scene.n_gate},
-                      {"total", d.scene.n_fluid + d.scene.n_wall + d.scene.n_dummy},
-                      {"fluid_at_end", sim.count(Kind::Fluid)}};
+}
+
+/// summary.json "particles": the counts of the scene and the fluid left at the end.
+nlohmann::json particles_json(const Simulation& sim, const Derived& d) {
+    return {{"fluid", d.scene.n_fluid},
+            {"wall", d.scene.n_wall},
+            {"dummy", d.scene.n_dummy},
+            {"gate", d.scene.n_gate},
+            {"total", d.scene.n_fluid + d.scene.n_wall + d.scene.n_dummy},
+            {"fluid_at_end", sim.count(Kind::Fluid)}};
+}
+
+/// summary.json "run": steps, times, speed, the counters and the particles lost.
+nlohmann::json run_json(const Simulation& sim, const CaseConfig& cfg, double wall,
+                        long long particle_steps, int snapshots) {
+    using nlohmann::json;
+    const Derived& d = sim.derived();
     const double mass0 = d.scene.n_fluid * cfg.rho0 * d.l0 * d.l0;
     const double mass1 = sim.count(Kind::Fluid) * cfg.rho0 * d.l0 * d.l0;
     json lost = json::array();
     for (const LostParticle& p : sim.lost())
         lost.push_back(
             {{"id", p.id}, {"t_s", p.t}, {"x_m", p.x}, {"y_m", p.y}, {"reason", p.reason}});
-    j["run"] = {
-        {"steps", sim.steps()},
-        {"simulated_time_s", sim.time()},
-        {"end_time_s", cfg.t_end},
-        {"wall_time_s", wall},
-        {"threads", omp_get_max_threads()},
-        {"particle_steps", particle_steps},
-        {"particle_steps_per_s", wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0},
-        {"dt_min_s", sim.dt_min()},
-        {"dt_max_s", sim.dt_max_seen()},
-        {"resorts", sim.resorts()},
-        {"collision_pairs", sim.collisions()},
-        {"peak_density_error", sim.peak_density_error()},
-        {"final_density_error", sim.density_error()},
-        {"fluid_mass_initial_kg_per_m", mass0},
-        {"fluid_mass_final_kg_per_m", mass1},
-        {"particles_lost", sim.lost().size()},
-        {"lost", lost},
-        {"outflow_particles", sim.outflow_count()},
-        {"snapshots", snapshots}};
-    const PhaseTimes& pt = sim.phase_times();
-    j["phase_times_s"] = {{"sort_and_cell_list", pt.sort},
-                          {"viscous", pt.viscous},
-                          {"sps", pt.sps},
-                          {"predictor", pt.predictor},
-                          {"number_density", pt.density},
-                          {"eos", pt.eos},
-                          {"p_min", pt.pmin},
-                          {"pressure_gradient", pt.gradient},
-                          {"corrector", pt.corrector},
-                          {"collision", pt.collision},
-                          {"checks", pt.checks},
-                          {"ppe_assembly", pt.ppe_assembly},
-                          {"ppe_preconditioner", pt.ppe_setup},
-                          {"ppe_iterations", pt.ppe_solve},
-                          {"iisph_setup", pt.iisph_setup},
-                          {"iisph_iterations", pt.iisph_solve}};
-    const SolverStats& ss = sim.solver_stats();
-    j["solver"] = {
+    return {{"steps", sim.steps()},
+            {"simulated_time_s", sim.time()},
+            {"end_time_s", cfg.t_end},
+            {"wall_time_s", wall},
+            {"threads", omp_get_max_threads()},
+            {"particle_steps", particle_steps},
+            {"particle_steps_per_s", wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0},
+            {"dt_min_s", sim.dt_min()},
+            {"dt_max_s", sim.dt_max_seen()},
+            {"resorts", sim.resorts()},
+            {"collision_pairs", sim.collisions()},
+            {"peak_density_error", sim.peak_density_error()},
+            {"final_density_error", sim.density_error()},
+            {"fluid_mass_initial_kg_per_m", mass0},
+            {"fluid_mass_final_kg_per_m", mass1},
+            {"particles_lost", sim.lost().size()},
+            {"lost", lost},
+            {"outflow_particles", sim.outflow_count()},
+            {"snapshots", snapshots}};
+}
+
+/// summary.json "phase_times_s": wall time of each phase of the step.
+nlohmann::json phase_times_json(const PhaseTimes& pt) {
+    return {{"sort_and_cell_list", pt.sort},
+            {"viscous", pt.viscous},
+            {"sps", pt.sps},
+            {"predictor", pt.predictor},
+            {"number_density", pt.density},
+            {"eos", pt.eos},
+            {"p_min", pt.pmin},
+            {"pressure_gradient", pt.gradient},
+            {"corrector", pt.corrector},
+            {"collision", pt.collision},
+            {"checks", pt.checks},
+            {"ppe_assembly", pt.ppe_assembly},
+            {"ppe_preconditioner", pt.ppe_setup},
+            {"ppe_iterations", pt.ppe_solve},
+            {"iisph_setup", pt.iisph_setup},
+            {"iisph_iterations", pt.iisph_solve}};
+}
+
+/// summary.json "solver": the pressure solver's iterations and residuals.
+nlohmann::json solver_json(const CaseConfig& cfg, const SolverStats& ss) {
+    return {
         {"method", cfg.method == Method::Mps     ? "mps"
                    : cfg.method == Method::Iisph ? "iisph"
                                                  : "wcmps"},
@@ -130,7 +133,11 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
         {"steps_retried_with_half_dt", ss.retries},
         {"solves_with_fallback", ss.fallbacks},
         {"unknowns_last", ss.rows}};
-    json probes = json::array();
+}
+
+/// summary.json "probes": each series probe, its column in probes.csv and its reference.
+nlohmann::json probes_json(const CaseConfig& cfg, const Derived& d) {
+    nlohmann::json probes = nlohmann::json::array();
     const ProbeSet ps(cfg, d.scene);
     const auto cols = ps.columns();
     for (std::size_t k = 0; k < ps.series().size(); ++k) {
@@ -142,19 +149,45 @@ nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double
                           {"reference_t_scale", p.reference_t_scale},
                           {"reference_value_scale", p.reference_value_scale}});
     }
-    j["probes"] = probes;
+    return probes;
+}
+
+/// summary.json "failure": what stopped the run, and the last good snapshot.
+nlohmann::json failure_json(const Failure& failure, const Simulation& sim) {
+    return {{"kind", failure.kind},
+            {"message", failure.message},
+            {"t_s", failure.t},
+            {"step", failure.step},
+            {"particle_id", failure.id},
+            {"x_m", failure.x},
+            {"y_m", failure.y},
+            {"last_good_snapshot", "snapshots/last_good.h5"},
+            {"last_good_time_s", sim.last_good_time()}};
+}
+
+}  // namespace
+
+nlohmann::json summary_json(const Simulation& sim, const CaseConfig& cfg, double wall,
+                            long long particle_steps, const std::string& status,
+                            const Failure* failure, int snapshots) {
+    using nlohmann::json;
+    const Derived& d = sim.derived();
+    json j;
+    j["engine"] = {{"name", "wcmps"}, {"version", "0.1.0"}, {"method", method_name(cfg.method)}};
+    j["status"] = status;
+    j["case"] = {{"name", cfg.name},
+                 {"description", cfg.description},
+                 {"source", cfg.source_path},
+                 {"case_dir", cfg.case_dir}};
+    j["parameters"] = toml_to_json(cfg.toml_text);
+    j["derived"] = derived_json(cfg, d);
+    j["particles"] = particles_json(sim, d);
+    j["run"] = run_json(sim, cfg, wall, particle_steps, snapshots);
+    j["phase_times_s"] = phase_times_json(sim.phase_times());
+    j["solver"] = solver_json(cfg, sim.solver_stats());
+    j["probes"] = probes_json(cfg, d);
     j["reference_time_origin_s"] = cfg.reference_time_origin;
-    if (failure) {
-        j["failure"] = {{"kind", failure->kind},
-                        {"message", failure->message},
-                        {"t_s", failure->t},
-                        {"step", failure->step},
-                        {"particle_id", failure->id},
-                        {"x_m", failure->x},
-                        {"y_m", failure->y},
-                        {"last_good_snapshot", "snapshots/last_good.h5"},
-                        {"last_good_time_s", sim.last_good_time()}};
-    }
+    if (failure) j["failure"] = failure_json(*failure, sim);
     j["outputs"] = {{"probes", "probes.csv"}, {"xdmf", "particles.xdmf"}, {"case", "case.toml"}};
     return j;
 }
@@ -299,6 +332,96 @@ nlohmann::json energy_json(const std::vector<std::vector<Real>>& rows) {
             {"t_final_s", rows.back()[0]}};
 }
 
+namespace {
+/// The comparison of series probe p's values v at times t with the measured series of its
+/// reference file; adds the peak, arrival and low-passed errors to e.
+validation::SeriesError measured_series_error(const CaseConfig& cfg, const ProbeConfig& p,
+                                              const std::vector<Real>& t,
+                                              const std::vector<Real>& v, Real t_max, Real norm,
+                                              nlohmann::json& e) {
+    using nlohmann::json;
+    const auto ref = validation::read_reference((fs::path(cfg.case_dir) / p.reference).string(),
+                                                p.reference_t_scale, p.reference_value_scale,
+                                                cfg.reference_time_origin);
+    const validation::SeriesError s =
+        validation::compare_series(t, v, ref, t_max, cfg.reference_lowpass_hz);
+    e["lowpass_hz"] = cfg.reference_lowpass_hz;
+    e["peak_ref"] = s.peak_ref;
+    e["peak_sim"] = s.peak_sim;
+    e["peak_error_rel"] = s.peak_ref != 0 ? (s.peak_sim - s.peak_ref) / s.peak_ref : 0.0;
+    e["t_peak_ref_s"] = s.t_peak_ref;
+    e["t_peak_sim_s"] = s.t_peak_sim;
+    e["t_peak_error_s"] = s.t_peak_sim - s.t_peak_ref;
+    e["arrival_ref_s"] = s.arrival_ref;
+    e["arrival_sim_s"] = s.arrival_sim;
+    e["arrival_error_s"] = (s.arrival_ref >= 0 && s.arrival_sim >= 0)
+                               ? json(s.arrival_sim - s.arrival_ref)
+                               : json(nullptr);
+    e["first_peak_ref"] = s.first_peak_ref;
+    e["first_peak_sim"] = s.first_peak_sim;
+    e["first_peak_error_rel"] =
+        s.first_peak_ref > 0 ? (s.first_peak_sim - s.first_peak_ref) / s.first_peak_ref : 0.0;
+    e["rmse_lowpass"] = s.rmse_lowpass;
+    e["rmse_lowpass_over_norm"] = s.rmse_lowpass / norm;
+    return s;
+}
+
+/// The error of series probe p (values v at times t) against its reference: the shallow-water
+/// front, or a measured series; a reference that cannot be read or compared gives "error".
+nlohmann::json series_error_json(const CaseConfig& cfg, const ProbeConfig& p,
+                                 const std::vector<Real>& t, const std::vector<Real>& v,
+                                 const shallow_water::DamBreak& dam, Real H, Real t_max) {
+    using nlohmann::json;
+    const Real norm = p.kind == ProbeKind::WallPressure ? cfg.rho0 * cfg.g * H : H;
+    json e{{"reference", p.reference},
+           {"normalised_by", p.kind == ProbeKind::WallPressure ? "rho0 g H" : "H"},
+           {"norm", norm}};
+    try {
+        validation::SeriesError s;
+        if (p.reference == "shallow_water") {
+            s = validation::compare_front(t, v, dam, t_max);
+            e["solution"] = dam.wet() ? "Stoker 1957" : "Ritter 1892";
+        } else {
+            s = measured_series_error(cfg, p, t, v, t_max, norm, e);
+        }
+        e["points"] = s.n;
+        e["window_s"] = {s.t0, s.t1};
+        e["rmse"] = s.rmse;
+        e["rmse_over_norm"] = s.rmse / norm;
+    } catch (const std::exception& ex) {
+        e["error"] = ex.what();
+    }
+    return e;
+}
+
+/// The error of profile probe p (its profiles at each time) against the shallow-water solution.
+nlohmann::json profile_error_json(const CaseConfig& cfg, const ProbeConfig& p,
+                                  const std::vector<std::pair<Real, Profile>>& series,
+                                  const shallow_water::DamBreak& dam, Real H) {
+    using nlohmann::json;
+    json e{{"reference", "shallow_water"},
+           {"solution", dam.wet() ? "Stoker 1957" : "Ritter 1892"},
+           {"kind", p.kind == ProbeKind::SurfaceProfile ? "surface_profile" : "velocity_profile"},
+           {"norm", H}};
+    json times = json::array();
+    for (const auto& [tk, prof] : series) {
+        if (tk <= 0) continue;
+        const validation::ProfileError pe =
+            p.kind == ProbeKind::SurfaceProfile
+                ? validation::compare_surface(prof, dam, H, tk)
+                : validation::compare_velocity(prof, p.x, dam, H, tk, cfg.spacing);
+        times.push_back({{"t_s", tk},
+                         {"rmse", pe.rmse},
+                         {"rmse_over_H", pe.rmse / H},
+                         {"points", pe.n},
+                         {"valid", pe.valid},
+                         {"x_window_m", {pe.x_lo, pe.x_hi}}});
+    }
+    e["times"] = times;
+    return e;
+}
+}  // namespace
+
 /// Errors of every probe with a reference (issue 3): series against measured CSV files, fronts
 /// and profiles against the shallow-water solution of the scene. Normalised by the reservoir
 /// depth H (pressure by rho0 g H).
@@ -320,74 +443,12 @@ nlohmann::json errors_json(const CaseConfig& cfg, const Derived& d, const ProbeS
         std::vector<Real> v;
         for (const auto& r : rows)
             v.push_back(r[k + 1]);
-        const Real norm = p.kind == ProbeKind::WallPressure ? cfg.rho0 * cfg.g * H : H;
-        json e{{"reference", p.reference},
-               {"normalised_by", p.kind == ProbeKind::WallPressure ? "rho0 g H" : "H"},
-               {"norm", norm}};
-        try {
-            validation::SeriesError s;
-            if (p.reference == "shallow_water") {
-                s = validation::compare_front(t, v, dam, t_max);
-                e["solution"] = dam.wet() ? "Stoker 1957" : "Ritter 1892";
-            } else {
-                const auto ref = validation::read_reference(
-                    (fs::path(cfg.case_dir) / p.reference).string(), p.reference_t_scale,
-                    p.reference_value_scale, cfg.reference_time_origin);
-                s = validation::compare_series(t, v, ref, t_max, cfg.reference_lowpass_hz);
-                e["lowpass_hz"] = cfg.reference_lowpass_hz;
-                e["peak_ref"] = s.peak_ref;
-                e["peak_sim"] = s.peak_sim;
-                e["peak_error_rel"] =
-                    s.peak_ref != 0 ? (s.peak_sim - s.peak_ref) / s.peak_ref : 0.0;
-                e["t_peak_ref_s"] = s.t_peak_ref;
-                e["t_peak_sim_s"] = s.t_peak_sim;
-                e["t_peak_error_s"] = s.t_peak_sim - s.t_peak_ref;
-                e["arrival_ref_s"] = s.arrival_ref;
-                e["arrival_sim_s"] = s.arrival_sim;
-                e["arrival_error_s"] = (s.arrival_ref >= 0 && s.arrival_sim >= 0)
-                                           ? json(s.arrival_sim - s.arrival_ref)
-                                           : json(nullptr);
-                e["first_peak_ref"] = s.first_peak_ref;
-                e["first_peak_sim"] = s.first_peak_sim;
-                e["first_peak_error_rel"] =
-                    s.first_peak_ref > 0 ? (s.first_peak_sim - s.first_peak_ref) / s.first_peak_ref
-                                         : 0.0;
-                e["rmse_lowpass"] = s.rmse_lowpass;
-                e["rmse_lowpass_over_norm"] = s.rmse_lowpass / norm;
-            }
-            e["points"] = s.n;
-            e["window_s"] = {s.t0, s.t1};
-            e["rmse"] = s.rmse;
-            e["rmse_over_norm"] = s.rmse / norm;
-        } catch (const std::exception& ex) {
-            e["error"] = ex.what();
-        }
-        out[p.name] = e;
+        out[p.name] = series_error_json(cfg, p, t, v, dam, H, t_max);
     }
     for (std::size_t k = 0; k < probes.profiles().size(); ++k) {
         const ProbeConfig& p = probes.profiles()[k];
         if (p.reference != "shallow_water") continue;
-        json e{
-            {"reference", "shallow_water"},
-            {"solution", dam.wet() ? "Stoker 1957" : "Ritter 1892"},
-            {"kind", p.kind == ProbeKind::SurfaceProfile ? "surface_profile" : "velocity_profile"},
-            {"norm", H}};
-        json times = json::array();
-        for (const auto& [tk, prof] : profiles[k]) {
-            if (tk <= 0) continue;
-            const validation::ProfileError pe =
-                p.kind == ProbeKind::SurfaceProfile
-                    ? validation::compare_surface(prof, dam, H, tk)
-                    : validation::compare_velocity(prof, p.x, dam, H, tk, cfg.spacing);
-            times.push_back({{"t_s", tk},
-                             {"rmse", pe.rmse},
-                             {"rmse_over_H", pe.rmse / H},
-                             {"points", pe.n},
-                             {"valid", pe.valid},
-                             {"x_window_m", {pe.x_lo, pe.x_hi}}});
-        }
-        e["times"] = times;
-        out[p.name] = e;
+        out[p.name] = profile_error_json(cfg, p, profiles[k], dam, H);
     }
     return out;
 }
