@@ -82,98 +82,84 @@ void default_threads() {
     if (!env || !*env) omp_set_num_threads(usable_cores());
 }
 
-int app_main(const AppInfo& info, int argc, char** argv) {
-    io::skip_hdf5_exit_cleanup();
-    default_threads();
-    CLI::App cli{std::string(info.description) +
-                 "\nWith no --case, runs the embedded default case '" + info.default_name + "'."};
-    cli.name(info.name);
-    std::string case_file, out_dir;
+namespace {
+/// What the command line asks for.
+struct CommandLine {
+    std::string case_file, out_dir, restart, list_keys;
     std::vector<std::string> sets;
     bool quiet = false, no_plots = false, print_case = false;
-    std::string list_keys;
-    cli.add_option("--case", case_file, "case file (TOML), see cases/README.md");
-    cli.add_option("--set", sets,
+};
+
+/// The options of the command line, bound to o's fields; returns the --out option (whose count
+/// tells an empty --out from none).
+CLI::Option* define_options(CLI::App& cli, CommandLine& o) {
+    cli.add_option("--case", o.case_file, "case file (TOML), see cases/README.md");
+    cli.add_option("--set", o.sets,
                    "override any case key, KEY=VALUE (repeatable), e.g. --set time.end=0.5")
         ->expected(1)
         ->take_all();
     CLI::Option* out_option =
-        cli.add_option("--out", out_dir, "output folder (default: out/<case.name>)");
-    std::string restart;
-    cli.add_option("--restart", restart,
+        cli.add_option("--out", o.out_dir, "output folder (default: out/<case.name>)");
+    cli.add_option("--restart", o.restart,
                    "continue from a checkpoint (<out>/checkpoint.h5); without --case the "
                    "checkpoint's own case is used. Only time.end, case.description and the keys "
                    "of [output], [reference] and [oscillation] may differ from the checkpoint's "
                    "case (by --set or --case); any other difference is refused. If the "
                    "checkpoint's case folder is gone, its reference files are not read and "
                    "those probes get no errors (a warning says so)");
-    cli.add_flag("--quiet", quiet, "no banner and no progress line");
-    cli.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
+    cli.add_flag("--quiet", o.quiet, "no banner and no progress line");
+    cli.add_flag("--no-plots", o.no_plots, "do not draw the PNG plots");
     // Plain text for a terminal; the Markdown table is the one in cases/README.md, regenerated
     // with tools/update_key_table.py (a test keeps the two identical).
-    cli.add_option("--list-keys", list_keys,
+    cli.add_option("--list-keys", o.list_keys,
                    "print every case key (type, unit, default, range, meaning) and exit; "
                    "--list-keys=markdown prints the table of cases/README.md")
         ->expected(0, 1)
         ->default_str("text")
         ->check(CLI::IsMember({"text", "markdown"}));
-    cli.add_flag("--print-case", print_case,
+    cli.add_flag("--print-case", o.print_case,
                  "print the resolved case (all defaults filled) and exit");
-    try {
-        cli.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return cli.exit(e);
-    } catch (const CLI::ParseError& e) {
-        std::cerr << info.name << ": " << e.what() << " (run " << info.name << " --help)\n";
-        return kExitBadInput;
-    }
-    if (!list_keys.empty()) {
-        std::cout << (list_keys == "markdown" ? schema_markdown() : schema_text());
-        return kExitOk;
-    }
+    return out_option;
+}
 
-    CaseConfig cfg;
+/// The case into cfg: from --case, from the checkpoint of --restart, or the embedded default
+/// (each with the --set overrides). kExitOk, or kExitBadInput after saying why.
+int read_case(const AppInfo& info, const CommandLine& o, CaseConfig& cfg) {
     try {
-        if (!restart.empty() && case_file.empty()) {
+        if (!o.restart.empty() && o.case_file.empty()) {
             // The checkpoint carries its resolved case (and the folder of its reference data).
             io::Checkpoint ck;
             try {
-                ck = io::read_checkpoint(restart);
+                ck = io::read_checkpoint(o.restart);
             } catch (const io::CheckpointError& e) {
                 std::cerr << info.name << ": --restart: " << e.what() << "\n";
                 return kExitBadInput;
             }
-            cfg = load_case_text(ck.case_toml, "<checkpoint " + restart + ">", ck.case_dir, sets);
+            cfg =
+                load_case_text(ck.case_toml, "<checkpoint " + o.restart + ">", ck.case_dir, o.sets);
         } else {
-            cfg = case_file.empty()
+            cfg = o.case_file.empty()
                       ? load_case_text(info.default_text,
                                        std::string("<embedded ") + info.default_name + ">",
-                                       info.default_dir, sets)
-                      : load_case_file(case_file, sets);
+                                       info.default_dir, o.sets)
+                      : load_case_file(o.case_file, o.sets);
         }
     } catch (const CaseError& e) {
         std::cerr << info.name << ": bad case: " << e.what() << "\n";
         return kExitBadInput;
     }
-    for (const std::string& w : cfg.warnings)
-        std::cerr << info.name << ": warning: " << w << "\n";
-    if (print_case) {
-        std::cout << cfg.toml_text << "\n" << derived_comment(cfg);
-        return kExitOk;
-    }
-    if (out_option->count() > 0 && out_dir.empty()) {
-        std::cerr << info.name
-                  << ": --out: the output folder's name is empty; nothing was changed\n";
-        return kExitBadInput;
-    }
-    if (out_dir.empty()) out_dir = "out/" + cfg.name;
+    return kExitOk;
+}
 
+/// run_case into out_dir; a failure to start or to write is said and given its exit code.
+int run_and_report(const AppInfo& info, const CaseConfig& cfg, const CommandLine& o,
+                   const std::string& out_dir) {
     RunResult r;
     try {
         RunOptions opt;
         opt.out_dir = out_dir;
-        opt.quiet = quiet;
-        opt.restart = restart;
+        opt.quiet = o.quiet;
+        opt.restart = o.restart;
         r = run_case(cfg, opt);
     } catch (const CaseError& e) {
         std::cerr << info.name << ": " << e.what() << "\n";
@@ -197,8 +183,47 @@ int app_main(const AppInfo& info, int argc, char** argv) {
         return kExitIoError;
     }
     if (r.exit_code != kExitOk) std::cerr << info.name << ": " << r.message << "\n";
-    if (r.exit_code == kExitOk && !no_plots) draw_plots(r.out_dir, quiet);
+    if (r.exit_code == kExitOk && !o.no_plots) draw_plots(r.out_dir, o.quiet);
     return r.exit_code;
+}
+}  // namespace
+
+int app_main(const AppInfo& info, int argc, char** argv) {
+    io::skip_hdf5_exit_cleanup();
+    default_threads();
+    CLI::App cli{std::string(info.description) +
+                 "\nWith no --case, runs the embedded default case '" + info.default_name + "'."};
+    cli.name(info.name);
+    CommandLine o;
+    const CLI::Option* out_option = define_options(cli, o);
+    try {
+        cli.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return cli.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << info.name << ": " << e.what() << " (run " << info.name << " --help)\n";
+        return kExitBadInput;
+    }
+    if (!o.list_keys.empty()) {
+        std::cout << (o.list_keys == "markdown" ? schema_markdown() : schema_text());
+        return kExitOk;
+    }
+
+    CaseConfig cfg;
+    if (const int code = read_case(info, o, cfg); code != kExitOk) return code;
+    for (const std::string& w : cfg.warnings)
+        std::cerr << info.name << ": warning: " << w << "\n";
+    if (o.print_case) {
+        std::cout << cfg.toml_text << "\n" << derived_comment(cfg);
+        return kExitOk;
+    }
+    if (out_option->count() > 0 && o.out_dir.empty()) {
+        std::cerr << info.name
+                  << ": --out: the output folder's name is empty; nothing was changed\n";
+        return kExitBadInput;
+    }
+    const std::string out_dir = o.out_dir.empty() ? "out/" + cfg.name : o.out_dir;
+    return run_and_report(info, cfg, o, out_dir);
 }
 
 }  // namespace wcmps::app
