@@ -8,6 +8,7 @@
 #include "engine/driver/probe_recorder.hpp"
 #include "engine/driver/resources.hpp"
 #include "engine/driver/restart.hpp"
+#include "engine/driver/run_messages.hpp"
 #include "engine/driver/run_report.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/snapshot_writer.hpp"
@@ -15,13 +16,11 @@
 #include "engine/stop.hpp"
 
 #include <nlohmann/json.hpp>
-#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -33,31 +32,6 @@ namespace wcmps {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
-
-}  // namespace
-
-std::string duration_text(double s) {
-    if (!std::isfinite(s) || s < 0) return "--:--";
-    if (s >= 100 * 86400.0) return "> 100 days";
-    const long t = std::lround(s);
-    char buf[48];
-    if (t >= 86400)
-        std::snprintf(buf, sizeof buf, "%ld d %02ld:%02ld:%02ld", t / 86400, (t / 3600) % 24,
-                      (t / 60) % 60, t % 60);
-    else if (t >= 3600)
-        std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-    else
-        std::snprintf(buf, sizeof buf, "%02ld:%02ld", t / 60, t % 60);
-    return buf;
-}
-
-namespace {
-
 /// The fields a snapshot holds: those the run computes (io::RealFieldMask).
 io::RealFieldMask computed_fields(const CaseConfig& c) {
     io::RealFieldMask m = io::all_output_fields();
@@ -66,57 +40,6 @@ io::RealFieldMask computed_fields(const CaseConfig& c) {
     if (!(c.method == Method::Wcmps && c.remedies.pnd_continuity)) off(RealField::NC);
     if (!c.sps.enabled) off(RealField::NuT);
     return m;
-}
-
-/// The thread count and where it comes from, with a warning when it exceeds the cores.
-std::string threads_line() {
-    const int threads = omp_get_max_threads(), cores = usable_cores();
-    const char* env = std::getenv("OMP_NUM_THREADS");
-    std::string s = std::to_string(threads) + (threads == 1 ? " thread" : " threads") +
-                    (env && *env ? " (OMP_NUM_THREADS)"
-                                 : " (OMP_NUM_THREADS unset: the cores this process may run on)") +
-                    " on " + std::to_string(cores) + (cores == 1 ? " core" : " cores");
-    if (threads > cores)
-        s += "\n  warning: more threads than cores: OpenMP's threads then wait for each other at "
-             "every loop and the run is many times slower; set OMP_NUM_THREADS=" +
-             std::to_string(cores);
-    return s;
-}
-
-void print_banner(const Simulation& sim, const CaseConfig& cfg, const ResourceEstimate& e,
-                  const ResourceLimits& lim, const OutputFolder& folder) {
-    const Derived& d = sim.derived();
-    const SceneInfo& s = d.scene;
-    std::cerr << "wcmps: case " << cfg.name << " (" << cfg.source_path << ")\n"
-              << "  particles: " << s.n_fluid << " fluid, " << s.n_wall << " wall, " << s.n_dummy
-              << " dummy" << (s.n_gate ? " (" + std::to_string(s.n_gate) + " in the gate)" : "")
-              << "; " << s.wall_layers << " wall layers (1 wall + " << s.wall_layers - 1
-              << " dummy)\n"
-              << "  method " << method_name(cfg.method) << "; l0 = " << d.l0
-              << " m, re = " << fmt("%.3g", d.re / d.l0) << " l0, n0 = " << fmt("%.4f", d.n0)
-              << ", lambda = " << fmt("%.4f", d.lambda / (d.l0 * d.l0)) << " l0^2 (lattice, "
-              << d.lattice_neighbours << " neighbours)\n"
-              << "  c0 = " << fmt("%.3g", d.c0) << " m/s"
-              << (d.c0_derived ? " (derived: 20 sqrt(gH))" : "")
-              << ", B = " << fmt("%.4g", d.stiffness) << " Pa, "
-              << (std::isfinite(d.dt_acoustic)
-                      ? "dt = " + fmt("%.3g", d.dt_acoustic) + " s (C = " + fmt("%g", cfg.courant) +
-                            " acoustic limit)"
-                      : "dt = C l0 / u_max (C = " + fmt("%g", cfg.courant) + ", no acoustic limit)")
-              << ", end time " << cfg.t_end << " s: at least " << fmt("%.0f", e.steps) << " steps\n"
-              << "  " << threads_line() << "\n"
-              << "  memory: about " << format_bytes(e.memory_bytes) << " of "
-              << format_bytes(lim.memory_bytes) << " available (" << lim.memory_from
-              << "); output: about " << format_bytes(e.output_bytes) << " ("
-              << fmt("%.0f", e.snapshots) << " snapshots, " << fmt("%.0f", e.probe_rows)
-              << " probe rows) of "
-              << (lim.disk_bytes >= 0 ? format_bytes(lim.disk_bytes) : std::string("unknown"))
-              << " free in " << lim.disk_at.string() << "\n"
-              << "  results: " << folder.final_dir().string()
-              << " when complete (a failed run goes to " << folder.sibling(".failed").string()
-              << ", an interrupted one to " << folder.sibling(".interrupted").string()
-              << "; earlier results stay untouched until then)\n";
-    if (s.truncated) std::cerr << "  " << s.truncation_note << "\n";
 }
 
 /// The time loop of a run and its outputs: probes, snapshots, profiles, checkpoints, progress,
@@ -322,15 +245,7 @@ void RunDriver::write_checkpoint() {
 }
 
 void RunDriver::progress(bool last) const {
-    const double w = elapsed();
-    const double frac = sim_.time() / cfg_.t_end;
-    const double eta = frac > 0 ? w * (1 - frac) / frac : NAN;
-    std::cerr << (tty_ ? "\r" : "") << "  t = " << fmt("%.4f", sim_.time()) << " s ("
-              << fmt("%5.1f", 100 * frac) << " %)  step " << sim_.steps() << "  dt "
-              << fmt("%.3e", sim_.last_dt()) << " s  "
-              << fmt("%.2f", w > 0 ? static_cast<double>(particle_steps_) / w / 1e6 : 0.0)
-              << " M particle-steps/s  ETA " << duration_text(eta) << "  elapsed "
-              << duration_text(w) << (tty_ && !last ? "   " : "\n") << std::flush;
+    print_progress(sim_, cfg_, elapsed(), particle_steps_, tty_, last);
 }
 
 void RunDriver::after_step(double step_wall) {
@@ -443,17 +358,17 @@ RunResult RunDriver::finish(End end, const Failure* failure) {
     if (failure) {
         result.out_dir = folder_.keep_as(".failed").string();
         result.exit_code = kExitBlowUp;
-        result.message = "run stopped: " + failure->message +
-                         "; the last good state (t = " + fmt("%.6g", sim_.last_good_time()) +
-                         " s) and the failed state are in " + result.out_dir + "/snapshots" +
-                         earlier;
+        result.message =
+            "run stopped: " + failure->message +
+            "; the last good state (t = " + printf_text("%.6g", sim_.last_good_time()) +
+            " s) and the failed state are in " + result.out_dir + "/snapshots" + earlier;
         return result;
     }
     if (end == End::Interrupted) {
         result.out_dir = folder_.keep_as(".interrupted").string();
         result.exit_code = kExitInterrupted;
         result.message = "interrupted by signal " + std::to_string(stop_signal()) +
-                         " at t = " + fmt("%.6g", sim_.time()) + " s (step " +
+                         " at t = " + printf_text("%.6g", sim_.time()) + " s (step " +
                          std::to_string(sim_.steps()) + "); the results so far are in " +
                          result.out_dir + earlier + "; continue with --restart " + result.out_dir +
                          "/checkpoint.h5";
@@ -461,17 +376,7 @@ RunResult RunDriver::finish(End end, const Failure* failure) {
     }
     folder_.commit();
     result.out_dir = folder_.final_dir().string();
-    if (!opt_.quiet)
-        std::cerr << "wcmps: done in " << fmt("%.1f", wall) << " s, "
-                  << fmt("%.2f", wall > 0 ? static_cast<double>(particle_steps_) / wall / 1e6 : 0.0)
-                  << " M particle-steps/s, peak density error "
-                  << fmt("%.3g", sim_.peak_density_error())
-                  << (sim_.lost().empty()
-                          ? std::string()
-                          : "; " + std::to_string(sim_.lost().size()) +
-                                " particle(s) left the tank and were removed (summary.json: "
-                                "run.lost)")
-                  << "; results in " << result.out_dir << "\n";
+    if (!opt_.quiet) print_done(sim_, wall, particle_steps_, result.out_dir);
     return result;
 }
 
