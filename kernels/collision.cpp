@@ -13,6 +13,82 @@ namespace {
 static_assert(kFluid == 0 && kWall == 1 && kDummy == 2, "collision() reads the kinds as numbers");
 /// Below any squared pair distance that counts (r2 = 0 is the particle itself, masked).
 constexpr Real kTiny = 1e-300;
+
+/// The sums of the pair loop over the candidates of one fluid particle, one per lane.
+struct PairSums {
+    detail::Acc sx, sy;  ///< velocity change of i [m/s]
+    detail::Acc cnt;     ///< colliding pairs
+    detail::Acc near;    ///< measure of the wall-layer neighbours within the wall-face reach
+};
+
+/// The sums of the wall-face loop, one per lane.
+struct FaceSums {
+    detail::Acc wx, wy;  ///< the faces' outward normals
+    detail::Acc wv;      ///< the faces' normal velocities [m/s]
+    detail::Acc nw;      ///< faces
+};
+
+/// Candidate j of the pair loop at lane l (dx, dy = r_j - r_i; du, dv = u_j - u_i; kj its kind
+/// as a double): the impulse of a pair closer than d_c that approaches, and j's measure as a
+/// wall-layer particle within the wall-face reach. Every operation is unconditional, then
+/// selected: no control flow.
+inline __attribute__((always_inline)) void add_pair(Real dx, Real dy, Real du, Real dv, Real kj,
+                                                    Real dc2, Real reach2, Real c_fluid,
+                                                    Real c_wall, int l, PairSums& s) {
+    const Real r2 = dx * dx + dy * dy;
+    const Real approach = du * dx + dv * dy;  // v_n r_ij
+    const bool hit = (r2 > Real(0)) & (r2 < dc2) & (approach < Real(0));
+    // The kinds as numbers, not selects (GCC 12 if-converts no more of them in this loop):
+    // (1 - kj)(2 - kj)/2 is 1 for fluid, 0 for wall and dummy, and kj (2 - kj) is 1 for a
+    // wall-layer particle, 0 for fluid and dummy.
+    const Real fluid = Real(0.5) * (Real(1) - kj) * (Real(2) - kj);
+    const Real c = c_wall + (c_fluid - c_wall) * fluid;
+    const Real hitf = hit ? Real(1) : Real(0);
+    const Real q = hitf * c * approach / std::max(r2, kTiny);
+    s.sx.v[l] += q * dx;
+    s.sy.v[l] += q * dy;
+    s.cnt.v[l] += hitf;
+    // Wall-layer neighbours within the wall-face reach.
+    s.near.v[l] += kj * (Real(2) - kj) * std::max(Real(0), reach2 - r2);
+}
+
+/// Candidate j of the wall-face loop at lane l (dx, dy = r_j - r_i; nxj, nyj its wall normal,
+/// uj, vj its velocity, kj its kind): counts j's face if i is within reach of it.
+inline __attribute__((always_inline)) void add_face(Real dx, Real dy, Real nxj, Real nyj, Real uj,
+                                                    Real vj, Real kj, Real reach2, Real distance,
+                                                    int l, FaceSums& s) {
+    // Wall-face test: signed distance of i beyond the wall-layer line of j.
+    const Real r2 = dx * dx + dy * dy;
+    const Real sn = -(dx * nxj + dy * nyj);
+    const bool face = (kj == Real(kWall)) & (r2 < reach2) & (sn > -distance);
+    const Real fm = face ? Real(1) : Real(0);
+    s.wx.v[l] += fm * nxj;
+    s.wy.v[l] += fm * nyj;
+    s.wv.v[l] += fm * (uj * nxj + vj * nyj);
+    s.nw.v[l] += fm;
+}
+
+/// The wall-face response of fluid particle i (velocity ui, vi) to the faces summed in f: its
+/// normal velocity relative to the walls' mean, if it moves into them, reflected with the
+/// restitution (into ax, ay, counted in count).
+inline __attribute__((always_inline)) void face_response(Real ui, Real vi, const FaceSums& f,
+                                                         Real restitution, Real& ax, Real& ay,
+                                                         Real& count) {
+    const Real wnx = f.wx.sum(), wny = f.wy.sum(), wvn = f.wv.sum(), nwall = f.nw.sum();
+    if (nwall > 0) {
+        const Real len = std::sqrt(wnx * wnx + wny * wny);
+        if (len > 0) {
+            const Real nx = wnx / len, ny = wny / len;
+            // Normal velocity of i relative to the wall (mean of the wall particles').
+            const Real vn = (ui + ax) * nx + (vi + ay) * ny - wvn / nwall;
+            if (vn > 0) {
+                ax -= (1 + restitution) * vn * nx;
+                ay -= (1 + restitution) * vn * ny;
+                ++count;
+            }
+        }
+    }
+}
 }  // namespace
 
 long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
@@ -54,7 +130,8 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
             }
             const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
             // All accumulators are Real: mixing int and double reductions defeats the vectoriser.
-            detail::Acc sx, sy, wx, wy, wv, cnt, nw, near;
+            PairSums ps;
+            FaceSums fs;
             auto visit = [&](auto&& body) __attribute__((always_inline)) {
                 if (culled)
                     detail::for_each_candidate_culled(cells, *bbp, i, xi, yi, reach2, body);
@@ -64,59 +141,19 @@ long long collision(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RES
             // Two block loops, pairs then wall faces: GCC 12 does not if-convert the two in one.
             // The first also sums a measure of the wall-layer particles within the wall-face
             // reach, so that the second runs only next to a wall (it finds no face elsewhere).
+            // The kind as a double: int32 and double masks mixed in one block defeat the
+            // vectoriser's if-conversion (and an int32 load halves its vector width).
             visit([&](Index j, int l) __attribute__((always_inline)) {
-                // Every load and operation is unconditional, then selected: no control flow.
-                const Real xj = x[j], yj = y[j], uj = u[j], vj = v[j];
-                // The kind as a double: int32 and double masks mixed in one block defeat the
-                // vectoriser's if-conversion (and an int32 load halves its vector width).
-                const Real kj = kind[j];
-                const Real dx = xj - xi, dy = yj - yi;
-                const Real r2 = dx * dx + dy * dy;
-                const Real approach = (uj - ui) * dx + (vj - vi) * dy;  // v_n r_ij
-                const bool hit = (r2 > Real(0)) & (r2 < dc2) & (approach < Real(0));
-                // The kinds as numbers, not selects (GCC 12 if-converts no more of them in
-                // this loop): (1 - kj)(2 - kj)/2 is 1 for fluid, 0 for wall and dummy, and
-                // kj (2 - kj) is 1 for a wall-layer particle, 0 for fluid and dummy.
-                const Real fluid = Real(0.5) * (Real(1) - kj) * (Real(2) - kj);
-                const Real c = c_wall + (c_fluid - c_wall) * fluid;
-                const Real hitf = hit ? Real(1) : Real(0);
-                const Real q = hitf * c * approach / std::max(r2, kTiny);
-                sx.v[l] += q * dx;
-                sy.v[l] += q * dy;
-                cnt.v[l] += hitf;
-                // Wall-layer neighbours within the wall-face reach.
-                near.v[l] += kj * (Real(2) - kj) * std::max(Real(0), reach2 - r2);
+                add_pair(x[j] - xi, y[j] - yi, u[j] - ui, v[j] - vi, kind[j], dc2, reach2, c_fluid,
+                         c_wall, l, ps);
             });
-            if (near.sum() > 0)
+            if (ps.near.sum() > 0)
                 visit([&](Index j, int l) __attribute__((always_inline)) {
-                    // Wall-face test: signed distance of i beyond the wall-layer line of j.
-                    const Real nxj = wall_nx[j], nyj = wall_ny[j], uj = u[j], vj = v[j];
-                    const Real kj = kind[j];
-                    const Real dx = x[j] - xi, dy = y[j] - yi;
-                    const Real r2 = dx * dx + dy * dy;
-                    const Real sn = -(dx * nxj + dy * nyj);
-                    const bool face = (kj == Real(kWall)) & (r2 < reach2) & (sn > -distance);
-                    const Real fm = face ? Real(1) : Real(0);
-                    wx.v[l] += fm * nxj;
-                    wy.v[l] += fm * nyj;
-                    wv.v[l] += fm * (uj * nxj + vj * nyj);
-                    nw.v[l] += fm;
+                    add_face(x[j] - xi, y[j] - yi, wall_nx[j], wall_ny[j], u[j], v[j], kind[j],
+                             reach2, distance, l, fs);
                 });
-            Real ax = sx.sum(), ay = sy.sum(), count = cnt.sum();
-            const Real wnx = wx.sum(), wny = wy.sum(), wvn = wv.sum(), nwall = nw.sum();
-            if (nwall > 0) {
-                const Real len = std::sqrt(wnx * wnx + wny * wny);
-                if (len > 0) {
-                    const Real nx = wnx / len, ny = wny / len;
-                    // Normal velocity of i relative to the wall (mean of the wall particles').
-                    const Real vn = (ui + ax) * nx + (vi + ay) * ny - wvn / nwall;
-                    if (vn > 0) {
-                        ax -= (1 + restitution) * vn * nx;
-                        ay -= (1 + restitution) * vn * ny;
-                        ++count;
-                    }
-                }
-            }
+            Real ax = ps.sx.sum(), ay = ps.sy.sum(), count = ps.cnt.sum();
+            face_response(ui, vi, fs, restitution, ax, ay, count);
             du[i] = ax;
             dv[i] = ay;
             mine += static_cast<long long>(count);
