@@ -31,6 +31,107 @@ inline Index block_begin(Index nrows, int t, int nt) {
     return static_cast<Index>(static_cast<long long>(nrows) * t / nt);
 }
 
+/// Adds candidate j's velocity term to the source's sums of row i (r_ij = (dx, dy), r2 = |r_ij|^2,
+/// du, dv = u*_j - u*_i): div for the mixed source, dndt for the HS sources.
+template <Source S, class Weight>
+inline __attribute__((always_inline)) void add_velocity_term(const Weight& w_src, Real src_re2,
+                                                             Real dx, Real dy, Real r2, Real du,
+                                                             Real dv, Real& div, Real& dndt) {
+    // r_ij.u_ij with r_ij = r_j - r_i, u_ij = u*_j - u*_i [m^2/s]; all kinds, as in n* (dummies
+    // carry the wall velocity).
+    const Real ru = dx * du + dy * dv;
+    if constexpr (S == Source::Mixed) {
+        const bool in = (r2 > Real(0)) & (r2 < src_re2);
+        div += w_src.masked(r2) / (in ? r2 : src_re2) * ru;
+    } else {
+        dndt += w_src.masked_dw_over_r(r2) * ru;
+    }
+}
+
+/// Adds candidate j (kind kind_j, at r2 = |r_ij|^2 and dy = y_j - y_i) to the Laplacian of
+/// row r: to the diagonal sum, as the entry -c of its own row rj = row_of[j] if it has one, or,
+/// for a dummy, to the known part.
+template <Laplacian L, class Weight>
+inline __attribute__((always_inline)) void add_laplacian_term(const Weight& w_lap, Real a, Real r2,
+                                                              Real dy, std::int32_t kind_j,
+                                                              const Index* WCMPS_RESTRICT row_of,
+                                                              Index j, bool hydro, Real rho_g,
+                                                              Real& diag, Real& known,
+                                                              System::Block& blk) {
+    // Dummies are not unknowns (method.md §3.2). With dummy_gravity > 0 they enter the Laplacian
+    // with the pressure p_d = p_i + rho0 g (y_i - y_d), hydrostatic from i: c (p_d - p_i) is
+    // known and moves to the right-hand side (PolyMPS), so the matrix stays symmetric.
+    if (kind_j == kDummy) {
+        if (hydro) known -= laplacian_coefficient<L>(w_lap, r2, a) * rho_g * dy;
+        return;
+    }
+    const Real c = laplacian_coefficient<L>(w_lap, r2, a);
+    if (c == Real(0)) return;  // r_ij >= re of the Laplacian (or r = 0)
+    diag += c;                 // all fluid and wall neighbours
+    const Index rj = row_of[j];
+    if (rj >= 0) {  // (-A)_ij = -c; a Dirichlet neighbour (p = 0) drops out
+        blk.cols.push_back(rj);
+        blk.vals.push_back(-c);
+    }
+}
+
+/// The slot of a row's diagonal entry before it is found.
+constexpr std::size_t kNoSlot = std::numeric_limits<std::size_t>::max();
+
+/// Sets the diagonal entry of row r, whose columns start at start in blk, to value: at slot, or,
+/// when the particle was not in its own stencil (slot == kNoSlot: not for a valid cell list),
+/// inserted into its place among the row's columns.
+inline void set_diagonal(System::Block& blk, std::size_t start, std::size_t slot, Index r,
+                         Real value) {
+    if (slot == kNoSlot) {
+        const auto first = blk.cols.begin() + static_cast<std::ptrdiff_t>(start);
+        const auto pos = std::upper_bound(first, blk.cols.end(), r);
+        slot = static_cast<std::size_t>(pos - blk.cols.begin());
+        blk.cols.insert(pos, r);
+        blk.vals.insert(blk.vals.begin() + static_cast<std::ptrdiff_t>(slot), Real(0));
+    }
+    blk.vals[slot] = value;
+}
+
+/// The constants of the source b_i (method.md §3.1 item 3, §3.3).
+struct SourceCoefficients {
+    Real rho_dt2;     ///< rho0/dt^2 [kg/(m^3 s^2)]
+    Real rho_dt;      ///< rho0/dt [kg/(m^3 s)]
+    Real div_coef;    ///< d/n0 of the MPS divergence (method.md §0)
+    Real gamma_r;     ///< relaxation of the PND part of the mixed source
+    Real dt_over_n0;  ///< beta_i = (dt/n0) Dn/Dt (method.md §3.3)
+};
+
+/// Source b_i [Pa/m^2] (method.md §3.1 item 3, §3.3) of a row whose particle has the relative
+/// number density deviation alpha_i = (n*_i - n0)/n0 and the sums div and dndt.
+template <Source S>
+inline __attribute__((always_inline)) Real source(const SourceCoefficients& k, Real alpha_i,
+                                                  Real div, Real dndt) {
+    Real b;
+    if constexpr (S == Source::Pnd) {
+        b = -k.rho_dt2 * alpha_i;
+    } else if constexpr (S == Source::Mixed) {
+        b = k.rho_dt * (k.div_coef * div) - k.gamma_r * k.rho_dt2 * alpha_i;
+    } else if constexpr (S == Source::HS) {
+        // -(rho0/(n0 dt)) Dn/Dt = (rho0/(n0 dt)) sum_j (re/r^3) r_ij.u_ij for w = re/r - 1.
+        b = -k.rho_dt2 * (k.dt_over_n0 * dndt);
+    } else {
+        // HS + ECS; see the comment at Source::HS_ECS on the grouping and the sign.
+        const Real beta_i = k.dt_over_n0 * dndt;
+        b = -k.rho_dt2 * beta_i -
+            k.rho_dt2 * (std::abs(alpha_i) * beta_i + std::abs(beta_i) * alpha_i);
+    }
+    return b;
+}
+
+/// The scale a of the Laplacian pair coefficient (laplacian_coefficient).
+template <Laplacian L>
+Real laplacian_scale(const Params& prm) {
+    // Standard: a = 2d/(lambda n0) [1/m^2] (method.md §3.2); HL: a = 1/n0 [1] (method.md §3.3).
+    return (L == Laplacian::Standard) ? Real(2 * kDim) / (prm.lambda_lap * prm.n0_lap)
+                                      : Real(1) / prm.n0_lap;
+}
+
 /// One pass over the unknown rows: each thread appends the entries of its own contiguous block
 /// of rows to its buffer (gather form: row r reads its neighbours and writes only row r), in
 /// ascending column order, and writes row_nnz[r] and rhs[r].
@@ -48,120 +149,68 @@ void assemble_rows(const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
     Index* WCMPS_RESTRICT row_nnz = sys.row_nnz.data();
     System::Block* blocks = sys.blocks.data();
     const int max_blocks = static_cast<int>(sys.blocks.size());
-
-    // Standard: a = 2d/(lambda n0) [1/m^2] (method.md §3.2); HL: a = 1/n0 [1] (method.md §3.3).
-    const Real a = (L == Laplacian::Standard) ? Real(2 * kDim) / (prm.lambda_lap * prm.n0_lap)
-                                              : Real(1) / prm.n0_lap;
+    const Real a = laplacian_scale<L>(prm);
     const Real rho_dt2 = prm.rho0 / (prm.dt * prm.dt);  // rho0/dt^2 [kg/(m^3 s^2)]
-    const Real rho_dt = prm.rho0 / prm.dt;              // rho0/dt [kg/(m^3 s)]
     // Weak compressibility alpha rho0/dt^2, subtracted from A_ii (method.md §3.2) [1/m^2].
     const Real shift = prm.alpha * rho_dt2;
     const Real n0 = prm.n0;
     const Real inv_n0 = Real(1) / prm.n0;
-    const Real div_coef = Real(kDim) * inv_n0;  // d/n0 of the MPS divergence (method.md §0)
-    const Real gamma_r = prm.gamma_r;
-    const Real dt_over_n0 = prm.dt * inv_n0;  // beta_i = (dt/n0) Dn/Dt (method.md §3.3)
+    const SourceCoefficients src{rho_dt2, prm.rho0 / prm.dt, Real(kDim) * inv_n0, prm.gamma_r,
+                                 prm.dt * inv_n0};
     const Real src_re2 = w_src.re2;
     const bool hydro = prm.dummy_gravity > 0;
     const Real rho_g = prm.rho0 * prm.dummy_gravity;  // [Pa/m]
-    constexpr std::size_t kNoSlot = std::numeric_limits<std::size_t>::max();
     int used = 1;
 
 #pragma omp parallel default(none)                                                               \
     firstprivate(x, y, u, v, nd, kind, cells, w_lap, w_src, nrows, row_of, particle_of_row, rhs, \
-                 row_nnz, blocks, max_blocks, a, rho_dt2, rho_dt, shift, n0, inv_n0, div_coef,   \
-                 gamma_r, dt_over_n0, src_re2, hydro, rho_g) shared(used) num_threads(max_blocks)
+                 row_nnz, blocks, max_blocks, a, shift, n0, inv_n0, src, src_re2, hydro, rho_g)  \
+        shared(used) num_threads(max_blocks)
     {
         const int nt = omp_get_num_threads();
         const int t = omp_get_thread_num();
 #pragma omp single
         used = nt;
-        {
-            System::Block& blk = blocks[t];
-            blk.cols.clear();
-            blk.vals.clear();
-            const Index r0 = block_begin(nrows, t, nt), r1 = block_begin(nrows, t + 1, nt);
-            for (Index r = r0; r < r1; ++r) {
-                const Index i = particle_of_row[r];
-                const Real xi = x[i], yi = y[i];
-                const Real ui = kVelocity ? u[i] : Real(0), vi = kVelocity ? v[i] : Real(0);
-                const std::size_t start = blk.cols.size();
-                std::size_t slot = kNoSlot;
-                Real diag = 0;   // sum_j c(r_ij) over fluid and wall-layer neighbours [1/m^2]
-                Real div = 0;    // sum_j (u_j - u_i).r_ij w_ij / r_ij^2 [1/s]
-                Real dndt = 0;   // Dn_i/Dt = sum_j w'(r_ij)/r_ij r_ij.u_ij [1/s]
-                Real known = 0;  // Laplacian part of the dummies (dummy_gravity) [Pa/m^2]
-                // Candidates in ascending index order (ranges ascending and disjoint); row_of
-                // is ascending in the particle index, so the columns come out sorted.
-                for (const IndexRange rg : cells.stencil(i)) {
-                    for (Index j = rg.begin; j < rg.end; ++j) {
-                        if (j == i) {  // the diagonal, filled in after the sum
-                            slot = blk.cols.size();
-                            blk.cols.push_back(r);
-                            blk.vals.push_back(0);
-                            continue;
-                        }
-                        const Real dx = x[j] - xi, dy = y[j] - yi;
-                        const Real r2 = dx * dx + dy * dy;
-                        if constexpr (kVelocity) {
-                            // r_ij.u_ij with r_ij = r_j - r_i, u_ij = u*_j - u*_i [m^2/s]; all
-                            // kinds, as in n* (dummies carry the wall velocity).
-                            const Real ru = dx * (u[j] - ui) + dy * (v[j] - vi);
-                            if constexpr (S == Source::Mixed) {
-                                const bool in = (r2 > Real(0)) & (r2 < src_re2);
-                                div += w_src.masked(r2) / (in ? r2 : src_re2) * ru;
-                            } else {
-                                dndt += w_src.masked_dw_over_r(r2) * ru;
-                            }
-                        }
-                        // Dummies are not unknowns (method.md §3.2). With dummy_gravity > 0
-                        // they enter the Laplacian with the pressure p_d = p_i + rho0 g (y_i -
-                        // y_d), hydrostatic from i: c (p_d - p_i) is known and moves to the
-                        // right-hand side (PolyMPS), so the matrix stays symmetric.
-                        if (kind[j] == kDummy) {
-                            if (hydro) known -= laplacian_coefficient<L>(w_lap, r2, a) * rho_g * dy;
-                            continue;
-                        }
-                        const Real c = laplacian_coefficient<L>(w_lap, r2, a);
-                        if (c == Real(0)) continue;  // r_ij >= re of the Laplacian (or r = 0)
-                        diag += c;                   // all fluid and wall neighbours
-                        const Index rj = row_of[j];
-                        if (rj >= 0) {  // (-A)_ij = -c; a Dirichlet neighbour (p = 0) drops out
-                            blk.cols.push_back(rj);
-                            blk.vals.push_back(-c);
-                        }
+        System::Block& blk = blocks[t];
+        blk.cols.clear();
+        blk.vals.clear();
+        const Index r0 = block_begin(nrows, t, nt), r1 = block_begin(nrows, t + 1, nt);
+        for (Index r = r0; r < r1; ++r) {
+            const Index i = particle_of_row[r];
+            const Real xi = x[i], yi = y[i];
+            const Real ui = kVelocity ? u[i] : Real(0), vi = kVelocity ? v[i] : Real(0);
+            const std::size_t start = blk.cols.size();
+            std::size_t slot = kNoSlot;
+            Real diag = 0;   // sum_j c(r_ij) over fluid and wall-layer neighbours [1/m^2]
+            Real div = 0;    // sum_j (u_j - u_i).r_ij w_ij / r_ij^2 [1/s]
+            Real dndt = 0;   // Dn_i/Dt = sum_j w'(r_ij)/r_ij r_ij.u_ij [1/s]
+            Real known = 0;  // Laplacian part of the dummies (dummy_gravity) [Pa/m^2]
+            // Candidates in ascending index order (ranges ascending and disjoint); row_of
+            // is ascending in the particle index, so the columns come out sorted.
+            for (const IndexRange rg : cells.stencil(i)) {
+                for (Index j = rg.begin; j < rg.end; ++j) {
+                    if (j == i) {  // the diagonal, filled in after the sum
+                        slot = blk.cols.size();
+                        blk.cols.push_back(r);
+                        blk.vals.push_back(0);
+                        continue;
                     }
+                    const Real dx = x[j] - xi, dy = y[j] - yi;
+                    const Real r2 = dx * dx + dy * dy;
+                    if constexpr (kVelocity)
+                        add_velocity_term<S>(w_src, src_re2, dx, dy, r2, u[j] - ui, v[j] - vi, div,
+                                             dndt);
+                    add_laplacian_term<L>(w_lap, a, r2, dy, kind[j], row_of, j, hydro, rho_g, diag,
+                                          known, blk);
                 }
-                if (slot == kNoSlot) {  // i outside its own stencil: not for a valid cell list
-                    const auto first = blk.cols.begin() + static_cast<std::ptrdiff_t>(start);
-                    const auto pos = std::upper_bound(first, blk.cols.end(), r);
-                    slot = static_cast<std::size_t>(pos - blk.cols.begin());
-                    blk.cols.insert(pos, r);
-                    blk.vals.insert(blk.vals.begin() + static_cast<std::ptrdiff_t>(slot), Real(0));
-                }
-                // (-A)_ii = sum_j c(r_ij) + alpha rho0/dt^2 (method.md §3.2).
-                blk.vals[slot] = diag + shift;
-                row_nnz[r] = static_cast<Index>(blk.cols.size() - start);
-
-                // Source b_i [Pa/m^2] (method.md §3.1 item 3, §3.3).
-                const Real alpha_i = (nd[i] - n0) * inv_n0;  // (n*_i - n0)/n0
-                Real b;
-                if constexpr (S == Source::Pnd) {
-                    b = -rho_dt2 * alpha_i;
-                } else if constexpr (S == Source::Mixed) {
-                    b = rho_dt * (div_coef * div) - gamma_r * rho_dt2 * alpha_i;
-                } else if constexpr (S == Source::HS) {
-                    // -(rho0/(n0 dt)) Dn/Dt = (rho0/(n0 dt)) sum_j (re/r^3) r_ij.u_ij for
-                    // w = re/r - 1.
-                    b = -rho_dt2 * (dt_over_n0 * dndt);
-                } else {
-                    // HS + ECS; see the comment at Source::HS_ECS on the grouping and the sign.
-                    const Real beta_i = dt_over_n0 * dndt;
-                    b = -rho_dt2 * beta_i -
-                        rho_dt2 * (std::abs(alpha_i) * beta_i + std::abs(beta_i) * alpha_i);
-                }
-                rhs[r] = -b + known;  // A p = b - known, stored as (-A) p = -b + known
             }
+            // (-A)_ii = sum_j c(r_ij) + alpha rho0/dt^2 (method.md §3.2).
+            set_diagonal(blk, start, slot, r, diag + shift);
+            row_nnz[r] = static_cast<Index>(blk.cols.size() - start);
+            // Source b_i [Pa/m^2] (method.md §3.1 item 3, §3.3).
+            const Real alpha_i = (nd[i] - n0) * inv_n0;  // (n*_i - n0)/n0
+            // A p = b - known, stored as (-A) p = -b + known.
+            rhs[r] = -source<S>(src, alpha_i, div, dndt) + known;
         }
     }
     used_threads = used;
