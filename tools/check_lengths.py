@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Fail when a source file or a function grows too long (ARCHITECTURE.md, "Layers": files that each
-read at once).
+"""Fail when a source file or a function grows too long: the project's rule is no source file over
+about 500 lines and no function over about 80, apart from data tables, so that each reads at once.
 
 Usage: tools/check_lengths.py [ROOT]          (default: the repository this script is in)
        tools/check_lengths.py --list FILE...  (every definition found in FILE: line, length, name)
