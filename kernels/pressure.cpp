@@ -192,6 +192,44 @@ inline Real pair_term(Real pi, Real pj, Real hi, Real hj) {
     }
 }
 
+/// q = p / n once per particle: the pair term n_i p_j / n_j + n_j p_i / n_i of the
+/// pnd-weighted form then takes one load instead of a division per pair (bench/README). Every
+/// particle is a source j.
+void pressure_over_density(Index n, const Real* WCMPS_RESTRICT p, const Real* WCMPS_RESTRICT nd,
+                           Real* WCMPS_RESTRICT q) {
+#pragma omp parallel for default(none) firstprivate(n, p, nd, q) schedule(static)
+    for (Index i = 0; i < n; ++i)
+        q[i] = p[i] / nd[i];
+}
+
+/// The pair value P_ij of the form F before e_ij (method.md §1.4); MinI and CmpsI subtract their
+/// p-hat_i terms after the sum.
+template <GradientForm F>
+inline __attribute__((always_inline)) Real pair_value(Index j, Real pi, Real pj, Real hi,
+                                                      const Real* WCMPS_RESTRICT h_in, Real ni,
+                                                      Real qi, const Real* WCMPS_RESTRICT q,
+                                                      const Real* WCMPS_RESTRICT nd) {
+    if constexpr (F == GradientForm::MinI) {
+        return pj;
+    } else if constexpr (F == GradientForm::CmpsI) {
+        return pi + pj;
+    } else if constexpr (F == GradientForm::PndWeighted) {
+        // n_i p_j / n_j + n_j p_i / n_i with p / n from the first pass (q).
+        return ni * q[j] + nd[j] * qi;
+    } else {
+        const Real hj = (F == GradientForm::Cmps) ? h_in[j] : Real(0);
+        return pair_term<F>(pi, pj, hi, hj);
+    }
+}
+
+/// The smallest of the per-lane minima, in lane order.
+inline Real lane_min(const Real (&mn)[detail::kLanes]) {
+    Real m = mn[0];
+    for (int l = 1; l < detail::kLanes; ++l)
+        m = mn[l] < m ? mn[l] : m;
+    return m;
+}
+
 /// One pass: the pressure gradient, and (for the forms that need only p-hat_i) the
 /// neighbourhood minimum in the same pass:
 ///   sum_j (p_j - p-hat_i) e_ij      = sum_j p_j e_ij - p-hat_i sum_j e_ij            (MinI)
@@ -213,13 +251,7 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
     Real* WCMPS_RESTRICT h_out = ex.p_min_out;
     std::int32_t* WCMPS_RESTRICT near_flag = ex.near_flag;
     Real* WCMPS_RESTRICT q = ex.p_over_n;
-    if constexpr (F == GradientForm::PndWeighted) {
-        // p / n once per particle: the pair term n_i p_j / n_j + n_j p_i / n_i then takes one
-        // load instead of a division per pair (bench/README). Every particle is a source j.
-#pragma omp parallel for default(none) firstprivate(n, p, nd, q) schedule(static)
-        for (Index i = 0; i < n; ++i)
-            q[i] = p[i] / nd[i];
-    }
+    if constexpr (F == GradientForm::PndWeighted) pressure_over_density(n, p, nd, q);
     // Blocks beyond re add nothing: w = 0, the minimum and the flag test r2 < re^2 themselves.
     detail::CulledPass pass(x, y, n);
     detail::CulledPass* bbp = &pass;
@@ -250,18 +282,7 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
                 const Real dx = x[j] - xi, dy = y[j] - yi, pj = p[j];
                 const Real r2 = dx * dx + dy * dy;
                 const Real e = w.masked_with_self(r2) / (r2 + tiny);
-                Real pair;
-                if constexpr (F == GradientForm::MinI) {
-                    pair = pj;
-                } else if constexpr (F == GradientForm::CmpsI) {
-                    pair = pi + pj;
-                } else if constexpr (F == GradientForm::PndWeighted) {
-                    // n_i p_j / n_j + n_j p_i / n_i with p / n from the first pass (q).
-                    pair = ni * q[j] + nd[j] * qi;
-                } else {
-                    const Real hj = (F == GradientForm::Cmps) ? h_in[j] : Real(0);
-                    pair = pair_term<F>(pi, pj, hi, hj);
-                }
+                const Real pair = pair_value<F>(j, pi, pj, hi, h_in, ni, qi, q, nd);
                 sx.v[l] += pair * e * dx;
                 sy.v[l] += pair * e * dy;
                 if constexpr (kFusedMin) {
@@ -274,9 +295,7 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
             });
         Real ax = sx.sum(), ay = sy.sum();
         const Real bx = tx.sum(), by = ty.sum(), close = cl.sum();
-        Real m = mn[0];
-        for (int l = 1; l < detail::kLanes; ++l)
-            m = mn[l] < m ? mn[l] : m;
+        const Real m = lane_min(mn);
         if constexpr (F == GradientForm::MinI) {
             ax -= m * bx;
             ay -= m * by;

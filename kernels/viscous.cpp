@@ -12,6 +12,36 @@
 namespace wcmps::kernels {
 
 namespace {
+/// A boundary target: every output 0.
+template <bool kWithNut, bool kWithDiff, bool kWithAv>
+inline __attribute__((always_inline)) void zero_outputs(const VelocityDerivatives& out, Index i) {
+    out.lap_u[i] = out.lap_v[i] = 0;
+    out.dudx[i] = out.shear[i] = out.dvdy[i] = 0;
+    if constexpr (kWithNut) out.gx_nut[i] = out.gy_nut[i] = 0;
+    if constexpr (kWithDiff) out.diffusion[i] = 0;
+    if constexpr (kWithAv) out.av_x[i] = out.av_y[i] = 0;
+}
+
+/// The optional outputs of a fluid target from its per-lane sums.
+template <bool kWithNut, bool kWithDiff, bool kWithAv>
+inline __attribute__((always_inline)) void store_optional(
+    const VelocityDerivatives& out, Index i, Real grad_coef, const detail::Acc& nx,
+    const detail::Acc& ny, const detail::Acc& df, const detail::Acc& ax, const detail::Acc& ay) {
+    if constexpr (kWithNut) {
+        out.gx_nut[i] = grad_coef * nx.sum();
+        out.gy_nut[i] = grad_coef * ny.sum();
+    }
+    if constexpr (kWithDiff) out.diffusion[i] = df.sum();
+    if constexpr (kWithAv) {
+        out.av_x[i] = ax.sum();
+        out.av_y[i] = ay.sum();
+    }
+}
+
+/// The pass of velocity_derivatives. The self pair is not masked out: every term carries du, dv,
+/// dn or (dx, dy), which are exactly 0 for j = i, and s = w / (r^2 + tiny) stays finite
+/// (weight.hpp). A coincident neighbour (r = 0, du != 0) also adds exactly 0: s is finite and
+/// every product with it also has dx or dy.
 template <bool kWithNut, int kDiff, bool kWithAv, class Weight>
 void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTRICT y,
                                const Real* WCMPS_RESTRICT u, const Real* WCMPS_RESTRICT v,
@@ -38,11 +68,7 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
                  nc, hc, ca, kdiff, bbp) schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (kind[i] != kFluid) {
-            out.lap_u[i] = out.lap_v[i] = 0;
-            out.dudx[i] = out.shear[i] = out.dvdy[i] = 0;
-            if constexpr (kWithNut) out.gx_nut[i] = out.gy_nut[i] = 0;
-            if constexpr (kWithDiff) out.diffusion[i] = 0;
-            if constexpr (kWithAv) out.av_x[i] = out.av_y[i] = 0;
+            zero_outputs<kWithNut, kWithDiff, kWithAv>(out, i);
             continue;
         }
         const Real xi = x[i], yi = y[i], ui = u[i], vi = v[i];
@@ -55,10 +81,6 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
             cells, *bbp, i, xi, yi, w.re2, [&](Index j, int l) __attribute__((always_inline)) {
                 const Real dx = x[j] - xi, dy = y[j] - yi;
                 const Real r2 = dx * dx + dy * dy;
-                // The self pair is not masked out: every term below carries du, dv, dn or
-                // (dx, dy), which are exactly 0 for j = i, and s stays finite (weight.hpp).
-                // A coincident neighbour (r = 0, du != 0) also adds exactly 0: s is finite
-                // and every product with it also has dx or dy.
                 const Real wij = w.masked_with_self(r2);
                 const Real du = u[j] - ui, dv = v[j] - vi;
                 lu.v[l] += du * wij;
@@ -97,15 +119,7 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
         out.dudx[i] = grad_coef * gxx.sum();
         out.shear[i] = grad_coef * gsh.sum();
         out.dvdy[i] = grad_coef * gyy.sum();
-        if constexpr (kWithNut) {
-            out.gx_nut[i] = grad_coef * nx.sum();
-            out.gy_nut[i] = grad_coef * ny.sum();
-        }
-        if constexpr (kWithDiff) out.diffusion[i] = df.sum();
-        if constexpr (kWithAv) {
-            out.av_x[i] = ax.sum();
-            out.av_y[i] = ay.sum();
-        }
+        store_optional<kWithNut, kWithDiff, kWithAv>(out, i, grad_coef, nx, ny, df, ax, ay);
     }
 }
 }  // namespace
