@@ -102,12 +102,15 @@ struct Block {
     }
 };
 
-/// Counters: particles per second and neighbour-pair interactions per second.
+/// Counters: particles per second and neighbour-pair interactions per second. A benchmark that
+/// counts no pairs (pairs = 0: a whole step, a sort) gets no pairs_per_s column rather than a 0
+/// it did not measure.
 inline void set_rates(benchmark::State& state, double particles, double pairs) {
     state.counters["particles_per_s"] =
         benchmark::Counter(particles, benchmark::Counter::kIsIterationInvariantRate);
-    state.counters["pairs_per_s"] =
-        benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
+    if (pairs > 0)
+        state.counters["pairs_per_s"] =
+            benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
     state.counters["threads"] = omp_get_max_threads();
 }
 
