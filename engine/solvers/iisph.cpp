@@ -15,14 +15,8 @@ Iisph::Iisph(const CaseConfig& cfg, Derived& d)
     : w_(2 * cfg.iisph.h * cfg.spacing), spline_(cfg.iisph.h * cfg.spacing) {
     // The viscous Laplacian (the MPS one, shared by the methods) uses re = 2h so that the one
     // cell list serves both.
-    d.re = w_.re;
     const auto lat = kernels::square_lattice_constants(w_, d.l0);
-    d.n0 = lat.n0;
-    d.lambda = lat.lambda;
-    d.lattice_neighbours = lat.neighbours;
-    d.grad_coef = kDim / d.n0;
-    d.n0_lap = d.n0;
-    d.lap_coef = 2 * kDim / (d.lambda * d.n0);
+    set_lattice_constants(d, w_.re, lat, lat);
     const Real h = cfg.iisph.h * d.l0;
     prm_.rho0 = cfg.rho0;
     prm_.mass = kernels::iisph::calibrated_mass(h, d.l0, cfg.rho0);  // method.md §5

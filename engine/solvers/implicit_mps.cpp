@@ -15,15 +15,8 @@ namespace wcmps {
 ImplicitMps::ImplicitMps(const CaseConfig& cfg, Derived& d)
     : wd_(cfg.implicit_mps.re_density * cfg.spacing),
       wl_(cfg.implicit_mps.re_laplacian * cfg.spacing) {
-    d.re = wd_.re;
-    const auto ld = kernels::square_lattice_constants(wd_, d.l0);
-    const auto ll = kernels::square_lattice_constants(wl_, d.l0);
-    d.n0 = ld.n0;
-    d.lambda = ll.lambda;
-    d.lattice_neighbours = ld.neighbours;
-    d.grad_coef = kDim / d.n0;
-    d.n0_lap = ll.n0;
-    d.lap_coef = 2 * kDim / (ll.lambda * ll.n0);
+    set_lattice_constants(d, wd_.re, kernels::square_lattice_constants(wd_, d.l0),
+                          kernels::square_lattice_constants(wl_, d.l0));
     namespace ppe = kernels::ppe;
     ppe_.laplacian = cfg.implicit_mps.laplacian == PpeLaplacian::Hl ? ppe::Laplacian::HL
                                                                     : ppe::Laplacian::Standard;

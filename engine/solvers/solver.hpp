@@ -8,6 +8,7 @@
 #pragma once
 
 #include "engine/step_state.hpp"
+#include "kernels/lattice.hpp"
 
 #include <memory>
 
@@ -32,6 +33,12 @@ class Solver {
     /// One step from t to t + dt; returns the step taken [s] (IISPH may halve dt).
     virtual Real step(StepState& state, Real dt) = 0;
 };
+
+/// The method's lattice constants into d (method.md §1.1, §3.1): re, n0 and the gradient's d/n0
+/// from the density weight's lattice, lambda, n0_lap and 2d/(lambda n0_lap) from the Laplacian
+/// weight's (the same lattice where one weight serves both).
+void set_lattice_constants(Derived& d, Real re, const kernels::LatticeConstants& density,
+                           const kernels::LatticeConstants& laplacian);
 
 /// The solver of cfg.method. Fills the method's lattice constants in d (re, n0, lambda,
 /// n0_lap, lattice_neighbours, grad_coef, lap_coef; method.md §1.1, §3.1, §5).

@@ -14,14 +14,8 @@
 namespace wcmps {
 
 Wcmps::Wcmps(const CaseConfig& cfg, Derived& d) : w_(cfg.mps.re * cfg.spacing) {
-    d.re = w_.re;
     const auto lat = kernels::square_lattice_constants(w_, d.l0);
-    d.n0 = lat.n0;
-    d.lambda = lat.lambda;
-    d.lattice_neighbours = lat.neighbours;
-    d.grad_coef = kDim / d.n0;
-    d.n0_lap = d.n0;
-    d.lap_coef = 2 * kDim / (d.lambda * d.n0);
+    set_lattice_constants(d, w_.re, lat, lat);
 }
 
 void Wcmps::start(StepState& s) {
