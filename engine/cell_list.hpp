@@ -90,12 +90,16 @@ class CellList {
     /// rank (e.g. a lattice created in cell order). Returns false if they are not.
     bool build_sorted(const CellGrid& grid, const Real* x, const Real* y, Index n);
 
-    CellListView view() const { return {cell_of_.data(), nranges_.data(), ranges_.data()}; }
+    CellListView view() const {
+        return {cell_of_.data(), nranges_.data(), ranges_.data(),
+                shares_ > 0 ? share_begin_.data() : nullptr, shares_};
+    }
     const AlignedVector<Index>& cell_begin() const { return cell_begin_; }
     std::span<const Index> permutation() const { return perm_; }
 
   private:
     void build_ranges(const CellGrid& grid, Index n);
+    void build_shares(const std::int32_t* kind, Index n);
 
     AlignedVector<Index> rank_;        // per particle (before sort)
     AlignedVector<Index> perm_;        // gather permutation of the last sort
@@ -103,7 +107,9 @@ class CellList {
     AlignedVector<Index> cell_of_;     // per sorted particle
     AlignedVector<std::uint8_t> nranges_;
     AlignedVector<IndexRange> ranges_;
-    std::vector<Index> hist_;  // per thread x per cell
+    std::vector<Index> hist_;         // per thread x per cell
+    std::vector<Index> share_begin_;  // CellListView::share_begin, shares_ + 1 entries
+    int shares_ = 0;
 };
 
 }  // namespace wcmps

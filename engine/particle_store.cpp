@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "engine/particle_store.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
 #include <stdexcept>
 #include <utility>
 
@@ -17,7 +21,6 @@ void ParticleStore::resize(Index n) {
 namespace {
 template <class T>
 void permute_into(const T* WCMPS_RESTRICT src, T* WCMPS_RESTRICT dst, const Index* perm, Index n) {
-#pragma omp parallel for default(none) shared(src, dst, perm, n) schedule(static)
     for (Index i = 0; i < n; ++i)
         dst[i] = src[perm[i]];
 }
@@ -26,17 +29,36 @@ void permute_into(const T* WCMPS_RESTRICT src, T* WCMPS_RESTRICT dst, const Inde
 void ParticleStore::reorder(std::span<const Index> perm, bool all_fields) {
     if (static_cast<Index>(perm.size()) != size_)
         throw std::logic_error("ParticleStore::reorder: permutation size mismatch");
-    tmp_real_.resize(static_cast<std::size_t>(size_));
-    tmp_int_.resize(static_cast<std::size_t>(size_));
-    for (int f = 0; f < kNumRealFields; ++f) {
-        if (!all_fields && kRealFieldInfo[f].role != FieldRole::Persistent) continue;
-        permute_into(real_[f].data(), tmp_real_.data(), perm.data(), size_);
-        std::swap(real_[f], tmp_real_);
-    }
-    for (int f = 0; f < kNumIntFields; ++f) {
-        if (!all_fields && kIntFieldInfo[f].role != FieldRole::Persistent) continue;
-        permute_into(int_[f].data(), tmp_int_.data(), perm.data(), size_);
-        std::swap(int_[f], tmp_int_);
+    // Whole fields per thread, in one parallel region: a time step permutes some 30 fields,
+    // and at 10^4 particles one parallel loop per field cost more in forks and joins than the
+    // copies themselves (the sort was slower on 2 threads than on 1).
+    std::array<int, kNumRealFields + kNumIntFields> todo{};
+    int count = 0;
+    for (int f = 0; f < kNumRealFields; ++f)
+        if (all_fields || kRealFieldInfo[f].role == FieldRole::Persistent) todo[count++] = f;
+    for (int f = 0; f < kNumIntFields; ++f)
+        if (all_fields || kIntFieldInfo[f].role == FieldRole::Persistent)
+            todo[count++] = kNumRealFields + f;
+    const int nt = std::max(1, std::min(omp_get_max_threads(), count));
+    if (static_cast<int>(tmp_real_.size()) < nt) tmp_real_.resize(static_cast<std::size_t>(nt));
+    if (static_cast<int>(tmp_int_.size()) < nt) tmp_int_.resize(static_cast<std::size_t>(nt));
+    const Index* p = perm.data();
+    const Index n = size_;
+#pragma omp parallel for default(none) shared(todo, count, p, n) num_threads(nt) schedule(static, 1)
+    for (int k = 0; k < count; ++k) {
+        const int t = omp_get_thread_num();
+        const int f = todo[static_cast<std::size_t>(k)];
+        if (f < kNumRealFields) {
+            AlignedVector<Real>& tmp = tmp_real_[static_cast<std::size_t>(t)];
+            tmp.resize(static_cast<std::size_t>(n));
+            permute_into(real_[f].data(), tmp.data(), p, n);
+            std::swap(real_[f], tmp);
+        } else {
+            AlignedVector<std::int32_t>& tmp = tmp_int_[static_cast<std::size_t>(t)];
+            tmp.resize(static_cast<std::size_t>(n));
+            permute_into(int_[f - kNumRealFields].data(), tmp.data(), p, n);
+            std::swap(int_[f - kNumRealFields], tmp);
+        }
     }
 }
 

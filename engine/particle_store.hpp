@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 namespace wcmps {
 
@@ -53,8 +54,10 @@ class ParticleStore {
     Index size_ = 0;
     std::array<AlignedVector<Real>, kNumRealFields> real_;
     std::array<AlignedVector<std::int32_t>, kNumIntFields> int_;
-    AlignedVector<Real> tmp_real_;
-    AlignedVector<std::int32_t> tmp_int_;
+    // One scratch array of each type per OpenMP thread: reorder() gives each thread whole
+    // fields (one parallel region for the whole permutation).
+    std::vector<AlignedVector<Real>> tmp_real_;
+    std::vector<AlignedVector<std::int32_t>> tmp_int_;
 };
 
 }  // namespace wcmps

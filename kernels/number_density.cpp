@@ -58,9 +58,8 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
     const Real* WCMPS_RESTRICT v = out.v;
     detail::CulledPass pass(x, y, n);
     detail::CulledPass* bbp = &pass;
-#pragma omp parallel for default(none) \
-    firstprivate(n, x, y, kind, cells, w, n_out, out, u, v, bbp) schedule(static)
-    for (Index i = 0; i < n; ++i) {
+#pragma omp parallel default(none) firstprivate(n, x, y, kind, cells, w, n_out, out, u, v, bbp)
+    for (auto [i, end] = detail::thread_share(cells, n); i < end; ++i) {
         if (kind[i] != kFluid) {
             n_out[i] = density_sum(i, x, y, cells, w);
             out.gnx[i] = out.gny[i] = out.mxx[i] = out.mxy[i] = out.myy[i] = 0;

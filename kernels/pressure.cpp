@@ -255,10 +255,10 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
     // Blocks beyond re add nothing: w = 0, the minimum and the flag test r2 < re^2 themselves.
     detail::CulledPass pass(x, y, n);
     detail::CulledPass* bbp = &pass;
-#pragma omp parallel for default(none)                                                           \
+#pragma omp parallel default(none)                                                               \
     firstprivate(n, x, y, p, h_in, nd, kind, cells, w, coef, gx, gy, tiny, min_re2, kInf, near2, \
-                 h_out, near_flag, q, bbp) schedule(static)
-    for (Index i = 0; i < n; ++i) {
+                 h_out, near_flag, q, bbp)
+    for (auto [i, end] = detail::thread_share(cells, n); i < end; ++i) {
         if (kind[i] != kFluid) {
             gx[i] = 0;
             gy[i] = 0;

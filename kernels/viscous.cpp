@@ -63,10 +63,10 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
     const Real kdiff = out.diffusion_walls ? Real(kWall) : Real(kFluid);
     detail::CulledPass pass(x, y, n);
     detail::CulledPass* bbp = &pass;
-#pragma omp parallel for default(none)                                                             \
+#pragma omp parallel default(none)                                                                 \
     firstprivate(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, out, tiny, lgx, lgy, nut, kr, \
-                 nc, hc, ca, kdiff, bbp) schedule(static)
-    for (Index i = 0; i < n; ++i) {
+                 nc, hc, ca, kdiff, bbp)
+    for (auto [i, end] = detail::thread_share(cells, n); i < end; ++i) {
         if (kind[i] != kFluid) {
             zero_outputs<kWithNut, kWithDiff, kWithAv>(out, i);
             continue;

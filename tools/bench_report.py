@@ -2,6 +2,14 @@
 """Turn the Google Benchmark JSON of `tools/dev.sh bench-json` into a table and charts (issue 5).
 
 Usage: tools/bench_report.py BENCH.json OUT_DIR
+       tools/bench_report.py --headline BENCH.json [--n 100000] [--threads 2] [--md FILE]
+
+--headline prints only the table of issue 24 at one size and thread count: the whole step
+(plain WC-MPS and the quiet preset) in particle-steps/s and in passes of the number density, every
+kernel's time and pair rate against the number density (the engine's simplest pass, double
+precision) of the same run, and beside them the simplest pass itself in double and in single
+precision over the engine's Morton cells and over row-major cells (BM_SimplestPass). With
+--benchmark_repetitions the median of the repetitions is used.
 
 Writes OUT_DIR/bench.md (one row per kernel and size: time per particle [ns], particles/s,
 neighbour pairs/s, the rate relative to the number-density pass at the same size and thread
@@ -54,7 +62,87 @@ def load(path):
     return data.get("context", {}), rows
 
 
+def load_medians(path):
+    """name -> benchmark row, the median of repetitions where there are any."""
+    with open(path) as f:
+        data = json.load(f)
+    rows, medians = {}, {}
+    for b in data["benchmarks"]:
+        if "error_occurred" in b:
+            continue
+        if b.get("run_type") == "aggregate":
+            if b.get("aggregate_name") == "median":
+                medians[b["run_name"]] = b
+        elif b.get("run_type", "iteration") == "iteration":
+            rows.setdefault(b.get("run_name", b["name"]), b)
+    rows.update(medians)
+    return data.get("context", {}), rows
+
+
+def headline(path, n, threads, md_path):
+    ctx, rows = load_medians(path)
+    scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+
+    def find(prefix, extra=""):
+        key = f"BM_{prefix}/{n}/{threads}{extra}/real_time"
+        return rows.get(key)
+
+    def secs(b):
+        return b["real_time"] * scale[b.get("time_unit", "ns")]
+    ref = find("NumberDensity")
+    if ref is None:
+        sys.exit(f"bench_report: no BM_NumberDensity/{n}/{threads} in {path}")
+    t_ref = secs(ref)
+    out = [f"At N = {n:,} particles, {threads} threads ({ctx.get('date', '')}; "
+           f"{ctx.get('num_cpus', '?')} CPUs). `x ND` is the time over that of the number "
+           "density (the engine's simplest pass, double precision) in the same run; pairs "
+           "vs ND is the pair rate over its pair rate.", "",
+           "| benchmark | time [ms] | M particle(-step)s/s | G pairs/s | x ND | pairs vs ND |",
+           "|---|---|---|---|---|---|"]
+    order = [("WholeStep", "", "whole WC-MPS step, plain"),
+             ("WholeStepQuiet", "", "whole WC-MPS step, quiet preset"),
+             ("NumberDensity", "", "number density (the reference)"),
+             ("SimplestPass<double>", "/1", "simplest pass, double, Morton cells"),
+             ("SimplestPass<float>", "/1", "simplest pass, single, Morton cells"),
+             ("SimplestPass<double>", "/2", "simplest pass, double, row-major cells"),
+             ("SimplestPass<float>", "/2", "simplest pass, single, row-major cells"),
+             ("NumberDensityMoments", "/1", "density moments + continuity rate (quiet)"),
+             ("ViscousLaplacianWithSpsGradient", "", "viscous + grad u + grad nu_t"),
+             ("PressureGradientWithCollisionFlags", "", "pressure gradient + collision flags"),
+             ("WallPndRateAndDiffusion", "", "walls' continuity PND (wall targets; pairs vs "
+              "the walls' number density)"),
+             ("Collision", "", "collision, every particle"),
+             ("SortPermuteAndCellList", "", "sort + permutation + cell list (shuffled)")]
+    for prefix, extra, label in order:
+        b = find(prefix, extra)
+        if b is None:
+            out.append(f"| {label} | not in this run | | | | |")
+            continue
+        t = secs(b)
+        pps = b.get("particles_per_s", n / t) / 1e6
+        pairs = b.get("pairs_per_s")
+        pr = f"{pairs / 1e9:.2f}" if pairs else ""
+        # A pass over some targets only is compared with the simplest pass over the same ones.
+        rb = find(REFERENCES[prefix]) if prefix in REFERENCES else ref
+        vs = f"{pairs / rb['pairs_per_s']:.2f}" if pairs and rb and rb.get("pairs_per_s") else ""
+        out.append(f"| {label} | {t * 1e3:.2f} | {pps:.2f} | {pr} | {t / t_ref:.2f} | {vs} |")
+    text = "\n".join(out) + "\n"
+    print(text, end="")
+    if md_path:
+        with open(md_path, "w") as f:
+            f.write(text)
+
+
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--headline":
+        hp = argparse.ArgumentParser(description="the headline table of one size")
+        hp.add_argument("--headline", dest="json", required=True)
+        hp.add_argument("--n", type=int, default=100000)
+        hp.add_argument("--threads", type=int, default=2)
+        hp.add_argument("--md")
+        h = hp.parse_args()
+        headline(h.json, h.n, h.threads, h.md)
+        return
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("json")
     ap.add_argument("out")

@@ -10,6 +10,9 @@
 #   tools/dev.sh bench [args]        build, then the Google Benchmark suite
 #   tools/dev.sh bench-report [DIR]  the whole suite to DIR/bench.json (default out/bench),
 #                                    then its table and charts (DIR/bench.md, *.png)
+#   tools/dev.sh bench-headline [DIR] the headline benchmarks at 10^5 particles, 2 threads, 3
+#                                    repetitions, to DIR/headline.json (default out/bench) and
+#                                    its table DIR/headline.md (docs/performance.md)
 #   tools/dev.sh fuzz [SECONDS]      libFuzzer on the case loader and --set parser (clang;
 #                                    default 120 s), corpus tests/fuzz/corpus, findings in
 #                                    build/fuzz/findings
@@ -95,11 +98,20 @@ case "$what" in
       --benchmark_out_format=json
     exec /usr/bin/python3 tools/bench_report.py "$dir/bench.json" "$dir"
     ;;
+  bench-headline)
+    build release wcmps_bench
+    dir=${1:-out/bench}
+    mkdir -p "$dir"
+    OMP_NUM_THREADS=2 build/release/bench/wcmps_bench --benchmark_repetitions=3 \
+      --benchmark_filter='^BM_(WholeStep|WholeStepQuiet|NumberDensity|NumberDensityOfWalls|SimplestPass<(double|float)>|NumberDensityMoments|ViscousLaplacianWithSpsGradient|PressureGradientWithCollisionFlags|WallPndRateAndDiffusion|Collision|SortPermuteAndCellList)/100000/2(/[0-9]+)?/real_time$' \
+      --benchmark_out="$dir/headline.json" --benchmark_out_format=json >/dev/null
+    exec /usr/bin/python3 tools/bench_report.py --headline "$dir/headline.json" --md "$dir/headline.md"
+    ;;
   build)
     build release
     ;;
   *)
-    sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
     ;;
 esac

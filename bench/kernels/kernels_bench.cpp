@@ -12,7 +12,9 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace wcmps::bench {
@@ -37,6 +39,54 @@ static void BM_NumberDensity(benchmark::State& state) {
         benchmark::ClobberMemory();
     }
     set_rates(state, b.size(), b.pairs());
+}
+
+/// The simplest neighbour pass there is, in double and in single precision: the cubic weight
+/// summed over the same candidates (the fixture's cell-list ranges) with one reduction per range
+/// and nothing else, no block structure, no culling. It is the yardstick of every kernel of the
+/// engine (issue 24: each kernel's time against it in the same run), and its single-precision
+/// form says what 16 lanes of float per AVX-512 vector would be worth on the plainest pass.
+/// Positions are copied to T once, outside the timing.
+template <class T>
+static void BM_SimplestPass(benchmark::State& state) {
+    // Argument 2: the cell order, Morton (1, the engine's: up to 9 short ranges per stencil) or
+    // row-major (2: three contiguous rows of three cells, the longest ranges a 3 x 3 stencil has).
+    const auto order = static_cast<Order>(state.range(2));
+    static std::unique_ptr<Block> row_major;
+    if (order == Order::RowMajor && (!row_major || row_major->size() < state.range(0) / 2 ||
+                                     row_major->size() > state.range(0) * 2))
+        row_major = std::make_unique<Block>(static_cast<Index>(state.range(0)), Order::RowMajor);
+    Block& b = order == Order::RowMajor ? *row_major : block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    const Index n = b.size();
+    std::vector<T> x(b.x(), b.x() + n), y(b.y(), b.y() + n), out(static_cast<std::size_t>(n));
+    const T re2 = static_cast<T>(b.w.re2), inv_re = static_cast<T>(b.w.inv_re);
+    const CellListView v = b.cells.view();
+    const T* px = x.data();
+    const T* py = y.data();
+    T* po = out.data();
+    for (auto _ : state) {
+#pragma omp parallel for default(none) firstprivate(n, v, px, py, po, re2, inv_re) schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            const T xi = px[i], yi = py[i];
+            T sum = 0;
+            for (const IndexRange r : v.stencil(i)) {
+#pragma omp simd reduction(+ : sum)
+                for (Index j = r.begin; j < r.end; ++j) {
+                    const T dx = px[j] - xi, dy = py[j] - yi;
+                    const T r2 = dx * dx + dy * dy;
+                    const bool in = (r2 > T(0)) & (r2 < re2);
+                    const T q = T(1) - std::sqrt(in ? r2 : re2) * inv_re;
+                    sum += in ? q * q * q : T(0);
+                }
+            }
+            po[i] = sum;
+        }
+        benchmark::ClobberMemory();
+    }
+    set_rates(state, static_cast<double>(n), b.pairs());
+    state.SetLabel(std::string(sizeof(T) == 4 ? "single" : "double") + " precision, " +
+                   (order == Order::RowMajor ? "row-major cells" : "Morton cells"));
 }
 
 static void BM_NumberDensityOfWalls(benchmark::State& state) {
@@ -314,6 +364,14 @@ static void BM_Collision(benchmark::State& state) {
         ->UseRealTime()                                         \
         ->Unit(benchmark::kMicrosecond)
 WCMPS_KERNEL_BENCH(BM_NumberDensity);
+BENCHMARK_TEMPLATE(BM_SimplestPass, double)
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_SimplestPass, float)
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NumberDensityMoments)
     ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1}})
     ->UseRealTime()

@@ -30,6 +30,13 @@ struct CellListView {
     const Index* WCMPS_RESTRICT cell_of = nullptr;         ///< rank of each particle's cell
     const std::uint8_t* WCMPS_RESTRICT nranges = nullptr;  ///< ranges in each cell's stencil
     const IndexRange* WCMPS_RESTRICT ranges = nullptr;     ///< kMaxRangesPerCell per cell
+    /// Work shares of the heavy neighbour passes: thread t of a team of `shares` threads takes
+    /// the targets [share_begin[t], share_begin[t + 1]), chosen so that each share holds the
+    /// same cost (a fluid target costs more than a wall or dummy one, and the fluid is not
+    /// spread evenly over the sorted order: a dam break starts with it all at one end). Null
+    /// (shares = 0) when the list was built without kinds; kernels then split evenly.
+    const Index* WCMPS_RESTRICT share_begin = nullptr;
+    int shares = 0;
 
     /// Contiguous ranges of particles that include every particle within one cell size of
     /// particle i (and some farther ones), aligned to kRangeAlignment, ascending, disjoint.

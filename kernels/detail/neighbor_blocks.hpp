@@ -10,6 +10,8 @@
 #include "engine/core/cell_list_view.hpp"
 #include "engine/core/types.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -22,6 +24,18 @@
 namespace wcmps::kernels::detail {
 
 inline constexpr int kLanes = static_cast<int>(kRangeAlignment);
+
+/// The targets of the calling thread in a parallel region over [0, n): the cell list's
+/// cost-balanced share (CellListView::share_begin) when it was made for this team size, else
+/// the even split of schedule(static). Either way each target is computed by one thread from
+/// the same inputs, so results do not depend on the split.
+inline IndexRange thread_share(const CellListView& cells, Index n) {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    if (cells.share_begin != nullptr && cells.shares == nt && cells.share_begin[nt] == n)
+        return {cells.share_begin[t], cells.share_begin[t + 1]};
+    return {static_cast<Index>(static_cast<long long>(n) * t / nt),
+            static_cast<Index>(static_cast<long long>(n) * (t + 1) / nt)};
+}
 
 /// Per-lane accumulator.
 struct Acc {

@@ -139,6 +139,46 @@ TEST(CellGrid, MortonRanksAreAPermutationInZOrder) {
     EXPECT_EQ(ranks, z);
 }
 
+// The shares of the heavy passes: they cover every particle once, start on whole blocks, and
+// give each thread the same cost although the fluid sits at one end of the sorted order.
+TEST(CellList, SharesBalanceTheFluidAcrossThreadsOnWholeBlocks) {
+    ParticleStore s;
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<Real> ux(0, 1), uy(0, 1);
+    for (Index i = 0; i < 4000; ++i) {
+        const Real x = ux(rng), y = uy(rng);
+        s.append(x < 0.3 ? Kind::Fluid : Kind::Wall, x, y, -1);  // the fluid: 30 % at the left
+    }
+    const CellGrid grid(0, 0, 1, 1, 0.04, CellOrder::Morton);
+    const int nt = omp_get_max_threads();
+    for (const int threads : {1, 2, 3}) {
+        omp_set_num_threads(threads);
+        CellList cl;
+        cl.sort_and_build(grid, s, s.data(RealField::X), s.data(RealField::Y));
+        const CellListView v = cl.view();
+        ASSERT_EQ(v.shares, threads);
+        ASSERT_EQ(v.share_begin[0], 0);
+        ASSERT_EQ(v.share_begin[threads], s.size());
+        const std::int32_t* kind = s.data(IntField::Kind);
+        double total = 0;
+        for (Index i = 0; i < s.size(); ++i)
+            total += kind[i] == kFluid ? 1.0 : 0.25;
+        for (int t = 0; t < threads; ++t) {
+            const Index b = v.share_begin[t], e = v.share_begin[t + 1];
+            ASSERT_LE(b, e);
+            if (t > 0) {
+                EXPECT_EQ(b % kRangeAlignment, 0);
+            }
+            double cost = 0;
+            for (Index i = b; i < e; ++i)
+                cost += kind[i] == kFluid ? 1.0 : 0.25;
+            // Within one block of fluid targets of the even share of the cost.
+            EXPECT_NEAR(cost, total / threads, 2 * kRangeAlignment) << "thread " << t;
+        }
+    }
+    omp_set_num_threads(nt);
+}
+
 TEST(CellList, ResultIsIndependentOfThreadCount) {
     ParticleStore a = random_particles(3000, 1, 1, 9), b = a;
     const CellGrid grid(0, 0, 1, 1, 0.03, CellOrder::Morton);

@@ -115,6 +115,55 @@ TEST(Threading, VelocityDerivativesAndSps) {
     expect_bitwise_equal(a, b);
 }
 
+// The heavy passes take each thread's targets from the cell list's cost-balanced shares
+// (CellListView::share_begin) when the team size matches: any split must give the same bits.
+TEST(Threading, HeavyPassesGiveTheSameBitsForAnySplitOfTheTargets) {
+    Scene s;
+    const Index n = s.lat.size();
+    std::vector<Real> kind_real(s.n());
+    kinds_as_real(n, s.lat.store.data(IntField::Kind), kind_real.data());
+    const auto run = [&](const CellListView& view) {
+        std::vector<Real> o(16 * s.n());
+        Real* q = o.data();
+        const std::size_t m = s.n();
+        DensityMoments mo{q, q + m, q + 2 * m, q + 3 * m, q + 4 * m, 1 / 6.0};
+        mo.u = s.u.data();
+        mo.v = s.v.data();
+        mo.rate = q + 5 * m;
+        number_density_moments(n, s.lat.x(), s.lat.y(), s.lat.store.data(IntField::Kind), view, s.w,
+                               q + 6 * m, mo);
+        VelocityDerivatives vd{q + 7 * m, q + 8 * m, q + 9 * m, q + 10 * m, q + 11 * m};
+        vd.nut = s.p.data();
+        vd.kind_real = kind_real.data();
+        vd.gx_nut = q + 12 * m;
+        vd.gy_nut = q + 13 * m;
+        velocity_derivatives(n, s.lat.x(), s.lat.y(), s.u.data(), s.v.data(),
+                             s.lat.store.data(IntField::Kind), view, s.w, 3.0, 0.5, vd);
+        GradientExtras ex;
+        std::vector<Real> scratch(m);
+        ex.p_over_n = scratch.data();
+        pressure_gradient(GradientForm::Symmetric, n, s.lat.x(), s.lat.y(), s.p.data(),
+                          s.pmin.data(), s.nd.data(), s.lat.store.data(IntField::Kind), view, s.w,
+                          0.5, q + 14 * m, q + 15 * m, ex);
+        return o;
+    };
+    const int nt = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const std::vector<Real> serial = run(s.lat.cells.view());
+    omp_set_num_threads(2);
+    // Even (no shares), lopsided, and one thread with nothing to do.
+    for (const Index cut : {Index(-1), Index(8), n / 8 * 8 - 8, Index(0)}) {
+        CellListView view = s.lat.cells.view();
+        const Index split[3] = {0, cut, n};
+        if (cut >= 0) {
+            view.share_begin = split;
+            view.shares = 2;
+        }
+        expect_bitwise_equal(serial, run(view));
+    }
+    omp_set_num_threads(nt);
+}
+
 TEST(Threading, Collision) {
     Scene s;
     auto [a, b] = both([&] {

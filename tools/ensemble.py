@@ -1,0 +1,192 @@
+#!/usr/bin/python3
+"""Ensembles of one case: the run-to-run scatter of its errors, and two ensembles side by side.
+
+A run of a dam break is chaotic past the first impact: a change of the sound speed c0 by
+1e-4 m/s (the same physics, other rounding) moves the late gauges by centimetres. The scatter of
+such runs is the yardstick a change of the code is measured against (issue 24: "within the
+scatter of a ten-run ensemble of today's code").
+
+  tools/ensemble.py run OUT_DIR [--bin BUILD/apps] [--runs 10] [--jobs 2] [--threads 1]
+                    [--c0 35] [-- app arguments...]
+      runs apps/dambreak_dry --runs times with eos.sound_speed = c0 + offsets (0, +1e-4, -1e-4,
+      +2e-4, ... m/s), --jobs at once with OMP_NUM_THREADS=--threads each, into OUT_DIR/c0_<v>/,
+      then writes OUT_DIR/ensemble.json (every metric: values, mean, sd, min, max).
+      Runs whose summary.json exists are kept (a stopped ensemble resumes).
+  tools/ensemble.py compare A_DIR B_DIR [--labels A B] [--md FILE]
+      the two ensembles' metrics side by side (mean +- sd [min, max]) and whether B's mean lies
+      within A's scatter: at or below A's largest value for an error (smaller is better), or
+      within A's [min, max] for a signed quantity.
+
+Metrics (summary.json): H1, H2 depth RMSE [m]; wall pressure RMSE low-passed at 20 Hz [Pa];
+|first-impact peak error| [1]; |arrival error| [s]; noise RMS at 10 and 50 Hz / (rho0 g H);
+spatial noise / (rho0 g H); peak density error [1]; wall time [s]; particle-steps/s.
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+# name -> (getter, unit, kind): kind "error" (smaller is better) or "info" (not judged)
+def _stat(d, fc):
+    for s in d["oscillation"]["signals"]["P"]["stats"]:
+        if abs(s["fc_hz"] - fc) < 1e-9:
+            return s["noise_rms"]
+    return None
+
+
+def _num(x):
+    return None if x is None else float(x)
+
+
+METRICS = {
+    "H1 RMSE [m]": (lambda d: _num(d["errors"]["H1"]["rmse"]), "error"),
+    "H2 RMSE [m]": (lambda d: _num(d["errors"]["H2"]["rmse"]), "error"),
+    "P RMSE 20 Hz [Pa]": (lambda d: _num(d["errors"]["P"]["rmse_lowpass"]), "error"),
+    "|first peak error| [1]": (lambda d: abs(d["errors"]["P"]["first_peak_error_rel"]), "error"),
+    "|arrival error| [s]": (
+        lambda d: None if d["errors"]["P"]["arrival_error_s"] is None
+        else abs(d["errors"]["P"]["arrival_error_s"]), "error"),
+    "noise 10 Hz [1]": (lambda d: _stat(d, 10.0), "error"),
+    "noise 50 Hz [1]": (lambda d: _stat(d, 50.0), "error"),
+    "spatial noise [1]": (lambda d: _num(d["oscillation"]["spatial_noise"]["mean"]), "error"),
+    "peak density error [1]": (lambda d: _num(d["run"]["peak_density_error"]), "error"),
+    "wall time [s]": (lambda d: _num(d["run"]["wall_time_s"]), "info"),
+    "M particle-steps/s": (lambda d: d["run"]["particle_steps_per_s"] / 1e6, "info"),
+}
+
+
+def offsets(n):
+    out = [0.0]
+    k = 1
+    while len(out) < n:
+        out.append(k * 1e-4)
+        if len(out) < n:
+            out.append(-k * 1e-4)
+        k += 1
+    return out
+
+
+def run_one(args, c0, extra):
+    folder = os.path.join(args.out, f"c0_{c0:.4f}")
+    if os.path.exists(os.path.join(folder, "summary.json")):
+        return folder
+    cmd = [os.path.join(args.bin, "dambreak_dry"), "--quiet", "--no-plots", "--out", folder,
+           "--set", "output.snapshots=false", "--set", f"eos.sound_speed={c0:.4f}"] + extra
+    env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
+    res = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    if res.returncode != 0 and not os.path.exists(os.path.join(folder, "summary.json")):
+        sys.stderr.write(f"ensemble: run c0 = {c0:.4f} failed ({res.returncode}): {res.stderr}\n")
+    return folder
+
+
+def summarise(values):
+    vals = [v for v in values if v is not None and math.isfinite(v)]
+    if not vals:
+        return {"values": values, "n": 0}
+    mean = sum(vals) / len(vals)
+    sd = math.sqrt(sum((v - mean) ** 2 for v in vals) / (len(vals) - 1)) if len(vals) > 1 else 0.0
+    return {"values": values, "n": len(vals), "mean": mean, "sd": sd, "min": min(vals),
+            "max": max(vals)}
+
+
+def collect(folders):
+    rows = []
+    for f in folders:
+        p = os.path.join(f, "summary.json")
+        if not os.path.exists(p):
+            continue
+        with open(p) as fh:
+            d = json.load(fh)
+        row = {"folder": os.path.basename(f), "status": d.get("status")}
+        for name, (get, _) in METRICS.items():
+            try:
+                row[name] = get(d)
+            except (KeyError, TypeError):
+                row[name] = None
+        rows.append(row)
+    return rows
+
+
+def cmd_run(args, extra):
+    os.makedirs(args.out, exist_ok=True)
+    c0s = [args.c0 + o for o in offsets(args.runs)]
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        folders = list(pool.map(lambda c: run_one(args, c, extra), c0s))
+    rows = collect(folders)
+    stats = {name: summarise([r[name] for r in rows]) for name in METRICS}
+    doc = {"app_args": extra, "threads_per_run": args.threads, "runs": rows, "stats": stats}
+    with open(os.path.join(args.out, "ensemble.json"), "w") as fh:
+        json.dump(doc, fh, indent=1)
+    print(f"ensemble: {len(rows)} of {len(c0s)} runs in {args.out}/ensemble.json")
+    return 0 if len(rows) == len(c0s) else 1
+
+
+def fmt(s, name):
+    if s.get("n", 0) == 0:
+        return "not measured"
+    digits = 3 if "Pa" in name or "wall" in name or "M particle" in name else 4
+    f = lambda v: f"{v:.{digits}g}"  # noqa: E731
+    return f"{f(s['mean'])} +- {f(s['sd'])} [{f(s['min'])}, {f(s['max'])}]"
+
+
+def cmd_compare(args):
+    docs = []
+    for d in (args.a, args.b):
+        with open(os.path.join(d, "ensemble.json")) as fh:
+            docs.append(json.load(fh))
+    la, lb = args.labels
+    lines = [f"| metric | {la} (n = {len(docs[0]['runs'])}) | {lb} (n = {len(docs[1]['runs'])}) "
+             "| within the scatter of " + la + " |", "|---|---|---|---|"]
+    all_ok = True
+    for name, (_, kind) in METRICS.items():
+        a, b = docs[0]["stats"][name], docs[1]["stats"][name]
+        verdict = ""
+        if kind == "error":
+            if a.get("n", 0) == 0 or b.get("n", 0) == 0:
+                verdict = "not measured"
+            else:
+                ok = b["mean"] <= a["max"]
+                all_ok &= ok
+                verdict = "yes" if ok else f"no (mean above {la}'s largest, {a['max']:.4g})"
+        elif a.get("n") and b.get("n"):
+            verdict = f"ratio {b['mean'] / a['mean']:.2f}"
+        lines.append(f"| {name} | {fmt(a, name)} | {fmt(b, name)} | {verdict} |")
+    text = "\n".join(lines) + "\n"
+    print(text, end="")
+    if args.md:
+        with open(args.md, "w") as fh:
+            fh.write(text)
+    return 0 if all_ok else 1
+
+
+def main():
+    argv = sys.argv[1:]
+    extra = []
+    if "--" in argv:
+        i = argv.index("--")
+        argv, extra = argv[:i], argv[i + 1:]
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run")
+    r.add_argument("out")
+    r.add_argument("--bin", default="build/release/apps")
+    r.add_argument("--runs", type=int, default=10)
+    r.add_argument("--jobs", type=int, default=2)
+    r.add_argument("--threads", type=int, default=1)
+    r.add_argument("--c0", type=float, default=35.0, help="the case's sound speed [m/s]")
+    c = sub.add_parser("compare")
+    c.add_argument("a")
+    c.add_argument("b")
+    c.add_argument("--labels", nargs=2, default=["A", "B"])
+    c.add_argument("--md")
+    args = ap.parse_args(argv)
+    if args.cmd == "run":
+        return cmd_run(args, extra)
+    return cmd_compare(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
