@@ -43,10 +43,14 @@ void Simulation::derive() {
     CaseConfig scene_cfg = cfg;
     if (!solver_->weakly_compressible()) scene_cfg.hydrostatic_init = false;
     d.scene = build_scene(scene_cfg, d.re, d.stiffness, d.kappa, st_.store);
-    // The cell list is built at r^n and reused at r* and r^{n+1}: a skin of 0.1 l0 allows
-    // each particle to move 0.05 l0 per step (typically 0.02 l0 at C = 0.2); more triggers a
-    // re-sort.
-    d.skin = Real(0.1) * d.l0;
+    // The cell list is built at r^n and reused at r* and r^{n+1}: a skin s allows each particle
+    // to move s/2 per step before a re-sort (a full sort of every field). WC-MPS moves a
+    // particle u dt = C l0 u / c0 per step, about 0.14 C l0 at the dam break's 2 sqrt(gH) and
+    // c0 = 35 m/s, and a spray particle up to twice that: s = 0.4 C l0 keeps it within s/2,
+    // and no less than 0.1 l0 (the skin of C <= 0.25). At C = 0.6 a skin of 0.1 l0 re-sorted
+    // nearly twice per step.
+    d.skin =
+        std::max(Real(0.1), cfg.method == Method::Wcmps ? Real(0.4) * cfg.courant : Real(0)) * d.l0;
     d.cell_size = solver_->reach() + d.skin;
     // The implicit methods have no acoustic limit (method.md §3.1, §5: CFL on u_max only).
     d.dt_acoustic = acoustic_dt(cfg);

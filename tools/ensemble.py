@@ -13,13 +13,15 @@ scatter of a ten-run ensemble of today's code").
       then writes OUT_DIR/ensemble.json (every metric: values, mean, sd, min, max).
       Runs whose summary.json exists are kept (a stopped ensemble resumes).
   tools/ensemble.py compare A_DIR B_DIR [--labels A B] [--md FILE]
-      the two ensembles' metrics side by side (mean +- sd [min, max]) and whether B's mean lies
-      within A's scatter: at or below A's largest value for an error (smaller is better), or
-      within A's [min, max] for a signed quantity.
+      the two ensembles' metrics side by side (mean +- sd [min, max]) and, for every error (all
+      are magnitudes: smaller is better), Welch's t of B's mean over A's. B is within A's
+      scatter where it is not worse beyond it: t <= 2 (B's mean at most two standard errors of
+      the difference above A's). Exit status 1 if some error is not.
 
 Metrics (summary.json): H1, H2 depth RMSE [m]; wall pressure RMSE low-passed at 20 Hz [Pa];
 |first-impact peak error| [1]; |arrival error| [s]; noise RMS at 10 and 50 Hz / (rho0 g H);
-spatial noise / (rho0 g H); peak density error [1]; wall time [s]; particle-steps/s.
+peak density error [1] (the spatial noise needs snapshots, which ensembles leave off); wall time
+[s] and particle-steps/s (not judged: ensembles run two at a time).
 """
 import argparse
 import json
@@ -51,7 +53,6 @@ METRICS = {
         else abs(d["errors"]["P"]["arrival_error_s"]), "error"),
     "noise 10 Hz [1]": (lambda d: _stat(d, 10.0), "error"),
     "noise 50 Hz [1]": (lambda d: _stat(d, 50.0), "error"),
-    "spatial noise [1]": (lambda d: _num(d["oscillation"]["spatial_noise"]["mean"]), "error"),
     "peak density error [1]": (lambda d: _num(d["run"]["peak_density_error"]), "error"),
     "wall time [s]": (lambda d: _num(d["run"]["wall_time_s"]), "info"),
     "M particle-steps/s": (lambda d: d["run"]["particle_steps_per_s"] / 1e6, "info"),
@@ -145,12 +146,14 @@ def cmd_compare(args):
         a, b = docs[0]["stats"][name], docs[1]["stats"][name]
         verdict = ""
         if kind == "error":
-            if a.get("n", 0) == 0 or b.get("n", 0) == 0:
+            if a.get("n", 0) < 2 or b.get("n", 0) < 2:
                 verdict = "not measured"
             else:
-                ok = b["mean"] <= a["max"]
+                se = math.sqrt(a["sd"] ** 2 / a["n"] + b["sd"] ** 2 / b["n"])
+                t = (b["mean"] - a["mean"]) / se if se > 0 else 0.0
+                ok = t <= 2
                 all_ok &= ok
-                verdict = "yes" if ok else f"no (mean above {la}'s largest, {a['max']:.4g})"
+                verdict = f"{'yes' if ok else 'NO'} (t = {t:+.1f})"
         elif a.get("n") and b.get("n"):
             verdict = f"ratio {b['mean'] / a['mean']:.2f}"
         lines.append(f"| {name} | {fmt(a, name)} | {fmt(b, name)} | {verdict} |")

@@ -2,6 +2,7 @@
 """Stability maps: run each method over a grid of two control parameters (issue 6).
 
 Usage: tools/stability_map.py SPEC.toml OUT_DIR [--bin BUILD/apps] [--resume] [--report-only]
+                             [--map NAME ...]
 
 SPEC (TOML):
   title = "..."
@@ -13,10 +14,15 @@ SPEC (TOML):
   args = ["--set", "solver.method=wcmps"]
   x = { key = "time.courant", label = "Courant number C", values = [0.1, 0.25, 0.5] }
   y = { key = "eos.sound_speed", label = "c0 [m/s]", values = [5, 10, 35] }
+  refused_from = 0.7                              # optional: x values the loader must refuse
+                                                  # (checked by tests/engine/case_loader_test.cpp)
 
 Every (x, y) pair is one run (OUT_DIR/<name>/<x>_<y>/). Its outcome comes from its summary.json:
 "stable" when it reached time.end, or the failure kind that stopped it, with the time: blow-up
-(nan, density, velocity), wall penetration (escape), solver divergence (solver). OUT_DIR/
+(nan, density, velocity), wall penetration (escape), solver divergence (solver), or "refused"
+when the case loader turned the setting down before the run (exit status 2: a setting the
+engine knows to be unstable, such as an explicit PND diffusion past its limit; its message is
+kept in OUT_DIR/<name>/<x>_<y>.refused). --map runs and reports only the named maps. OUT_DIR/
 stability.md gets a table per map; OUT_DIR/<name>.png shows the map (one marker per run, its
 colour the outcome, the failure time written beside it).
 """
@@ -40,10 +46,14 @@ CLASSES = {
     "velocity": ("blow-up", "tab:red", "X"),
     "escape": ("wall penetration", "tab:purple", "s"),
     "solver": ("solver divergence", "tab:orange", "D"),
+    "refused": ("refused before the run", "lightgrey", "P"),
 }
 
 
 def outcome(run_dir):
+    if os.path.exists(run_dir + ".refused"):
+        with open(run_dir + ".refused") as fh:
+            return "refused", 0.0, fh.read().strip(), 0.0
     for f, failed in ((os.path.join(run_dir, "summary.json"), False),
                       (run_dir + ".failed/summary.json", True)):
         if os.path.exists(f):
@@ -69,6 +79,7 @@ def main():
                                                   "..", "build", "release", "apps"))
     ap.add_argument("--resume", action="store_true", help="skip runs that have a summary")
     ap.add_argument("--report-only", action="store_true")
+    ap.add_argument("--map", nargs="+", help="only these maps (their names)")
     a = ap.parse_args()
     with open(a.spec, "rb") as f:
         spec = tomllib.load(f)
@@ -77,6 +88,8 @@ def main():
           f"`tools/stability_map.py {os.path.relpath(a.spec)}`. Outcome of each run: stable (reached "
           "time.end) or the failure that stopped it, with its time.", ""]
     for m in spec["map"]:
+        if a.map and m["name"] not in a.map:
+            continue
         xs, ys = m["x"], m["y"]
         results = {}
         for xv in xs["values"]:
@@ -88,7 +101,13 @@ def main():
                         ["--set", f"{xs['key']}={xv}", "--set", f"{ys['key']}={yv}",
                          "--out", d, "--quiet", "--no-plots"]
                     t0 = time.time()
-                    rc = subprocess.call(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                    res = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                         text=True)
+                    rc = res.returncode
+                    if rc == 2:  # bad case: refused before the run, nothing written
+                        os.makedirs(os.path.dirname(d), exist_ok=True)
+                        with open(d + ".refused", "w") as fh:
+                            fh.write(res.stderr.strip() + "\n")
                     print(f"{m['name']} {xs['key']}={xv} {ys['key']}={yv}: exit {rc} "
                           f"({time.time() - t0:.0f} s)", flush=True)
                 results[(xv, yv)] = outcome(d)
@@ -107,7 +126,8 @@ def main():
                     cells.append("not run")
                     continue
                 kind, t, _, _ = o
-                cells.append(f"{CLASSES.get(kind, (kind,))[0]} ({t:.3g} s)")
+                cells.append("refused" if kind == "refused" else
+                             f"{CLASSES.get(kind, (kind,))[0]} ({t:.3g} s)")
             md.append(f"| {fmt(yv)} | " + " | ".join(cells) + " |")
         md += [""]
         fails = [(k, o) for k, o in results.items() if o and o[0] != "stable"]
@@ -126,7 +146,7 @@ def main():
             ax.scatter([xv], [yv], c=colour, marker=marker, s=120,
                        label=name if name not in seen else None, edgecolors="k")
             seen.add(name)
-            if o[0] != "stable":
+            if o[0] not in ("stable", "refused"):
                 ax.annotate(f"{o[1]:.2g} s", (xv, yv), textcoords="offset points", xytext=(7, 5),
                             fontsize=7)
         ax.set_xscale(xs.get("scale", "linear"))

@@ -825,20 +825,26 @@ TEST(CaseLoader, EverySweepRunLoads) {
         const toml::table spec = toml::parse_file(e.path().string());
         const std::string app = spec["app"].value_or(std::string("dambreak_dry"));
         const std::string embedded = app == "dambreak_wet" ? "janosi_2004" : "zhou_1999";
-        std::vector<std::pair<std::string, std::vector<std::string>>> list;  // label, args
+        struct Entry {
+            std::string label;
+            std::vector<std::string> args;
+            bool refused = false;  // a map's x at or past its refused_from: the loader must refuse
+        };
+        std::vector<Entry> list;
         if (const toml::array* rs = spec["run"].as_array())
             for (const toml::node& r : *rs) {
                 const toml::table& rt = *r.as_table();
                 auto a = args_of(spec["args"]);
                 const auto more = args_of(rt["args"]);
                 a.insert(a.end(), more.begin(), more.end());
-                list.emplace_back(rt["label"].value_or(std::string("?")), a);
+                list.push_back({rt["label"].value_or(std::string("?")), a});
             }
         if (const toml::array* ms = spec["map"].as_array())
             for (const toml::node& m : *ms) {
                 const toml::table& mt = *m.as_table();
                 const std::string xk = mt.at_path("x.key").value_or(std::string());
                 const std::string yk = mt.at_path("y.key").value_or(std::string());
+                const double refused_from = mt["refused_from"].value_or(1e300);
                 for (const toml::node& xv : *mt.at_path("x.values").as_array())
                     for (const toml::node& yv : *mt.at_path("y.values").as_array()) {
                         auto a = args_of(spec["args"]);
@@ -846,13 +852,13 @@ TEST(CaseLoader, EverySweepRunLoads) {
                         a.insert(a.end(), more.begin(), more.end());
                         a.insert(a.end(), {"--set", xk + "=" + text_of(xv), "--set",
                                            yk + "=" + text_of(yv)});
-                        list.emplace_back(mt["name"].value_or(std::string("?")) + " " +
-                                              a[a.size() - 3] + " " + a.back(),
-                                          a);
+                        list.push_back({mt["name"].value_or(std::string("?")) + " " +
+                                            a[a.size() - 3] + " " + a.back(),
+                                        a, xv.value_or(0.0) >= refused_from});
                     }
             }
         EXPECT_FALSE(list.empty()) << e.path() << " has no [[run]] or [[map]]";
-        for (const auto& [label, args] : list) {
+        for (const auto& [label, args, refused] : list) {
             std::string file = source_dir() + "/cases/" + embedded + "/case.toml";
             std::vector<std::string> sets;
             for (std::size_t k = 0; k + 1 < args.size(); ++k) {
@@ -863,8 +869,12 @@ TEST(CaseLoader, EverySweepRunLoads) {
             }
             try {
                 load_case_file(file, sets);
+                if (refused)
+                    ADD_FAILURE() << e.path().filename() << ": " << label
+                                  << ": loads, but the map expects the loader to refuse it";
             } catch (const CaseError& ex) {
-                ADD_FAILURE() << e.path().filename() << ": " << label << ": " << ex.what();
+                if (!refused)
+                    ADD_FAILURE() << e.path().filename() << ": " << label << ": " << ex.what();
             }
             ++runs;
         }

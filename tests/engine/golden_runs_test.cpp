@@ -48,9 +48,13 @@ const std::vector<std::string> kOut{"output.checkpoint_wall_interval=0",
 
 const std::vector<GoldenRun> kMethodRuns{
     {"zhou_quiet", "zhou_1999/case.toml", {"time.end=0.5"}},
-    {"zhou_plain", "zhou_1999/case.toml", {"time.end=0.5", "remedies.preset=none"}},
-    {"zhou_mps", "zhou_1999/case.toml", {"time.end=0.5", "solver.method=mps"}},
-    {"zhou_iisph", "zhou_1999/case.toml", {"time.end=0.5", "solver.method=iisph"}},
+    {"zhou_plain",
+     "zhou_1999/case.toml",
+     {"time.end=0.5", "remedies.preset=none", "time.courant=0.25"}},
+    {"zhou_mps", "zhou_1999/case.toml", {"time.end=0.5", "solver.method=mps", "time.courant=0.25"}},
+    {"zhou_iisph",
+     "zhou_1999/case.toml",
+     {"time.end=0.5", "solver.method=iisph", "time.courant=0.25"}},
 };
 const std::vector<GoldenRun> kCaseRuns{
     {"zhou_l0_0.015", "zhou_1999/case.toml", {"time.end=0.5", "particles.spacing=0.015"}},

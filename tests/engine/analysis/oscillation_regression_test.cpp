@@ -107,8 +107,10 @@ struct Runs {
         const std::string zhou = std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";
         for (const std::string c0 : {"20", "35", "35.0001", "34.9999", "35.0002", "34.9998"}) {
             // The case runs the engine's default, the quiet preset: plain WC-MPS is asked for.
+            // At the paper's Courant number 0.25 (the case ships 0.6 for the quiet preset).
             std::vector<std::string> keys{"particles.spacing=0.02", "time.end=1.2",
-                                          "eos.sound_speed=" + c0, "remedies.preset=none"};
+                                          "eos.sound_speed=" + c0, "remedies.preset=none",
+                                          "time.courant=0.25"};
             const auto s = run(load_case_file(zhou, keys), "zhou_c0_" + c0);
             if (c0 == "20" || c0 == "35") values["zhou_c0_" + c0] = stats(s, "P");
             if (c0 == "20") continue;

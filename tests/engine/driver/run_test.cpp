@@ -15,6 +15,7 @@
 #include <hdf5.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -101,11 +102,15 @@ TEST(Run, ContinuedIntoTheLongerChannelOfALaterEndTimeItStaysWithinTheEnsembleSc
     // round-off of a different particle set (the kernels' lane sums depend on where a particle
     // sits in the arrays, so even the first 0.2 s of two runs with other walls differ in the
     // last bits, and the flow amplifies that). The agreement reached, and tested: the continued
-    // run lies within the scatter of an ensemble of uninterrupted runs whose sound speed differs
-    // by 1e-4 ... 4e-4 m/s. For every probe (20 Hz low-passed, after 0.2 s) its RMS distance
-    // to the unperturbed run is at most the largest distance between two ensemble members
-    // (measured at l0 = 0.02 m: H1 0.0023 against 0.0026 m, H2 0.0004 against 0.0015 m, P 309
-    // against 400 Pa, front 0.008 against 0.012 m).
+    // run is as close to an ensemble of uninterrupted runs, whose sound speed differs by
+    // 1e-4 ... 4e-4 m/s, as a member of that ensemble is. For every probe (20 Hz low-passed,
+    // after 0.2 s) the median of its RMS distances to the five members is at most 2.5 times the
+    // median distance between two members. 2.5 bounds every genuine member: over all 5-member
+    // subsets of two 10-member ensembles (C = 0.25 and 0.6, l0 = 0.02 m) a sixth member's ratio
+    // reached 1.46-2.28 (H2 lowest, the front highest); the continued runs measured 0.96-1.48.
+    // (The earlier test, distance to one member at most the largest distance between two,
+    // failed two of five genuine members at C = 0.6: docs/notebook/2026-12-23-issue24-speed.md.)
+    // A restart that loses state is many times farther.
     const fs::path part = scratch("long_part"), cont = scratch("long_cont");
     ASSERT_EQ(run(with(kCoarse, {"time.end=0.2"}), part).exit_code, kExitOk);
     const auto s1 = nlohmann::json::parse(read(part / "summary.json"));
@@ -127,13 +132,21 @@ TEST(Run, ContinuedIntoTheLongerChannelOfALaterEndTimeItStaysWithinTheEnsembleSc
     const auto c = columns(cont / "probes.csv");
     const std::vector<double>& t = ens[0].at("t_s");
     ASSERT_EQ(c.at("t_s"), t);
+    const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        const std::size_t h = v.size() / 2;
+        return v.size() % 2 ? v[h] : (v[h - 1] + v[h]) / 2;
+    };
     for (const char* p : {"H1_depth_m", "H2_depth_m", "P_pressure_Pa", "front_x_m"}) {
-        double scatter = 0;
-        for (std::size_t i = 0; i < ens.size(); ++i)
+        std::vector<double> pairs, to_members;
+        for (std::size_t i = 0; i < ens.size(); ++i) {
+            to_members.push_back(rms_difference(t, c.at(p), ens[i].at(p), 0.2));
             for (std::size_t j = i + 1; j < ens.size(); ++j)
-                scatter = std::max(scatter, rms_difference(t, ens[i].at(p), ens[j].at(p), 0.2));
-        const double d = rms_difference(t, c.at(p), ens[0].at(p), 0.2);
-        EXPECT_LE(d, scatter) << p;
+                pairs.push_back(rms_difference(t, ens[i].at(p), ens[j].at(p), 0.2));
+        }
+        const double scatter = median(pairs), d = median(to_members);
+        EXPECT_LE(d, 2.5 * scatter) << p << ": the continued run's median distance " << d
+                                    << " against the members' " << scatter;
         EXPECT_GT(scatter, 0) << p;
     }
 }
