@@ -24,6 +24,10 @@
 namespace wcmps::kernels::detail {
 
 inline constexpr int kLanes = static_cast<int>(kRangeAlignment);
+// The AVX-512 paths of the culled loop and of its block boxes (neighbor_blocks.cpp) hold one
+// block of 8 doubles, or 8 boxes, per 512-bit vector: another block size or precision needs
+// them rewritten (with 16 lanes they silently skipped half the boxes).
+static_assert(kLanes == 8 && sizeof(Real) == 8, "the AVX-512 block paths assume 8 doubles");
 
 /// The targets of the calling thread in a parallel region over [0, n): the cell list's
 /// cost-balanced share (CellListView::share_begin) when it was made for this team size, else
