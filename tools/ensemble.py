@@ -19,7 +19,7 @@ scatter of a ten-run ensemble of today's code").
       the difference above A's). Exit status 1 if some error is not.
 
 Metrics (summary.json): H1, H2 depth RMSE [m]; wall pressure RMSE low-passed at 20 Hz [Pa];
-|first-impact peak error| [1]; |arrival error| [s]; noise RMS at 10 and 50 Hz / (rho0 g H);
+the first-impact peak error and the arrival error (absolute values); noise RMS at 10 and 50 Hz / (rho0 g H);
 peak density error [1] (the spatial noise needs snapshots, which ensembles leave off); wall time
 [s] and particle-steps/s (not judged: ensembles run two at a time).
 """
@@ -27,6 +27,7 @@ import argparse
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -47,8 +48,8 @@ METRICS = {
     "H1 RMSE [m]": (lambda d: _num(d["errors"]["H1"]["rmse"]), "error"),
     "H2 RMSE [m]": (lambda d: _num(d["errors"]["H2"]["rmse"]), "error"),
     "P RMSE 20 Hz [Pa]": (lambda d: _num(d["errors"]["P"]["rmse_lowpass"]), "error"),
-    "|first peak error| [1]": (lambda d: abs(d["errors"]["P"]["first_peak_error_rel"]), "error"),
-    "|arrival error| [s]": (
+    "first-peak error, absolute [1]": (lambda d: abs(d["errors"]["P"]["first_peak_error_rel"]), "error"),
+    "arrival error, absolute [s]": (
         lambda d: None if d["errors"]["P"]["arrival_error_s"] is None
         else abs(d["errors"]["P"]["arrival_error_s"]), "error"),
     "noise 10 Hz [1]": (lambda d: _stat(d, 10.0), "error"),
@@ -136,8 +137,16 @@ def fmt(s, name):
 def cmd_compare(args):
     docs = []
     for d in (args.a, args.b):
-        with open(os.path.join(d, "ensemble.json")) as fh:
-            docs.append(json.load(fh))
+        # The statistics again from the runs' summaries (the metric list may have grown since
+        # the ensemble was run); runs that stopped (a .failed folder) are not members.
+        folders = sorted(os.path.join(d, f) for f in os.listdir(d)
+                         if re.fullmatch(r"c0_[0-9.]+", f))
+        rows = collect(folders)
+        stopped = [f for f in os.listdir(d) if re.fullmatch(r"c0_[0-9.]+\.failed", f)]
+        if stopped:
+            print(f"ensemble: {d}: {len(stopped)} runs stopped (blow-up or failure), not members")
+        docs.append({"runs": rows,
+                     "stats": {name: summarise([r[name] for r in rows]) for name in METRICS}})
     la, lb = args.labels
     lines = [f"| metric | {la} (n = {len(docs[0]['runs'])}) | {lb} (n = {len(docs[1]['runs'])}) "
              "| within the scatter of " + la + " |", "|---|---|---|---|"]
@@ -147,7 +156,8 @@ def cmd_compare(args):
         verdict = ""
         if kind == "error":
             if a.get("n", 0) < 2 or b.get("n", 0) < 2:
-                verdict = "not measured"
+                verdict = "not measured (fewer than two completed runs)"
+                all_ok = False
             else:
                 se = math.sqrt(a["sd"] ** 2 / a["n"] + b["sd"] ** 2 / b["n"])
                 t = (b["mean"] - a["mean"]) / se if se > 0 else 0.0
