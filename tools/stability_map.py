@@ -85,7 +85,8 @@ def main():
         spec = tomllib.load(f)
     os.makedirs(a.out, exist_ok=True)
     md = [f"# {spec.get('title', 'stability maps')}", "",
-          f"`tools/stability_map.py {os.path.relpath(a.spec)}`. Outcome of each run: stable (reached "
+          f"`tools/stability_map.py {os.path.relpath(a.spec)} OUT"
+          f"{' --map ' + ' '.join(a.map) if a.map else ''}`. Outcome of each run: stable (reached "
           "time.end) or the failure that stopped it, with its time.", ""]
     for m in spec["map"]:
         if a.map and m["name"] not in a.map:
