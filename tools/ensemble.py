@@ -20,8 +20,12 @@ scatter of a ten-run ensemble of today's code").
 
 Metrics (summary.json): H1, H2 depth RMSE [m]; wall pressure RMSE low-passed at 20 Hz [Pa];
 the first-impact peak error and the arrival error (absolute values); noise RMS at 10 and 50 Hz / (rho0 g H);
-peak density error [1] (the spatial noise needs snapshots, which ensembles leave off); wall time
-[s] and particle-steps/s (not judged: ensembles run two at a time).
+peak density error [1] (the spatial noise needs snapshots, which ensembles leave off); every
+error a case reports at given times (LaRocque's surface and velocity profiles, the Jánosi bore:
+"surface RMSE, t = 1 s"); wall time [s] and particle-steps/s (not judged: ensembles run two at a
+time). Another case: pass its file and its sound speed, e.g.
+  tools/ensemble.py run OUT --c0 31.32091952673165 -- --case cases/larocque_2013/case.toml
+(a case without eos.sound_speed derives c0: summary.json's derived.c0_m_per_s gives it).
 """
 import argparse
 import json
@@ -108,8 +112,23 @@ def collect(folders):
                 row[name] = get(d)
             except (KeyError, TypeError):
                 row[name] = None
+        # The other cases' errors at given times (profiles of LaRocque, the Jánosi bore).
+        for key, e in d.get("errors", {}).items():
+            for t in e.get("times", []) if isinstance(e, dict) else []:
+                if t.get("valid", True) and t.get("rmse") is not None:
+                    row[f"{key} RMSE, t = {t['t_s']:g} s"] = float(t["rmse"])
         rows.append(row)
     return rows
+
+
+def metric_kinds(rows):
+    """METRICS and, in order of appearance, the per-time errors the rows carry: name -> kind."""
+    kinds = {name: kind for name, (_, kind) in METRICS.items()}
+    for r in rows:
+        for name in r:
+            if name.endswith(" s") and " RMSE, t = " in name:
+                kinds.setdefault(name, "error")
+    return kinds
 
 
 def cmd_run(args, extra):
@@ -118,7 +137,7 @@ def cmd_run(args, extra):
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         folders = list(pool.map(lambda c: run_one(args, c, extra), c0s))
     rows = collect(folders)
-    stats = {name: summarise([r[name] for r in rows]) for name in METRICS}
+    stats = {name: summarise([r.get(name) for r in rows]) for name in metric_kinds(rows)}
     doc = {"app_args": extra, "threads_per_run": args.threads, "runs": rows, "stats": stats}
     with open(os.path.join(args.out, "ensemble.json"), "w") as fh:
         json.dump(doc, fh, indent=1)
@@ -146,13 +165,18 @@ def cmd_compare(args):
         if stopped:
             print(f"ensemble: {d}: {len(stopped)} runs stopped (blow-up or failure), not members")
         docs.append({"runs": rows,
-                     "stats": {name: summarise([r[name] for r in rows]) for name in METRICS}})
+                     "kinds": metric_kinds(rows),
+                     "stats": {name: summarise([r.get(name) for r in rows])
+                               for name in metric_kinds(rows)}})
     la, lb = args.labels
     lines = [f"| metric | {la} (n = {len(docs[0]['runs'])}) | {lb} (n = {len(docs[1]['runs'])}) "
              "| within the scatter of " + la + " |", "|---|---|---|---|"]
     all_ok = True
-    for name, (_, kind) in METRICS.items():
-        a, b = docs[0]["stats"][name], docs[1]["stats"][name]
+    kinds = dict(docs[0]["kinds"])
+    for name, kind in docs[1]["kinds"].items():
+        kinds.setdefault(name, kind)
+    for name, kind in kinds.items():
+        a, b = docs[0]["stats"].get(name, {"n": 0}), docs[1]["stats"].get(name, {"n": 0})
         verdict = ""
         if kind == "error":
             if a.get("n", 0) < 2 or b.get("n", 0) < 2:
