@@ -177,6 +177,8 @@ def cmd_compare(args):
         kinds.setdefault(name, kind)
     for name, kind in kinds.items():
         a, b = docs[0]["stats"].get(name, {"n": 0}), docs[1]["stats"].get(name, {"n": 0})
+        if a.get("n", 0) == 0 and b.get("n", 0) == 0:
+            continue  # a metric of another case (the Zhou gauges on LaRocque, say)
         verdict = ""
         if kind == "error":
             if a.get("n", 0) < 2 or b.get("n", 0) < 2:
