@@ -125,22 +125,21 @@ void CellList::build_shares(const std::int32_t* kind, Index n) {
     // dummy targets, the density moments give them the plain number density (about half a
     // fluid target's sums); 0.25 balances the three together. An even split of the sorted
     // order gives a dam break's threads unequal work: the water starts at one end of the tank.
-    constexpr double kOtherCost = 0.25;
+    const auto cost = [kind](Index i) { return kind[i] == kFluid ? 1.0 : 0.25; };
     const int nt = std::max(1, omp_get_max_threads());
-    shares_ = nt;
     share_begin_.assign(static_cast<std::size_t>(nt) + 1, n);
     share_begin_[0] = 0;
     if (nt == 1) return;
     double total = 0;
     for (Index i = 0; i < n; ++i)
-        total += kind[i] == kFluid ? 1.0 : kOtherCost;
+        total += cost(i);
     double acc = 0;
     int t = 1;
     for (Index i = 0; i < n && t < nt; ++i) {
         // Shares start on whole blocks of kRangeAlignment, as the candidate ranges do.
         while (t < nt && acc >= total * t / nt && i % kRangeAlignment == 0)
             share_begin_[static_cast<std::size_t>(t++)] = i;
-        acc += kind[i] == kFluid ? 1.0 : kOtherCost;
+        acc += cost(i);
     }
 }
 
@@ -159,7 +158,7 @@ bool CellList::build_sorted(const CellGrid& grid, const Real* x, const Real* y, 
     perm_.resize(static_cast<std::size_t>(n));
     std::iota(perm_.begin(), perm_.end(), 0);
     build_ranges(grid, n);
-    shares_ = 0;  // no kinds here: kernels split evenly
+    share_begin_.clear();  // no kinds here: kernels split evenly
     return true;
 }
 

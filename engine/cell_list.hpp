@@ -91,8 +91,9 @@ class CellList {
     bool build_sorted(const CellGrid& grid, const Real* x, const Real* y, Index n);
 
     CellListView view() const {
+        const int shares = share_begin_.empty() ? 0 : static_cast<int>(share_begin_.size()) - 1;
         return {cell_of_.data(), nranges_.data(), ranges_.data(),
-                shares_ > 0 ? share_begin_.data() : nullptr, shares_};
+                shares > 0 ? share_begin_.data() : nullptr, shares};
     }
     const AlignedVector<Index>& cell_begin() const { return cell_begin_; }
     std::span<const Index> permutation() const { return perm_; }
@@ -108,8 +109,7 @@ class CellList {
     AlignedVector<std::uint8_t> nranges_;
     AlignedVector<IndexRange> ranges_;
     std::vector<Index> hist_;         // per thread x per cell
-    std::vector<Index> share_begin_;  // CellListView::share_begin, shares_ + 1 entries
-    int shares_ = 0;
+    std::vector<Index> share_begin_;  // CellListView::share_begin: threads + 1 entries, or none
 };
 
 }  // namespace wcmps

@@ -20,14 +20,21 @@
 namespace wcmps::bench {
 
 namespace {
-Block& block(benchmark::State& state) {
-    static std::unique_ptr<Block> b;
-    static Index last = -1;
-    if (last != static_cast<Index>(state.range(0))) {
-        b = std::make_unique<Block>(static_cast<Index>(state.range(0)), Order::Morton);
-        last = static_cast<Index>(state.range(0));
+/// The fixture of N = state.range(0) particles in the given cell order, kept (one per order)
+/// between the benchmarks of the same N.
+Block& block(benchmark::State& state, Order order = Order::Morton) {
+    struct Cached {
+        Index n = -1;
+        std::unique_ptr<Block> block;
+    };
+    static Cached cache[3];
+    Cached& c = cache[static_cast<int>(order)];
+    const auto n = static_cast<Index>(state.range(0));
+    if (c.n != n) {
+        c.block = std::make_unique<Block>(n, order);
+        c.n = n;
     }
-    return *b;
+    return *c.block;
 }
 }  // namespace
 
@@ -52,11 +59,7 @@ static void BM_SimplestPass(benchmark::State& state) {
     // Argument 2: the cell order, Morton (1, the engine's: up to 9 short ranges per stencil) or
     // row-major (2: three contiguous rows of three cells, the longest ranges a 3 x 3 stencil has).
     const auto order = static_cast<Order>(state.range(2));
-    static std::unique_ptr<Block> row_major;
-    if (order == Order::RowMajor && (!row_major || row_major->size() < state.range(0) / 2 ||
-                                     row_major->size() > state.range(0) * 2))
-        row_major = std::make_unique<Block>(static_cast<Index>(state.range(0)), Order::RowMajor);
-    Block& b = order == Order::RowMajor ? *row_major : block(state);
+    Block& b = block(state, order);
     Threads t(static_cast<int>(state.range(1)));
     const Index n = b.size();
     std::vector<T> x(b.x(), b.x() + n), y(b.y(), b.y() + n), out(static_cast<std::size_t>(n));
