@@ -177,27 +177,34 @@ void check_solvers(const Origins& o, const CaseConfig& c) {
 }
 
 /// The PND diffusion is explicit: n_i += dt delta l0 c0 (2d/(lambda n0)) sum (n_j - n_i) w_ij.
-/// With dt <= C l0 / c0 (method.md §1.8) the weight of n_i in one step is at most
-/// delta C 2d l0^2 / lambda (a full support); its highest lattice mode is amplified beyond 1
-/// somewhat above 1 (still tank, re = 4 l0: stable at 1.52, blown up at 1.76). So a delta that
-/// would reach 1 at this Courant number is refused.
+/// With dt <= C l0 / c0 (method.md §1.8) a mode e^{i k.r} of the PND changes in one step by the
+/// factor 1 - W S(k), W = delta C 2d l0^2 / lambda, S(k) <= S_max the lattice's worst mode
+/// (kernels::diffusion_worst_mode, 1.164 at re = 4 l0); the step is stable for W S_max <= 2
+/// (a still tank at re = 4 l0 is stable at W S_max = 1.77 and blows up at 2.05). A disordered
+/// flow is not the lattice, so the loader keeps a margin: it refuses W S_max > 1.6, where the
+/// worst lattice mode would still change by -0.6 per step.
+constexpr double kDiffusionModeLimit = 1.6;
+
 void check_diffusion_stability(const Origins& o, const CaseConfig& c) {
     if (c.method != Method::Wcmps || !c.remedies.pnd_continuity) return;
     const kernels::CubicWeight w(c.mps.re * c.spacing);
     const auto lat = kernels::square_lattice_constants(w, c.spacing);
-    const double per_delta = c.courant * 2 * kDim * c.spacing * c.spacing / lat.lambda;
+    const double worst = kernels::diffusion_worst_mode(w, c.spacing);
+    const double per_delta = c.courant * 2 * kDim * c.spacing * c.spacing / lat.lambda * worst;
     for (const auto& [key, delta] :
          {std::pair<const char*, double>{"remedies.pnd_diffusion", c.remedies.pnd_diffusion},
           {"remedies.pnd_diffusion_walls",
            c.remedies.pnd_walls ? c.remedies.pnd_diffusion_walls : 0.0}})
-        if (delta * per_delta > 1)
+        if (delta * per_delta > kDiffusionModeLimit)
             fail(o, {key, "time.courant"},
                  "= " + fmt_number(delta) +
                      " makes the explicit PND diffusion unstable at "
                      "time.courant = " +
-                     fmt_number(c.courant) + " (delta C 2d l0^2/lambda = " +
-                     fmt_number(delta * per_delta) + " > 1): lower it below " +
-                     fmt_number(1 / per_delta) + " or lower time.courant");
+                     fmt_number(c.courant) +
+                     " (delta C 2d l0^2/lambda S_max = " + fmt_number(delta * per_delta) + " > " +
+                     fmt_number(kDiffusionModeLimit) + ", S_max = " + fmt_number(worst) +
+                     " the lattice's worst mode): lower it below " +
+                     fmt_number(kDiffusionModeLimit / per_delta) + " or lower time.courant");
 }
 
 void check_analysis(const Origins& o, const CaseConfig& c) {

@@ -9,6 +9,7 @@
 
 #include "engine/core/types.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace wcmps::kernels {
@@ -34,6 +35,33 @@ LatticeConstants square_lattice_constants(const Weight& w, Real l0) {
             count += (r2 > 0 && r2 < w.re2) ? 1 : 0;
         }
     return {n0, s2 / n0, count};
+}
+
+/// The worst lattice mode of the explicit PND diffusion (method.md §4.2): the largest
+///   S(k) = sum_{j != i} w(|r_ij|) (1 - cos(k . r_ij)) / n0
+/// over the wave vectors k of the square lattice, sampled on (samples + 1)^2 points of
+/// [0, pi/l0]^2 (S is even in kx and ky on the square lattice, which holds (a, b) with all four
+/// signs). A mode e^{i k.r} of the PND changes by the factor 1 - W S(k) in one explicit step of
+/// the diffusion, W = delta C 2d l0^2 / lambda, so the step is stable for W S_max <= 2.
+/// S_max = 1.164 for the cubic kernel at re = 4 l0, at the checkerboard k = (pi, pi)/l0.  [1]
+template <class Weight>
+Real diffusion_worst_mode(const Weight& w, Real l0, int samples = 64) {
+    const int m = static_cast<int>(std::ceil(w.re / l0)) + 1;
+    const Real pi = std::acos(Real(-1));
+    Real n0 = 0, worst = 0;
+    for (int a = -m; a <= m; ++a)
+        for (int b = -m; b <= m; ++b)
+            n0 += w.masked(Real(a * a + b * b) * l0 * l0);
+    for (int p = 0; p <= samples; ++p)
+        for (int q = 0; q <= samples; ++q) {
+            const Real kx = pi * p / samples, ky = pi * q / samples;  // times 1/l0
+            Real s = 0;
+            for (int a = -m; a <= m; ++a)
+                for (int b = -m; b <= m; ++b)
+                    s += w.masked(Real(a * a + b * b) * l0 * l0) * (1 - std::cos(kx * a + ky * b));
+            worst = std::max(worst, s / n0);
+        }
+    return worst;
 }
 
 /// Number density of an interior particle of a lattice with spacing l0 in x and s l0 in y.

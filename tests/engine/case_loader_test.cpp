@@ -473,11 +473,13 @@ TEST(CaseLoader, ImpossibleValuesNameKeyAndProblem) {
         {{"remedies.pnd=continuity", "remedies.pnd_walls=true", "remedies.pnd_diffusion_walls=3.5"},
          "remedies.pnd_diffusion_walls",
          "must be <= 3"},
-        // Explicit diffusion: delta C 2d l0^2/lambda = 3 * 0.4 * 1.463 = 1.76 > 1 (a still tank
-        // blows up there); the message names the largest delta allowed, 1/(0.4 * 1.463) = 1.71.
+        // Explicit diffusion: delta C 2d l0^2/lambda S_max = 3 * 0.4 * 1.463 * 1.164 = 2.04 > 1.6
+        // (a still tank blows up at 2.05); the message names the largest delta allowed,
+        // 1.6/(0.4 * 1.463 * 1.164) = 2.35.
         {{"remedies.pnd=continuity", "remedies.pnd_diffusion=3", "time.courant=0.4"},
          "remedies.pnd_diffusion",
-         "unstable at time.courant = 0.4 (delta C 2d l0^2/lambda = 1.76 > 1): lower it below 1.71"},
+         "unstable at time.courant = 0.4 (delta C 2d l0^2/lambda S_max = 2.04 > 1.6, S_max = "
+         "1.16 the lattice's worst mode): lower it below 2.35"},
         {{"remedies.pnd=continuity", "remedies.pnd_walls=true", "remedies.pnd_diffusion=1",
           "remedies.pnd_diffusion_walls=3", "time.courant=0.4"},
          "remedies.pnd_diffusion_walls",

@@ -395,9 +395,10 @@ TEST(ContinuityPnd, KernelRateStaysWithTheParticlesWhereTheDivergenceDrifts) {
             sim.step();
     };
     {
-        const CaseConfig c = load_case_file(
-            zhou_path(), {"particles.spacing=0.02", "time.end=0.5", "remedies.preset=none",
-                          "remedies.pnd=continuity", "remedies.pnd_diffusion=0"});
+        const CaseConfig c =
+            load_case_file(zhou_path(), {"particles.spacing=0.02", "time.end=0.5",
+                                         "remedies.preset=none", "remedies.pnd=continuity",
+                                         "remedies.pnd_diffusion=0", "time.courant=0.25"});
         Simulation sim(c);
         ASSERT_NO_THROW(run(sim, c.t_end));
         EXPECT_LT(sim.peak_density_error(), 0.1);
@@ -409,8 +410,9 @@ TEST(ContinuityPnd, KernelRateStaysWithTheParticlesWhereTheDivergenceDrifts) {
                             sim.derived().n0);
         ASSERT_GT(d.size(), 1000u);
         std::sort(d.begin(), d.end());
-        // Measured: median 0.0009, 90th percentile 0.0088 (the surface resets, up to
-        // 1 - beta = 0.03, are in the top tenth).
+        // Measured at C = 0.25 (pinned: the time error grows with the step): median 0.0009, 90th
+        // percentile 0.0089 (the surface resets, up to 1 - beta = 0.03, are in the top tenth);
+        // at C = 0.6 0.0015 / 0.0147, at 0.8 0.0022 / 0.0196.
         EXPECT_LT(d[d.size() / 2], 0.002);
         EXPECT_LT(d[d.size() * 9 / 10], 0.015);
     }

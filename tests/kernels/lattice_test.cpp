@@ -46,6 +46,28 @@ INSTANTIATE_TEST_SUITE_P(Method, LatticeTable,
                                     std::to_string(static_cast<int>(r.re * 10)) + "tenths_l0";
                          });
 
+TEST(Lattice, WorstModeOfTheExplicitDiffusion) {
+    // S_max = max_k sum_j w_j (1 - cos k.r_j) / n0 (kernels::diffusion_worst_mode). An
+    // independent evaluation (numpy, 401 x 401 wave vectors over [-pi, pi]^2) gives 1.164149 at
+    // the checkerboard k = (pi, pi)/l0 for the cubic kernel at re = 4 l0; there every pair term
+    // is w_j (1 - (-1)^(a+b)), i.e. 2 w_j for odd a + b. The loader's rule: W S_max <= 1.6.
+    const Real l0 = 0.01;
+    const CubicWeight w(4 * l0);
+    const Real worst = diffusion_worst_mode(w, l0);
+    EXPECT_NEAR(worst, 1.164149, 5e-6);
+    Real odd = 0, n0 = 0;
+    for (int a = -5; a <= 5; ++a)
+        for (int b = -5; b <= 5; ++b) {
+            const Real wij = w.masked(Real(a * a + b * b) * l0 * l0);
+            n0 += wij;
+            if ((a + b) % 2 != 0) odd += 2 * wij;
+        }
+    EXPECT_NEAR(worst, odd / n0, 1e-12);
+    // Below 2, the value of a mode with every neighbour in antiphase (the loader's earlier rule
+    // W <= 1 assumed it): the checkerboard leaves the neighbours with even a + b in phase.
+    EXPECT_LT(worst, 2.0);
+}
+
 TEST(Lattice, NeighbourCountsOfTheSquareLattice) {
     // Lattice points with 0 < |(a, b)| < 4: 48 in all; r = 4 exactly carries w = 0 and is not
     // counted.

@@ -155,6 +155,42 @@ TEST(VelocityDerivatives, DiffusionOverWallNeighboursConservesTheContinuityPnd) 
     }
 }
 
+TEST(VelocityDerivatives, DiffusionTakesTheCheckerboardByTheLatticeWorstMode) {
+    // The loader's stability rule for the explicit PND diffusion (engine/case_build.cpp) rests on
+    // the lattice's worst mode S_max (kernels::diffusion_worst_mode): on an interior particle the
+    // diffusion sum of the checkerboard nc = n0 + e (-1)^(a+b) is -n0 S(pi, pi) e (-1)^(a+b),
+    // and S(pi, pi) is S_max. Checked on the kernel's own sum, hydrostatic term off.
+    const Field2D f;
+    const Index n = f.lat.size();
+    const std::size_t sz = f.n();
+    const Real* x = f.lat.x();
+    const Real* y = f.lat.y();
+    const Real e = 0.01;
+    std::vector<Real> nc(sz), u(sz, 0), v(sz, 0), kind_real(sz, Real(kFluid));
+    for (std::size_t k = 0; k < sz; ++k) {
+        const long a = std::lround(x[k] / f.l0), b = std::lround(y[k] / f.l0);
+        nc[k] = f.c.n0 + ((a + b) % 2 == 0 ? e : -e);
+    }
+    std::vector<Real> lu(sz), lv(sz), gxx(sz), gsh(sz), gyy(sz), ds(sz);
+    VelocityDerivatives out{lu.data(), lv.data(), gxx.data(), gsh.data(), gyy.data()};
+    out.nc = nc.data();
+    out.diffusion = ds.data();
+    out.kind_real = kind_real.data();
+    velocity_derivatives(n, x, y, u.data(), v.data(), f.lat.store.data(IntField::Kind),
+                         f.lat.cells.view(), f.w, 1.0, 1.0, out);
+    const Real worst = diffusion_worst_mode(f.w, f.l0);
+    int interior = 0;
+    for (std::size_t k = 0; k < sz; ++k) {
+        const Real m = 4 * f.l0 + 1e-9;  // the full support lies inside the block
+        if (x[k] < m || y[k] < m || x[k] > (f.lat.nx - 1) * f.l0 - m ||
+            y[k] > (f.lat.ny - 1) * f.l0 - m)
+            continue;
+        ++interior;
+        EXPECT_NEAR(ds[k] / (nc[k] - f.c.n0), -f.c.n0 * worst, 1e-10);
+    }
+    EXPECT_GT(interior, 100);
+}
+
 TEST(VelocityDerivatives, GradientCorrectedDiffusionVanishesForLinearFieldsAndConserves) {
     // remedies.pnd_diffusion_correction = "gradient": the pair term nc_j - nc_i -
     // (L_i + L_j).(r_j - r_i)/2 with the renormalised gradient L (Antuono et al. 2010). For a
