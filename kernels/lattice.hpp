@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace wcmps::kernels {
 
@@ -46,19 +47,27 @@ LatticeConstants square_lattice_constants(const Weight& w, Real l0) {
 /// S_max = 1.164 for the cubic kernel at re = 4 l0, at the checkerboard k = (pi, pi)/l0.  [1]
 template <class Weight>
 Real diffusion_worst_mode(const Weight& w, Real l0, int samples = 64) {
+    struct Point {
+        int a, b;
+        Real w;
+    };
+    std::vector<Point> support;  // the lattice points with w > 0 (48 at re = 4 l0)
     const int m = static_cast<int>(std::ceil(w.re / l0)) + 1;
-    const Real pi = std::acos(Real(-1));
-    Real n0 = 0, worst = 0;
+    Real n0 = 0;
     for (int a = -m; a <= m; ++a)
-        for (int b = -m; b <= m; ++b)
-            n0 += w.masked(Real(a * a + b * b) * l0 * l0);
+        for (int b = -m; b <= m; ++b) {
+            const Real wij = w.masked(Real(a * a + b * b) * l0 * l0);
+            if (wij > 0) support.push_back({a, b, wij});
+            n0 += wij;
+        }
+    const Real pi = std::acos(Real(-1));
+    Real worst = 0;
     for (int p = 0; p <= samples; ++p)
         for (int q = 0; q <= samples; ++q) {
             const Real kx = pi * p / samples, ky = pi * q / samples;  // times 1/l0
             Real s = 0;
-            for (int a = -m; a <= m; ++a)
-                for (int b = -m; b <= m; ++b)
-                    s += w.masked(Real(a * a + b * b) * l0 * l0) * (1 - std::cos(kx * a + ky * b));
+            for (const Point& j : support)
+                s += j.w * (1 - std::cos(kx * j.a + ky * j.b));
             worst = std::max(worst, s / n0);
         }
     return worst;
