@@ -567,10 +567,10 @@ TEST(DambreakDry, PrintCaseShowsTheDerivedValuesOfTheBanner) {
     const Result r = run("--print-case --set particles.spacing=0.02");
     ASSERT_EQ(r.status, 0) << r.output;
     // As comments after the keys: c0 (set by the Zhou case), the time-step bound
-    // C l0 / c0 = 0.8 * 0.02 / 35 = 4.571e-4 s and the particle count.
+    // C l0 / c0 = 0.85 * 0.02 / 35 = 4.857e-4 s and the particle count.
     EXPECT_NE(r.output.find("# Derived from the keys above"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("#   c0 = 35 m/s"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("dt <= 0.0004571 s"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("dt <= 0.0004857 s"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("#   about 1800 fluid"), std::string::npos) << r.output;
     // Without eos.sound_speed it is derived: 20 sqrt(g H) = 20 sqrt(9.81 * 0.6) = 48.52 m/s.
     const fs::path c = scratch("no_c0.toml");

@@ -67,8 +67,8 @@ TEST(Resources, ParticleCountsAreThoseOfTheScene) {
 TEST(Resources, StepsAreTimeEndOverTheLargestStepTheLimitsAllow) {
     const CaseConfig c = zhou();
     const ResourceEstimate e = estimate_resources(c);
-    // WC-MPS at the case's C = 0.8, l0 = 0.01 m, c0 = 35 m/s: dt <= 0.8 * 0.01 / 35 = 2.29e-4 s.
-    EXPECT_NEAR(e.dt_upper_s, 0.8 * 0.01 / 35, 1e-15);
+    // WC-MPS at the case's C = 0.85, l0 = 0.01 m, c0 = 35 m/s: dt <= 0.85 * 0.01 / 35 = 2.43e-4 s.
+    EXPECT_NEAR(e.dt_upper_s, 0.85 * 0.01 / 35, 1e-15);
     EXPECT_EQ(e.steps, std::ceil(2.0 / e.dt_upper_s));
     EXPECT_EQ(e.probe_rows, 10001);  // 2 s every 2e-4 s, t = 0 included
     EXPECT_EQ(e.snapshots, 40 + 2);  // every 0.05 s, t = 0 and the end state
