@@ -57,8 +57,10 @@ for m in ${WCMPS_VALIDATION_METHODS-mps}; do
   for r in 20 40; do
     run "martin_moyce__${m}_a${r}" dambreak_dry --case "$mm" "${ms[@]}" --set "particles.spacing=$(awk "BEGIN{print 0.05715/$r}")"
   done
+  # The Zhou case ships C = 0.85 for WC-MPS with the quiet preset; the implicit methods were
+  # validated at the paper's 0.25 (cases/zhou_1999/case.toml, docs/stability.md).
   for l0 in 0.015 0.01; do
-    run "zhou__${m}_l0_${l0}" dambreak_dry "${ms[@]}" --set "particles.spacing=$l0"
+    run "zhou__${m}_l0_${l0}" dambreak_dry "${ms[@]}" --set "particles.spacing=$l0" --set time.courant=0.25
   done
   for l0 in 0.02 0.01; do
     run "larocque_h0.25__${m}_l0_${l0}" dambreak_dry --case "$root/cases/larocque_2013/case.toml" "${ms[@]}" --set "particles.spacing=$l0"
