@@ -164,10 +164,9 @@ def cmd_compare(args):
         stopped = [f for f in os.listdir(d) if re.fullmatch(r"c0_[0-9.]+\.failed", f)]
         if stopped:
             print(f"ensemble: {d}: {len(stopped)} runs stopped (blow-up or failure), not members")
-        docs.append({"runs": rows,
-                     "kinds": metric_kinds(rows),
-                     "stats": {name: summarise([r.get(name) for r in rows])
-                               for name in metric_kinds(rows)}})
+        kinds = metric_kinds(rows)
+        docs.append({"runs": rows, "kinds": kinds,
+                     "stats": {name: summarise([r.get(name) for r in rows]) for name in kinds}})
     la, lb = args.labels
     lines = [f"| metric | {la} (n = {len(docs[0]['runs'])}) | {lb} (n = {len(docs[1]['runs'])}) "
              "| within the scatter of " + la + " |", "|---|---|---|---|"]
