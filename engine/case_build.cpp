@@ -104,6 +104,7 @@ void read_implicit(const toml::table& t, ImplicitMpsConfig& m, IisphConfig& i) {
 void read_run(const toml::table& t, CaseConfig& c) {
     c.walls.layers = int32_at(t, "walls.layers");
     c.method = named_at(t, "solver.method", kMethods);
+    c.precision = named_at(t, "solver.precision", kPrecisions);
     c.sps.enabled = bool_at(t, "sps.enabled");
     c.sps.cs = real_at(t, "sps.cs");
     c.t_end = real_at(t, "time.end");
@@ -159,6 +160,9 @@ void check_solvers(const Origins& o, const CaseConfig& c) {
         fail(o, {"iisph.min_iterations", "iisph.max_iterations"},
              "must not exceed iisph.max_iterations");
     if (c.method == Method::Wcmps) return;
+    if (c.precision != kernels::Precision::Double)
+        fail(o, {"solver.precision", "solver.method"},
+             "single precision is implemented for solver.method = \"wcmps\" only");
     // The remedies of method.md §4 are cures of the weakly compressible scheme; the implicit
     // methods have no equation of state for them to act on.
     const RemediesConfig& r = c.remedies;

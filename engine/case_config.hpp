@@ -184,6 +184,11 @@ inline constexpr std::array<Named<kernels::GradientForm>, 6> kGradientForms{{
     {"symmetric", kernels::GradientForm::Symmetric},
     {"pnd", kernels::GradientForm::PndWeighted},
 }};
+/// solver.precision (engine/core/options.hpp, method.md §1.9)
+inline constexpr std::array<Named<kernels::Precision>, 2> kPrecisions{{
+    {"double", kernels::Precision::Double},
+    {"single", kernels::Precision::Single},
+}};
 /// Poisson-equation source and Laplacian of implicit MPS (method.md §3.1, §3.3).
 enum class PpeSource { Pnd, Mixed, Hs, HsEcs };
 /// implicit_mps.source
@@ -337,6 +342,7 @@ struct CaseConfig {
     WallsConfig walls;
     RemediesConfig remedies;
     Method method{};
+    kernels::Precision precision{};  ///< of the heavy neighbour passes (solver.precision)
     ImplicitMpsConfig implicit_mps;
     IisphConfig iisph;
     SpsConfig sps;

@@ -3,6 +3,7 @@
 add_library(wcmps_kernels
   number_density.cpp
   pressure.cpp
+  pressure_single.cpp
   viscous.cpp
   collision.cpp
   ppe.cpp

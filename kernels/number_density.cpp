@@ -6,6 +6,8 @@
 #include "kernels/weight.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <type_traits>
 
 namespace wcmps::kernels {
 
@@ -31,6 +33,34 @@ void number_density(Index n, const Real* x, const Real* y, const CellListView& c
 #pragma omp parallel for default(none) firstprivate(n, x, y, cells, w, n_out) schedule(static)
     for (Index i = 0; i < n; ++i)
         n_out[i] = density_sum(i, x, y, cells, w);
+}
+
+void number_density_single(Index n, const Real* x, const Real* y, const CellListView& cells,
+                           const CubicWeight& w, Real* n_out) {
+    namespace s = detail::simd;
+    detail::FloatCopies fc(x, y, n);
+    const float* WCMPS_RESTRICT fx = fc.x();
+    const float* WCMPS_RESTRICT fy = fc.y();
+    const auto re2 = static_cast<float>(w.re2), inv_re = static_cast<float>(w.inv_re);
+    detail::CulledPass pass(x, y, n);
+    detail::CulledPass* bbp = &pass;
+#pragma omp parallel default(none) firstprivate(n, x, y, cells, w, n_out, fx, fy, re2, inv_re, bbp)
+    for (auto [i, end] = detail::thread_share(cells, n); i < end; ++i) {
+        const s::F vxi = s::set1(fx[i]), vyi = s::set1(fy[i]), vre2 = s::set1(re2),
+                   vinv = s::set1(inv_re), one = s::set1(1.0f), z = s::zero();
+        s::F nn = z;
+        detail::for_each_block_pair_culled(
+            cells, *bbp, i, x[i], y[i],
+            w.re2, [&](auto load, s::M lanes) __attribute__((always_inline)) {
+                const s::F dx = s::sub(load(fx), vxi), dy = s::sub(load(fy), vyi);
+                const s::F r2 = s::fma(dy, dy, s::mul(dx, dx));
+                // CubicWeight::masked: 0 < r < re (the self pair excluded), NaN weighs 0.
+                const s::M in = s::lt(s::gt(lanes, r2, z), r2, vre2);
+                const s::F t = s::fnma(s::sqrt(r2), vinv, one);
+                nn = s::add(nn, s::keep(in, s::mul(s::mul(t, t), t)));
+            });
+        n_out[i] = s::sum(nn);
+    }
 }
 
 template <class Weight>
@@ -102,12 +132,100 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
         if constexpr (kRate) out.rate[i] = rate.sum() + ui * out.gnx[i] + vi * out.gny[i];
     }
 }
+
+/// One fluid target's sums of the single-precision moments pass.
+struct MomentsSingleSums {
+    float nn, gx, gy, sxx, sxy, rate;
+};
+
+template <MomentsExtra kExtra>
+inline __attribute__((always_inline)) MomentsSingleSums moments_single_target(
+    const float* WCMPS_RESTRICT fx, const float* WCMPS_RESTRICT fy, const float* WCMPS_RESTRICT fu,
+    const float* WCMPS_RESTRICT fv, const CubicWeight& w, const CellListView& cells,
+    detail::CulledPass& pass, Index i, Real xi, Real yi) {
+    namespace s = detail::simd;
+    constexpr bool kRate = kExtra == MomentsExtra::Rate;
+    const s::F vxi = s::set1(fx[i]), vyi = s::set1(fy[i]), z = s::zero(), one = s::set1(1.0f);
+    const s::F vinv = s::set1(static_cast<float>(w.inv_re)),
+               vtiny = s::set1(static_cast<float>(w.tiny_r2())),
+               m3inv = s::set1(static_cast<float>(-3 * w.inv_re));
+    s::F nn = z, gx = z, gy = z, sxx = z, sxy = z, rate = z;
+    detail::for_each_block_pair_culled(
+        cells, pass, i, xi, yi, w.re2, [&](auto load, s::M lanes) __attribute__((always_inline)) {
+            const s::F dx = s::sub(load(fx), vxi), dy = s::sub(load(fy), vyi);
+            const s::F r2 = s::fma(dy, dy, s::mul(dx, dx));
+            // CubicWeight::terms_with_self in float; the empty lanes weigh 0.
+            const s::F r = s::sqrt(r2);
+            const s::F inv_r2 = s::div(one, s::add(r2, vtiny));
+            const s::F t = s::keep(lanes, s::max0(s::fnma(r, vinv, one)));  // NaN kept
+            const s::F t2 = s::mul(t, t);
+            const s::F wr = s::mul(t2, t);
+            const s::F g = s::mul(s::mul(m3inv, t2), s::mul(r, inv_r2));
+            nn = s::add(nn, wr);
+            gx = s::fnma(g, dx, gx);
+            gy = s::fnma(g, dy, gy);
+            const s::F sx = s::mul(s::mul(wr, inv_r2), dx);
+            sxx = s::fma(sx, dx, sxx);
+            sxy = s::fma(sx, dy, sxy);
+            if constexpr (kRate) rate = s::fma(g, s::fma(dx, load(fu), s::mul(dy, load(fv))), rate);
+        });
+    return {s::sum(nn), s::sum(gx), s::sum(gy), s::sum(sxx), s::sum(sxy), s::sum(rate)};
+}
+
+/// moments_impl in single precision for the fluid targets (DensityMoments::precision), from
+/// float copies of x, y (and u, v for the rate); the others' n as in double.
+template <MomentsExtra kExtra>
+void moments_single(Index n, const Real* x, const Real* y, const std::int32_t* WCMPS_RESTRICT kind,
+                    const CellListView& cells, const CubicWeight& w, Real* WCMPS_RESTRICT n_out,
+                    const DensityMoments& out) {
+    constexpr bool kRate = kExtra == MomentsExtra::Rate;
+    detail::FloatCopies fc(x, y, n);
+    const float* fx = fc.x();
+    const float* fy = fc.y();
+    const float* fu = kRate ? fc.add(out.u) : nullptr;
+    const float* fv = kRate ? fc.add(out.v) : nullptr;
+    detail::CulledPass pass(x, y, n);
+    detail::CulledPass* bbp = &pass;
+#pragma omp parallel default(none) \
+    firstprivate(n, x, y, kind, cells, w, n_out, out, fx, fy, fu, fv, bbp)
+    for (auto [i, end] = detail::thread_share(cells, n); i < end; ++i) {
+        if (kind[i] != kFluid) {
+            n_out[i] = density_sum(i, x, y, cells, w);
+            out.gnx[i] = out.gny[i] = out.mxx[i] = out.mxy[i] = out.myy[i] = 0;
+            if constexpr (kRate) out.rate[i] = 0;
+            continue;
+        }
+        const MomentsSingleSums r =
+            moments_single_target<kExtra>(fx, fy, fu, fv, w, cells, *bbp, i, x[i], y[i]);
+        const Real nsum = Real(r.nn) - 1;  // without the self pair's w(0) = 1
+        n_out[i] = nsum;
+        out.gnx[i] = r.gx;
+        out.gny[i] = r.gy;
+        out.mxx[i] = Real(r.sxx) * out.inv_n0;
+        out.mxy[i] = Real(r.sxy) * out.inv_n0;
+        out.myy[i] = (nsum - Real(r.sxx)) * out.inv_n0;
+        if constexpr (kRate)
+            out.rate[i] = Real(r.rate) + out.u[i] * out.gnx[i] + out.v[i] * out.gny[i];
+    }
+}
 }  // namespace
 
 template <class Weight>
 void number_density_moments(Index n, const Real* x, const Real* y, const std::int32_t* kind,
                             const CellListView& cells, const Weight& w, Real* n_out,
                             const DensityMoments& out) {
+    if (out.precision == Precision::Single) {
+        if constexpr (std::is_same_v<Weight, CubicWeight>) {
+            if (!out.rate)
+                moments_single<MomentsExtra::None>(n, x, y, kind, cells, w, n_out, out);
+            else
+                moments_single<MomentsExtra::Rate>(n, x, y, kind, cells, w, n_out, out);
+            return;
+        } else {
+            throw std::invalid_argument(
+                "number_density_moments: single precision takes the cubic weight of WC-MPS only");
+        }
+    }
     if (!out.rate)
         moments_impl<MomentsExtra::None>(n, x, y, kind, cells, w, n_out, out);
     else

@@ -9,13 +9,22 @@
 #pragma once
 
 #include "engine/core/cell_list_view.hpp"
+#include "engine/core/options.hpp"
 #include "engine/core/types.hpp"
 
 namespace wcmps::kernels {
 
+struct CubicWeight;
+
 template <class Weight>
 void number_density(Index n, const Real* x, const Real* y, const CellListView& cells,
                     const Weight& w, Real* n_out);
+
+/// number_density in single precision (solver.precision = "single", method.md §1.9): the same
+/// sum from float copies of the positions, two candidate blocks per 16-lane vector; n_out
+/// double.
+void number_density_single(Index n, const Real* x, const Real* y, const CellListView& cells,
+                           const CubicWeight& w, Real* n_out);
 
 /// Same sum restricted to targets of kind `target_kind` (others get n_out = 0 unless
 /// `others` is given, whose value is copied). Used to refresh only the fluid part.
@@ -42,6 +51,9 @@ struct DensityMoments {
     const Real* u = nullptr;
     const Real* v = nullptr;
     Real* rate = nullptr;
+    /// Single: the fluid targets' pair arithmetic in float (CubicWeight only;
+    /// kernels/detail/simd16.hpp, method.md §1.9). The other targets' n stays double.
+    Precision precision = Precision::Double;
 };
 
 /// Number density of every particle and, for fluid targets, the density gradient (particle

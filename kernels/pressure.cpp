@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "kernels/pressure.hpp"
 
+#include "kernels/detail/gradient_single.hpp"
 #include "kernels/detail/neighbor_blocks.hpp"
 #include "kernels/weight.hpp"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 namespace wcmps::kernels {
 
@@ -175,6 +177,18 @@ void neighbour_min(Index n, const Real* x, const Real* y, const Real* p, const C
     }
 }
 
+namespace detail {
+/// q = p / n once per particle: the pair term n_i p_j / n_j + n_j p_i / n_i of the
+/// pnd-weighted form then takes one load instead of a division per pair (bench/README). Every
+/// particle is a source j.
+void pressure_over_density(Index n, const Real* WCMPS_RESTRICT p, const Real* WCMPS_RESTRICT nd,
+                           Real* WCMPS_RESTRICT q) {
+#pragma omp parallel for default(none) firstprivate(n, p, nd, q) schedule(static)
+    for (Index i = 0; i < n; ++i)
+        q[i] = p[i] / nd[i];
+}
+}  // namespace detail
+
 namespace {
 template <GradientForm F>
 inline Real pair_term(Real pi, Real pj, Real hi, Real hj) {
@@ -190,16 +204,6 @@ inline Real pair_term(Real pi, Real pj, Real hi, Real hj) {
         static_assert(F == GradientForm::CmpsI, "PndWeighted is formed in gradient_impl");
         return pi + pj - 2 * hi;
     }
-}
-
-/// q = p / n once per particle: the pair term n_i p_j / n_j + n_j p_i / n_i of the
-/// pnd-weighted form then takes one load instead of a division per pair (bench/README). Every
-/// particle is a source j.
-void pressure_over_density(Index n, const Real* WCMPS_RESTRICT p, const Real* WCMPS_RESTRICT nd,
-                           Real* WCMPS_RESTRICT q) {
-#pragma omp parallel for default(none) firstprivate(n, p, nd, q) schedule(static)
-    for (Index i = 0; i < n; ++i)
-        q[i] = p[i] / nd[i];
 }
 
 /// The pair value P_ij of the form F before e_ij (method.md §1.4); MinI and CmpsI subtract their
@@ -251,7 +255,7 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
     Real* WCMPS_RESTRICT h_out = ex.p_min_out;
     std::int32_t* WCMPS_RESTRICT near_flag = ex.near_flag;
     Real* WCMPS_RESTRICT q = ex.p_over_n;
-    if constexpr (F == GradientForm::PndWeighted) pressure_over_density(n, p, nd, q);
+    if constexpr (F == GradientForm::PndWeighted) detail::pressure_over_density(n, p, nd, q);
     // Blocks beyond re add nothing: w = 0, the minimum and the flag test r2 < re^2 themselves.
     detail::CulledPass pass(x, y, n);
     detail::CulledPass* bbp = &pass;
@@ -309,6 +313,7 @@ void gradient_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_REST
         if constexpr (flag) near_flag[i] = close > 0 ? 1 : 0;
     }
 }
+
 }  // namespace
 
 bool needs_separate_pmin(GradientForm form) {
@@ -324,6 +329,15 @@ void pressure_gradient(GradientForm form, Index n, const Real* x, const Real* y,
         throw std::invalid_argument(
             "pressure_gradient: the pnd-weighted form needs GradientExtras::p_over_n (n Real of "
             "scratch)");
+    if (ex.precision == Precision::Single) {
+        if constexpr (std::is_same_v<Weight, CubicWeight>)
+            detail::pressure_gradient_single(form, n, x, y, p, p_min, nd, kind, cells, w, coef, gx,
+                                             gy, ex);
+        else
+            throw std::invalid_argument(
+                "pressure_gradient: single precision takes the cubic weight of WC-MPS only");
+        return;
+    }
     switch (form) {
 #define WCMPS_CASE(F)                                                                              \
     case GradientForm::F:                                                                          \

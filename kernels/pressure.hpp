@@ -94,6 +94,8 @@ struct GradientExtras {
     /// first, so that the pair loop needs no second division (bit-identical to dividing there).
     Real* p_over_n = nullptr;  ///< [Pa]
     Real near = 0;             ///< flag pairs closer than this [m]
+    /// Single: the pair arithmetic in float (CubicWeight only; kernels/detail/simd16.hpp).
+    Precision precision = Precision::Double;
 };
 
 /// True for the forms that need p-hat of the neighbours (Cmps): neighbour_min must run first.

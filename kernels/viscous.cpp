@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 namespace wcmps::kernels {
 
@@ -122,6 +123,141 @@ void velocity_derivatives_impl(Index n, const Real* WCMPS_RESTRICT x, const Real
         store_optional<kWithNut, kWithDiff, kWithAv>(out, i, grad_coef, nx, ny, df, ax, ay);
     }
 }
+
+/// The float copies and constants of a single-precision velocity-derivative pass.
+struct ViscousSingleInputs {
+    const float *x, *y, *u, *v, *kind, *nut, *nc, *lgx, *lgy;
+    float re2, inv_re, tiny, hydro_coef, kdiff;
+    bool compressive_only;
+};
+/// One target's sums, in the order of VelocityDerivatives' outputs.
+struct ViscousSingleSums {
+    float lu, lv, gxx, gsh, gyy, nx, ny, df, ax, ay;
+};
+
+template <bool kWithNut, int kDiff, bool kWithAv>
+inline __attribute__((always_inline)) ViscousSingleSums viscous_single_target(
+    const ViscousSingleInputs& in, const CellListView& cells, detail::CulledPass& pass, Index i,
+    Real xi, Real yi, Real reach2) {
+    namespace s = detail::simd;
+    constexpr bool kWithDiff = kDiff > 0;
+    const s::F vxi = s::set1(in.x[i]), vyi = s::set1(in.y[i]), ui = s::set1(in.u[i]),
+               vi = s::set1(in.v[i]);
+    const s::F nui = s::set1(kWithNut ? in.nut[i] : 0.0f);
+    const s::F nci = s::set1(kWithDiff ? in.nc[i] : 0.0f);
+    const s::F lxi = s::set1(kDiff == 2 ? in.lgx[i] : 0.0f),
+               lyi = s::set1(kDiff == 2 ? in.lgy[i] : 0.0f);
+    const s::F one = s::set1(1.0f), half = s::set1(0.5f), vre2 = s::set1(in.re2),
+               vinv = s::set1(in.inv_re), vtiny = s::set1(in.tiny), vhc = s::set1(in.hydro_coef),
+               vfluid = s::set1(float(kFluid)), vkdiff = s::set1(in.kdiff), z = s::zero();
+    s::F lu = z, lv = z, gxx = z, gsh = z, gyy = z, nx = z, ny = z, df = z, ax = z, ay = z;
+    detail::for_each_block_pair_culled(
+        cells, pass, i, xi, yi, reach2, [&](auto load, s::M lanes) __attribute__((always_inline)) {
+            const s::F dx = s::sub(load(in.x), vxi), dy = s::sub(load(in.y), vyi);
+            const s::F r2 = s::fma(dy, dy, s::mul(dx, dx));
+            const s::F t = s::fnma(s::sqrt(r2), vinv, one);
+            const s::F wij = s::keep(s::lt(lanes, r2, vre2), s::mul(s::mul(t, t), t));
+            const s::F du = s::sub(load(in.u), ui), dv = s::sub(load(in.v), vi);
+            lu = s::fma(du, wij, lu);
+            lv = s::fma(dv, wij, lv);
+            const s::F sw = s::div(wij, s::add(r2, vtiny));
+            gxx = s::fma(s::mul(du, dx), sw, gxx);
+            gsh = s::fma(s::fma(du, dy, s::mul(dv, dx)), sw, gsh);
+            gyy = s::fma(s::mul(dv, dy), sw, gyy);
+            if constexpr (kWithNut || kWithDiff || kWithAv) {
+                const s::F kj = load(in.kind);
+                if constexpr (kWithNut) {
+                    // Fluid neighbours only (VelocityDerivatives).
+                    const s::F dnu = s::sub(load(in.nut), nui);
+                    const s::F dn = s::mul(s::keep(s::le(lanes, kj, vfluid), dnu), sw);
+                    nx = s::fma(dn, dx, nx);
+                    ny = s::fma(dn, dy, ny);
+                }
+                if constexpr (kWithAv) {
+                    const s::F un = s::fma(du, dx, s::mul(dv, dy));
+                    const s::F uc = in.compressive_only ? s::min(un, z) : un;
+                    const s::F q = s::mul(s::keep(s::eq(lanes, kj, vfluid), uc), sw);
+                    ax = s::fma(q, dx, ax);
+                    ay = s::fma(q, dy, ay);
+                }
+                if constexpr (kWithDiff) {
+                    // detail::pnd_pair_term, in float
+                    s::F dnc = s::sub(load(in.nc), nci);
+                    if constexpr (kDiff == 2) {
+                        const s::F c = s::fma(s::add(lxi, load(in.lgx)), dx,
+                                              s::mul(s::add(lyi, load(in.lgy)), dy));
+                        dnc = s::fnma(half, c, dnc);
+                    } else {
+                        dnc = s::fma(vhc, dy, dnc);
+                    }
+                    df = s::fma(s::keep(s::le(lanes, kj, vkdiff), dnc), wij, df);
+                }
+            }
+        });
+    return {s::sum(lu), s::sum(lv), s::sum(gxx), s::sum(gsh), s::sum(gyy),
+            s::sum(nx), s::sum(ny), s::sum(df),  s::sum(ax),  s::sum(ay)};
+}
+
+/// velocity_derivatives_impl in single precision (VelocityDerivatives::precision): the same sums
+/// over the same kept blocks, two blocks per 16-lane vector, from float copies of the inputs (the
+/// continuity PND relative to its largest value, so that its differences keep their digits).
+template <bool kWithNut, int kDiff, bool kWithAv>
+void velocity_derivatives_single(Index n, const Real* x, const Real* y, const Real* u,
+                                 const Real* v, const std::int32_t* WCMPS_RESTRICT kind,
+                                 const CellListView& cells, const CubicWeight& w, Real lap_coef,
+                                 Real grad_coef, const VelocityDerivatives& out) {
+    constexpr bool kWithDiff = kDiff > 0;
+    detail::FloatCopies fc(x, y, n);
+    Real nc_ref = 0;
+    if constexpr (kWithDiff) {
+        const Real* nc = out.nc;
+#pragma omp parallel for default(none) firstprivate(n, nc) reduction(max : nc_ref) schedule(static)
+        for (Index i = 0; i < n; ++i)
+            nc_ref = std::max(nc_ref, nc[i]);  // exact: no dependence on the thread count
+    }
+    const bool reads_kind = kWithNut || kWithDiff || kWithAv;
+    const ViscousSingleInputs in{fc.x(),
+                                 fc.y(),
+                                 fc.add(u),
+                                 fc.add(v),
+                                 reads_kind ? fc.add(out.kind_real) : nullptr,
+                                 kWithNut ? fc.add(out.nut) : nullptr,
+                                 kWithDiff ? fc.add(out.nc, nc_ref) : nullptr,
+                                 kDiff == 2 ? fc.add(out.diffusion_gx) : nullptr,
+                                 kDiff == 2 ? fc.add(out.diffusion_gy) : nullptr,
+                                 static_cast<float>(w.re2),
+                                 static_cast<float>(w.inv_re),
+                                 static_cast<float>(w.tiny_r2()),
+                                 static_cast<float>(out.hydro_coef),
+                                 out.diffusion_walls ? float(kWall) : float(kFluid),
+                                 out.av_compressive_only};
+    detail::CulledPass pass(x, y, n);
+    detail::CulledPass* bbp = &pass;
+#pragma omp parallel default(none) \
+    firstprivate(n, x, y, kind, cells, w, lap_coef, grad_coef, out, in, bbp)
+    for (auto [i, end] = detail::thread_share(cells, n); i < end; ++i) {
+        if (kind[i] != kFluid) {
+            zero_outputs<kWithNut, kWithDiff, kWithAv>(out, i);
+            continue;
+        }
+        const ViscousSingleSums r =
+            viscous_single_target<kWithNut, kDiff, kWithAv>(in, cells, *bbp, i, x[i], y[i], w.re2);
+        out.lap_u[i] = lap_coef * Real(r.lu);
+        out.lap_v[i] = lap_coef * Real(r.lv);
+        out.dudx[i] = grad_coef * Real(r.gxx);
+        out.shear[i] = grad_coef * Real(r.gsh);
+        out.dvdy[i] = grad_coef * Real(r.gyy);
+        if constexpr (kWithNut) {
+            out.gx_nut[i] = grad_coef * Real(r.nx);
+            out.gy_nut[i] = grad_coef * Real(r.ny);
+        }
+        if constexpr (kWithDiff) out.diffusion[i] = r.df;
+        if constexpr (kWithAv) {
+            out.av_x[i] = r.ax;
+            out.av_y[i] = r.ay;
+        }
+    }
+}
 }  // namespace
 
 template <class Weight>
@@ -136,9 +272,20 @@ void velocity_derivatives(Index n, const Real* x, const Real* y, const Real* u, 
             "viscosity need kind_real");
     // Compile-time flags: no conditional loads in the block loop.
     const int key = (dg ? 8 : 0) | (t ? 4 : 0) | (d ? 2 : 0) | (v2 ? 1 : 0);
+    const bool single = out.precision == Precision::Single;
+    if constexpr (!std::is_same_v<Weight, CubicWeight>)
+        if (single)
+            throw std::invalid_argument(
+                "velocity_derivatives: single precision takes the cubic weight of WC-MPS only");
     switch (key) {
 #define WCMPS_CASE(K, T, D, A)                                                                 \
     case K:                                                                                    \
+        if constexpr (std::is_same_v<Weight, CubicWeight>)                                     \
+            if (single) {                                                                      \
+                velocity_derivatives_single<T, D, A>(n, x, y, u, v, kind, cells, w, lap_coef,  \
+                                                     grad_coef, out);                          \
+                break;                                                                         \
+            }                                                                                  \
         velocity_derivatives_impl<T, D, A>(n, x, y, u, v, kind, cells, w, lap_coef, grad_coef, \
                                            out);                                               \
         break;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "engine/core/cell_list_view.hpp"
+#include "engine/core/options.hpp"
 #include "engine/core/types.hpp"
 
 #include <cstdint>
@@ -59,6 +60,9 @@ struct VelocityDerivatives {
     /// The kinds as Real (kernels/kinds.hpp), required with nut, the diffusion and the acoustic
     /// viscosity, which read the neighbours' kind.
     const Real* kind_real = nullptr;
+    /// Single: the pair arithmetic in float (CubicWeight only; kernels/detail/simd16.hpp,
+    /// method.md §1.9).
+    Precision precision = Precision::Double;
 };
 
 /// One neighbour pass computing the Laplacian and the gradient of velocity for fluid targets

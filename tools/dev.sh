@@ -103,7 +103,7 @@ case "$what" in
     dir=${1:-out/bench}
     mkdir -p "$dir"
     OMP_NUM_THREADS=2 build/release/bench/wcmps_bench --benchmark_repetitions=3 \
-      --benchmark_filter='^BM_(WholeStep|WholeStepQuiet|NumberDensity|NumberDensityOfWalls|SimplestPass<(double|float)>|NumberDensityMoments|ViscousLaplacianWithSpsGradient|PressureGradientWithCollisionFlags|WallPndRateAndDiffusion|Collision|SortPermuteAndCellList)/100000/2(/[0-9]+)?/real_time$' \
+      --benchmark_filter='^BM_(WholeStep|WholeStepQuiet|NumberDensity|NumberDensitySingle|NumberDensityOfWalls|SimplestPass<(double|float)>|NumberDensityMoments|ViscousLaplacianWithSpsGradient|PressureGradientWithCollisionFlags|WallPndRateAndDiffusion|Collision|SortPermuteAndCellList)/100000/2(/[0-9]+)*/real_time$' \
       --benchmark_out="$dir/headline.json" --benchmark_out_format=json >/dev/null
     exec /usr/bin/python3 tools/bench_report.py --headline "$dir/headline.json" --md "$dir/headline.md"
     ;;

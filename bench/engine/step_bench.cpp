@@ -7,12 +7,14 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 namespace wcmps::bench {
 
-/// One step of the Zhou case at N particles with the remedies preset `preset`.
+/// One step of the Zhou case at N particles with the remedies preset `preset`; range 2: the
+/// precision of the heavy passes (0 double, 1 single: solver.precision).
 static void whole_step(benchmark::State& state, const std::string& preset) {
     Threads t(static_cast<int>(state.range(1)));
     // Zhou: fluid area 0.72 m^2 and walls of about 4 x 11 m / l0: N ~ 0.72 / l0^2 + 44 / l0.
@@ -20,13 +22,26 @@ static void whole_step(benchmark::State& state, const std::string& preset) {
     const double l0 = (44 + std::sqrt(44.0 * 44 + 4 * 0.72 * n)) / (2 * n);
     CaseConfig c = load_case_file(
         std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml",
-        {"particles.spacing=" + std::to_string(l0), "time.end=100", "remedies.preset=" + preset});
+        {"particles.spacing=" + std::to_string(l0), "time.end=100", "remedies.preset=" + preset,
+         std::string("solver.precision=") + (state.range(2) == 1 ? "single" : "double")});
     Simulation sim(c);
     sim.keep_last_good(false);
     for (int k = 0; k < 20; ++k)
         sim.step();  // leave the lattice
+    const PhaseTimes t0 = sim.phase_times();
     for (auto _ : state)
         sim.step();
+    // The step's split [ms per step]: the heavy passes, the sort, and the rest.
+    const PhaseTimes t1 = sim.phase_times();
+    const double per =
+        1e3 / static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
+    const double vis = t1.viscous - t0.viscous, den = t1.density - t0.density,
+                 grad = t1.gradient - t0.gradient, sort = t1.sort - t0.sort;
+    state.counters["viscous_ms"] = vis * per;
+    state.counters["density_ms"] = den * per;
+    state.counters["gradient_ms"] = grad * per;
+    state.counters["sort_ms"] = sort * per;
+    state.counters["rest_ms"] = (t1.total() - t0.total() - vis - den - grad - sort) * per;
     state.counters["particles"] = sim.particles().size();
     set_rates(state, sim.particles().size(), 0);
 }
@@ -94,12 +109,12 @@ BENCHMARK(BM_WholeStepMethod)
     ->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_WholeStep)
-    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}})
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_WholeStepQuiet)
-    ->ArgsProduct({{10000, 100000}, {1, 2}})
+    ->ArgsProduct({{10000, 100000}, {1, 2}, {0, 1}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -48,6 +48,18 @@ static void BM_NumberDensity(benchmark::State& state) {
     set_rates(state, b.size(), b.pairs());
 }
 
+static void BM_NumberDensitySingle(benchmark::State& state) {
+    // The number density in single precision (solver.precision = "single"): float copies of
+    // the positions, culled blocks two per 16-lane vector.
+    Block& b = block(state);
+    Threads t(static_cast<int>(state.range(1)));
+    for (auto _ : state) {
+        kernels::number_density_single(b.size(), b.x(), b.y(), b.cells.view(), b.w, b.out_a.data());
+        benchmark::ClobberMemory();
+    }
+    set_rates(state, b.size(), b.pairs());
+}
+
 /// The simplest neighbour pass there is, in double and in single precision: the cubic weight
 /// summed over the same candidates (the fixture's cell-list ranges) with one reduction per range
 /// and nothing else, no block structure, no culling. It is the yardstick of every kernel of the
@@ -146,7 +158,7 @@ static void BM_CandidateBlocks(benchmark::State& state) {
 static void BM_NumberDensityMoments(benchmark::State& state) {
     // The two forms of the pass (kernels/number_density.cpp, MomentsExtra): n, grad n and M
     // only (particle shifting, corrected gradient: 6 sums); + the kernel rate of the continuity
-    // PND (remedies.pnd = "continuity": 7 sums).
+    // PND (remedies.pnd = "continuity": 7 sums). Argument 3: the precision (0 double, 1 single).
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
     static const char* names[] = {"n, grad n, M", "+ kernel rate"};
@@ -158,6 +170,7 @@ static void BM_NumberDensityMoments(benchmark::State& state) {
         mo.v = b.store.data(RealField::V);
         mo.rate = b.out_g.data();
     }
+    mo.precision = state.range(3) == 1 ? kernels::Precision::Single : kernels::Precision::Double;
     for (auto _ : state) {
         kernels::number_density_moments(b.size(), b.x(), b.y(), b.kind(), b.cells.view(), b.w,
                                         b.out_a.data(), mo);
@@ -227,6 +240,8 @@ static void BM_PressureGradient(benchmark::State& state) {
 }
 
 static void BM_PressureGradientWithCollisionFlags(benchmark::State& state) {
+    // The pass of the plain step (cmps_i with the collision flags); argument 2: the precision
+    // (0 double, 1 single: solver.precision).
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
     std::vector<std::int32_t> flags(static_cast<std::size_t>(b.size()));
@@ -234,6 +249,7 @@ static void BM_PressureGradientWithCollisionFlags(benchmark::State& state) {
     ex.p_min_out = b.out_c.data();
     ex.near_flag = flags.data();
     ex.near = 0.81 * b.l0;
+    ex.precision = state.range(2) == 1 ? kernels::Precision::Single : kernels::Precision::Double;
     for (auto _ : state) {
         kernels::pressure_gradient(kernels::GradientForm::CmpsI, b.size(), b.x(), b.y(),
                                    b.store.data(RealField::P), b.out_c.data(), b.out_d.data(),
@@ -271,7 +287,8 @@ static void BM_ViscousLaplacian(benchmark::State& state) {
 }
 
 static void BM_ViscousLaplacianWithSpsGradient(benchmark::State& state) {
-    // the same pass with grad nu_t (SPS on, the default)
+    // the same pass with grad nu_t (SPS on, the default); argument 2: the precision (0 double,
+    // 1 single: solver.precision)
     Block& b = block(state);
     Threads t(static_cast<int>(state.range(1)));
     Real* kind_real = b.kinds_real();
@@ -282,6 +299,8 @@ static void BM_ViscousLaplacianWithSpsGradient(benchmark::State& state) {
         out.kind_real = kind_real;
         out.gx_nut = b.out_g.data();
         out.gy_nut = b.out_h.data();
+        out.precision =
+            state.range(2) == 1 ? kernels::Precision::Single : kernels::Precision::Double;
         kernels::velocity_derivatives(b.size(), b.x(), b.y(), b.store.data(RealField::U),
                                       b.store.data(RealField::V), b.kind(), b.cells.view(), b.w,
                                       b.lap_coef(), b.grad_coef(), out);
@@ -367,6 +386,7 @@ static void BM_Collision(benchmark::State& state) {
         ->UseRealTime()                                         \
         ->Unit(benchmark::kMicrosecond)
 WCMPS_KERNEL_BENCH(BM_NumberDensity);
+WCMPS_KERNEL_BENCH(BM_NumberDensitySingle);
 BENCHMARK_TEMPLATE(BM_SimplestPass, double)
     ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {1, 2}})
     ->UseRealTime()
@@ -376,7 +396,7 @@ BENCHMARK_TEMPLATE(BM_SimplestPass, float)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NumberDensityMoments)
-    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1}})
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1}, {0, 1}})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 WCMPS_KERNEL_BENCH(BM_RenormalisedGradient);
@@ -387,10 +407,16 @@ BENCHMARK(BM_PressureGradient)
     ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1, 2, 3, 4, 5}})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
-WCMPS_KERNEL_BENCH(BM_PressureGradientWithCollisionFlags);
+BENCHMARK(BM_PressureGradientWithCollisionFlags)
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 WCMPS_KERNEL_BENCH(BM_NeighbourMin);
 WCMPS_KERNEL_BENCH(BM_ViscousLaplacian);
-WCMPS_KERNEL_BENCH(BM_ViscousLaplacianWithSpsGradient);
+BENCHMARK(BM_ViscousLaplacianWithSpsGradient)
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 WCMPS_KERNEL_BENCH(BM_Divergence);
 WCMPS_KERNEL_BENCH(BM_SpsEddyViscosityAndAcceleration);
 WCMPS_KERNEL_BENCH(BM_EquationOfState);

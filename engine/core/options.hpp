@@ -17,4 +17,9 @@ enum class GradientForm {
     PndWeighted,  ///< P_ij = n_i p_j / n_j + n_j p_i / n_i
 };
 
+/// Arithmetic of the heavy neighbour passes (key solver.precision, method.md §1.9): Double, or
+/// Single (float pair arithmetic over 16 lanes, float copies of the inputs with positions
+/// relative to the centre of their bounding box; sums reduced to double per target).
+enum class Precision { Double, Single };
+
 }  // namespace wcmps::kernels

@@ -60,6 +60,7 @@ void velocity_derivatives(StepState& s, const Weight& w) {
         out.av_compressive_only = rm.av_compressive_only;
     }
     out.kind_real = st.data(RealField::KindR);
+    out.precision = s.cfg.precision;
     kernels::velocity_derivatives(n, x, y, st.data(RealField::U), st.data(RealField::V),
                                   st.data(IntField::Kind), cl, w, s.d.lap_coef, s.d.grad_coef, out);
 }
@@ -140,6 +141,7 @@ void pressure_gradient(StepState& s, const Weight& w) {
     kernels::GradientExtras ex;
     if (!kernels::needs_separate_pmin(mps.gradient)) ex.p_min_out = pmin;
     ex.p_over_n = st.data(RealField::PoN);  // scratch of the pnd-weighted form
+    ex.precision = s.cfg.precision;
     if (mps.collision) {
         // A pair collides below d_c; a wall face acts on a particle within d_c of the
         // wall-layer line, whose nearest wall particle is then within sqrt(d_c^2 + l0^2/4).

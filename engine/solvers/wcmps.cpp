@@ -74,12 +74,16 @@ void Wcmps::number_density(StepState& s) {
     Real* nd = st.data(RealField::N);
     const CellListView cl = s.cells.view();
     if (!(rm.pnd_continuity || rm.shifting > 0 || rm.corrected_gradient)) {
-        kernels::number_density(n, xs, ys, cl, w_, nd);
+        if (s.cfg.precision == kernels::Precision::Single)
+            kernels::number_density_single(n, xs, ys, cl, w_, nd);
+        else
+            kernels::number_density(n, xs, ys, cl, w_, nd);
         return;
     }
     kernels::DensityMoments mo{st.data(RealField::GnX), st.data(RealField::GnY),
                                st.data(RealField::Mxx), st.data(RealField::Mxy),
                                st.data(RealField::Myy), 1 / s.d.n0};
+    mo.precision = s.cfg.precision;
     if (rm.pnd_continuity) {
         mo.u = us;
         mo.v = vs;

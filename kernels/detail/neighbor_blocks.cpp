@@ -3,6 +3,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <limits>
+
 namespace wcmps::kernels::detail {
 
 // GCC 12's AVX-512 reduce intrinsics start from _mm512_undefined_pd (a false
@@ -103,6 +106,64 @@ CulledPass::CulledPass(const Real* x, const Real* y, Index n)
 
 StencilBlocks& CulledPass::blocks_of_this_thread() {
     return blocks_[static_cast<std::size_t>(omp_get_thread_num())];
+}
+
+namespace {
+void to_float(const Real* WCMPS_RESTRICT a, Index n, Real shift, float* WCMPS_RESTRICT f) {
+#pragma omp parallel for default(none) firstprivate(a, n, shift, f) schedule(static)
+    for (Index i = 0; i < n; ++i)
+        f[i] = static_cast<float>(a[i] - shift);
+}
+/// The buffers of the calling thread's FloatCopies objects, innermost last.
+std::vector<std::vector<float>>& float_pool() {
+    static thread_local std::vector<std::vector<float>> pool;
+    return pool;
+}
+std::size_t& float_pool_used() {
+    static thread_local std::size_t used = 0;
+    return used;
+}
+}  // namespace
+
+float* FloatCopies::take() {
+    auto& pool = float_pool();
+    std::size_t& used = float_pool_used();
+    if (used == pool.size()) pool.emplace_back();
+    std::vector<float>& b = pool[used++];
+    b.resize(static_cast<std::size_t>(n_));  // zero-fills only what it adds
+    return b.data();
+}
+
+FloatCopies::FloatCopies(const Real* x, const Real* y, Index n) : n_(n), first_(float_pool_used()) {
+    x_ = take();
+    y_ = take();
+    Real x0 = std::numeric_limits<Real>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+#pragma omp parallel for default(none) firstprivate(x, y, n) reduction(min       \
+                                                                       : x0, y0) \
+    reduction(max                                                                \
+              : x1, y1) schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        x0 = std::min(x0, x[i]);
+        x1 = std::max(x1, x[i]);
+        y0 = std::min(y0, y[i]);
+        y1 = std::max(y1, y[i]);
+    }
+    // min and max are exact, so the centre does not depend on the thread count. A NaN
+    // position is skipped by min/max and stays NaN in its copy.
+    const Real cx = n > 0 && x0 <= x1 ? Real(0.5) * (x0 + x1) : Real(0);
+    const Real cy = n > 0 && y0 <= y1 ? Real(0.5) * (y0 + y1) : Real(0);
+    to_float(x, n, cx, x_);
+    to_float(y, n, cy, y_);
+}
+
+FloatCopies::~FloatCopies() {
+    float_pool_used() = first_;
+}
+
+const float* FloatCopies::add(const Real* a, Real shift) {
+    float* f = take();
+    to_float(a, n_, shift, f);
+    return f;
 }
 
 }  // namespace wcmps::kernels::detail

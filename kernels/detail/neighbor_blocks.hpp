@@ -9,12 +9,14 @@
 
 #include "engine/core/cell_list_view.hpp"
 #include "engine/core/types.hpp"
+#include "kernels/detail/simd16.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #if defined(__AVX512F__)
@@ -121,11 +123,11 @@ class CulledPass {
 /// reach (every kernel's weight is 0 there): a skipped block added +0 or -0 to each lane,
 /// which leaves a sum unchanged, and the kept blocks keep their order. A NaN target keeps
 /// every block (the unordered compare), so its sums stay NaN.
-template <class Body>
-inline __attribute__((always_inline)) void for_each_candidate_culled(const CellListView& cells,
-                                                                     CulledPass& pass, Index i,
-                                                                     Real xi, Real yi, Real reach2,
-                                                                     Body&& body) {
+/// The whole blocks of particle i's stencil whose bounding box comes within sqrt(reach2) of
+/// (xi, yi), into the calling thread's StencilBlocks::kept (ascending); returns their count.
+/// The leftovers at the end of the arrays are StencilBlocks::tail_begin .. tail_end.
+inline __attribute__((always_inline)) int kept_blocks(const CellListView& cells, CulledPass& pass,
+                                                      Index i, Real xi, Real yi, Real reach2) {
     StencilBlocks& sb = pass.blocks_of_this_thread();
     const Index c = cells.cell_of[i];
     if (c != sb.cell) sb.load(cells, pass.boxes(), c);
@@ -172,6 +174,32 @@ inline __attribute__((always_inline)) void for_each_candidate_culled(const CellL
         cnt += !(dx * dx + dy * dy >= reach2) ? 1 : 0;
     }
 #endif
+    return cnt;
+}
+
+/// As for_each_candidate, but the body runs only for the blocks whose bounding box comes
+/// within sqrt(reach2) of (xi, yi): a block beyond cannot hold a neighbour within the reach.
+///
+/// Why: a 3 x 3 stencil of cells of 4.2 l0 holds about 186 candidates (23 blocks) per
+/// particle, of which 47 lie within re = 4 l0; 49 % of the blocks have no lane within re and
+/// their boxes put 39 % of them beyond (bench fixture, 10^5 particles). The test takes one
+/// vector pass per 8 blocks of the cell's packed stencil (4 loads, a distance, a compare and
+/// a compress of the block indices). That pays for a body of 20-40 vector operations
+/// (viscous, SPS, gradients, moments), not for the number density's 12: its plain loop stays
+/// faster (bench/README.md).
+///
+/// Results are bit-identical to for_each_candidate for bodies that add exactly 0 beyond the
+/// reach (every kernel's weight is 0 there): a skipped block added +0 or -0 to each lane,
+/// which leaves a sum unchanged, and the kept blocks keep their order. A NaN target keeps
+/// every block (the unordered compare), so its sums stay NaN.
+template <class Body>
+inline __attribute__((always_inline)) void for_each_candidate_culled(const CellListView& cells,
+                                                                     CulledPass& pass, Index i,
+                                                                     Real xi, Real yi, Real reach2,
+                                                                     Body&& body) {
+    const int cnt = kept_blocks(cells, pass, i, xi, yi, reach2);
+    const StencilBlocks& sb = pass.blocks_of_this_thread();
+    const Index* WCMPS_RESTRICT lst = sb.kept.data();
     for (int q = 0; q < cnt; ++q) {
         const Index j0 = lst[q];
 #pragma omp simd
@@ -183,5 +211,68 @@ inline __attribute__((always_inline)) void for_each_candidate_culled(const CellL
     for (Index j = sb.tail_begin; j < sb.tail_end; ++j)
         body(j, 0);
 }
+
+/// The single-precision form of for_each_candidate_culled: the kept blocks two at a time in
+/// one vector of 16 lanes (simd16.hpp). body(load, lanes) gets a loader, load(a) = the 16
+/// candidates' values of the float array a, and the mask of the lanes that hold a candidate:
+/// the body must weigh the others 0 (a lone last block fills lanes 0-7, a leftover candidate
+/// lane 0; the empty lanes read 0, a position that may lie within the reach).
+template <class Body>
+inline __attribute__((always_inline)) void for_each_block_pair_culled(const CellListView& cells,
+                                                                      CulledPass& pass, Index i,
+                                                                      Real xi, Real yi, Real reach2,
+                                                                      Body&& body) {
+    const int cnt = kept_blocks(cells, pass, i, xi, yi, reach2);
+    const StencilBlocks& sb = pass.blocks_of_this_thread();
+    const Index* WCMPS_RESTRICT lst = sb.kept.data();
+    int q = 0;
+    for (; q + 2 <= cnt; q += 2) {
+        const Index j0 = lst[q], j1 = lst[q + 1];
+        body(
+            [ j0, j1 ](const float* a)
+                __attribute__((always_inline)) { return simd::load_pair(a, j0, j1); },
+            simd::kAllLanes);
+    }
+    if (q < cnt) {
+        const Index j0 = lst[q];
+        body(
+            [j0](const float* a) __attribute__((always_inline)) { return simd::load_low(a, j0); },
+            simd::kLowLanes);
+    }
+    for (Index j = sb.tail_begin; j < sb.tail_end; ++j)
+        body(
+            [j](const float* a) __attribute__((always_inline)) { return simd::set1(a[j]); },
+            simd::kLane0);
+}
+
+/// Float copies of a single-precision pass's inputs, made by the kernel for that call.
+/// Positions are stored relative to the centre of their bounding box: the largest coordinate
+/// is then half the extent, and its rounding 2^-25 of the extent (0.1 um in the 3.2 m Zhou
+/// tank, 1e-5 of l0 = 0.01 m). Every difference r_j - r_i is formed from these, so no pair
+/// converts anything.
+///
+/// The memory (not the values: every element is written before it is read) comes from a pool
+/// of the calling thread that outlives the call: fresh buffers of 10^5 floats cost their page
+/// faults and zeroing on every pass, 20 % of the single-precision gradient.
+class FloatCopies {
+  public:
+    /// x, y relative to the centre of their bounding box.
+    FloatCopies(const Real* x, const Real* y, Index n);
+    ~FloatCopies();
+    FloatCopies(const FloatCopies&) = delete;
+    FloatCopies& operator=(const FloatCopies&) = delete;
+    const float* x() const { return x_; }
+    const float* y() const { return y_; }
+    /// A float copy of a - shift [n] (valid until this object goes). A shift near the values
+    /// keeps the digits of their differences (the continuity PND about n0).
+    const float* add(const Real* a, Real shift = 0);
+
+  private:
+    float* take();
+    Index n_;
+    std::size_t first_;  ///< the pool's buffers from here on are this object's
+    float* x_ = nullptr;
+    float* y_ = nullptr;
+};
 
 }  // namespace wcmps::kernels::detail

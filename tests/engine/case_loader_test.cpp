@@ -173,6 +173,20 @@ TEST(CaseLoader, QuietPresetFillsTheUnsetRemedyKeys) {
               std::string::npos);
 }
 
+// solver.precision: double by default, single for WC-MPS; the implicit solvers' passes have no
+// single-precision form, so asking for it with them is refused, naming both keys.
+TEST(CaseLoader, SinglePrecisionIsForWcmpsOnly) {
+    EXPECT_EQ(load(kMinimal, {}).precision, kernels::Precision::Double);
+    EXPECT_EQ(load(kMinimal, {"solver.precision=single"}).precision, kernels::Precision::Single);
+    for (const char* m : {"solver.method=mps", "solver.method=iisph"}) {
+        const std::string e = error_of(kMinimal, {"solver.precision=single", m});
+        EXPECT_NE(e.find("solver.precision"), std::string::npos) << e;
+        EXPECT_NE(e.find("wcmps"), std::string::npos) << e;
+    }
+    EXPECT_NE(error_of(kMinimal, {"solver.precision=half"}).find("solver.precision"),
+              std::string::npos);
+}
+
 // The options removed on 2026-12-18 (docs/notebook/2026-12-18-removed-options.md): a case or
 // a --set that asks for a removed value is refused, saying so and what to do; the value the
 // engine now always uses loads (old resolved cases and checkpoints list it) and is dropped.

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -156,6 +157,73 @@ TEST(NumberDensityMoments, KernelRateIsTheTimeDerivativeOfTheSummation) {
         EXPECT_NEAR(m2[k], sxy / n0, 1e-12) << "particle " << i;
         EXPECT_NEAR(m3[k], syy / n0, 1e-12) << "particle " << i;
     }
+}
+
+// The pass in single precision (solver.precision = "single") against the double one on the
+// same disordered cloud with walls, and the plain number density too. Float arithmetic rounds
+// by 2^-24 = 6e-8 per operation and the coordinates (the cloud spans 0.16 m) by 2^-25 x 0.16 m
+// = 5e-9 m, 5e-7 of l0, so sums of about 50 terms agree to a few 1e-7 of their scale. Measured
+// worst differences over the scale of each quantity (n0 for n; the largest |grad n|, M_xx and
+// |rate| for the others): 2.2e-7 (n), 3.1e-7 (grad n), 3.3e-7 (M), 1.6e-7 (rate), 2.4e-7 (the
+// plain number density). Bound 1e-6, 3x above: a lost factor of the coordinates' precision
+// fails.
+TEST(NumberDensityMoments, SinglePrecisionAgreesWithDoubleToItsRoundOff) {
+    const Real l0 = 0.01;
+    test::Lattice lat(16, 16, l0, 4.2 * l0, 0.3, 5);
+    lat.set_bottom_layers(-std::numeric_limits<Real>::infinity(), 4 * l0);
+    const std::int32_t* kind = lat.store.data(IntField::Kind);
+    const Index n = lat.size();
+    const auto sz = static_cast<std::size_t>(n);
+    std::vector<Real> u(sz), v(sz);
+    for (Index i = 0; i < n; ++i) {
+        const Real x = lat.x()[i], y = lat.y()[i];
+        const bool wall = kind[i] != kFluid;
+        u[static_cast<std::size_t>(i)] = wall ? 0 : std::sin(40 * x) + 3 * y;
+        v[static_cast<std::size_t>(i)] = wall ? 0 : std::cos(30 * y) - 2 * x * x;
+    }
+    const CubicWeight w(4 * l0);
+    const Real n0 = square_lattice_constants(w, l0).n0;
+    std::array<std::vector<Real>, 2> f[7];
+    for (int pr = 0; pr < 2; ++pr) {
+        for (auto& a : f)
+            a[pr].resize(sz);
+        DensityMoments mo{f[1][pr].data(), f[2][pr].data(), f[3][pr].data(),
+                          f[4][pr].data(), f[5][pr].data(), 1 / n0};
+        mo.u = u.data();
+        mo.v = v.data();
+        mo.rate = f[6][pr].data();
+        mo.precision = pr == 0 ? Precision::Double : Precision::Single;
+        number_density_moments(n, lat.x(), lat.y(), kind, lat.cells.view(), w, f[0][pr].data(), mo);
+    }
+    // Quantities 0 n, 1-2 grad n, 3-5 M, 6 the rate, with the scale of their family.
+    Real e[7] = {}, scale[7] = {};
+    for (Index i = 0; i < n; ++i) {
+        if (kind[i] != kFluid) continue;
+        const auto k = static_cast<std::size_t>(i);
+        for (int q = 0; q < 7; ++q) {
+            e[q] = std::max(e[q], std::abs(f[q][1][k] - f[q][0][k]));
+            scale[q] = std::max(scale[q], std::abs(f[q][0][k]));
+        }
+    }
+    const Real family[7] = {n0,
+                            std::max(scale[1], scale[2]),
+                            std::max(scale[1], scale[2]),
+                            scale[3],
+                            scale[3],
+                            scale[3],
+                            scale[6]};
+    for (int q = 0; q < 7; ++q) {
+        EXPECT_LT(e[q], 1e-6 * family[q]) << "quantity " << q;
+        EXPECT_GT(e[q], 0) << "quantity " << q << ": no round-off, not the float pass";
+    }
+    std::vector<Real> nd_s(sz), nd_d(sz);
+    number_density(n, lat.x(), lat.y(), lat.cells.view(), w, nd_d.data());
+    number_density_single(n, lat.x(), lat.y(), lat.cells.view(), w, nd_s.data());
+    Real en = 0;
+    for (std::size_t k = 0; k < sz; ++k)
+        en = std::max(en, std::abs(nd_s[k] - nd_d[k]));
+    EXPECT_LT(en, 1e-6 * n0);
+    EXPECT_GT(en, 0);
 }
 
 TEST(WallPnd, RateIsTheTimeDerivativeAndDiffusionKeepsTheHydrostaticField) {

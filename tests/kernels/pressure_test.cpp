@@ -82,9 +82,10 @@ struct GradSetup {
         gy.resize(p.size());
         neighbour_min(lat.size(), lat.x(), lat.y(), p.data(), lat.cells.view(), w.re, pmin.data());
     }
-    void run(GradientForm f) {
+    void run(GradientForm f, Precision pr = Precision::Double) {
         GradientExtras ex;
         ex.p_over_n = scratch.data();  // read by PndWeighted only
+        ex.precision = pr;
         pressure_gradient(f, lat.size(), lat.x(), lat.y(), p.data(), pmin.data(), nd.data(),
                           lat.store.data(IntField::Kind), lat.cells.view(), w, kDim / n0, gx.data(),
                           gy.data(), ex);
@@ -103,6 +104,33 @@ TEST(PressureGradient, ConsistentFormsAreExactForLinearFields) {
             EXPECT_NEAR(s.gx[static_cast<std::size_t>(i)], 300, 1e-6) << static_cast<int>(f);
             EXPECT_NEAR(s.gy[static_cast<std::size_t>(i)], -9810, 1e-6) << static_cast<int>(f);
         }
+    }
+}
+
+// The same in single precision (solver.precision = "single"), to the float round-off. The
+// lattice spans 0.3 m, so a coordinate relative to the centre of the box rounds by at most
+// 2^-25 x 0.3 m = 9e-9 m, 9e-7 of l0, and a pair term P_ij e_ij dx_ij carries about 1e-6 of
+// relative error. The symmetric, cmps_i and pnd sums add about 50 terms of up to
+// 2 p_max / l0 = 1.2e6 Pa/m (p_max = 5900 Pa) that cancel to the gradient: as a random walk,
+// sqrt(50) x 1.2 Pa/m x d/n0 = 3 Pa/m; plain and min subtract neighbouring pressures first
+// (|P_ij| <= 4 l0 x 9810 Pa/m, 1/15 of that). Measured worst errors: 0.22-0.24 Pa/m (symmetric,
+// pnd), 0.04 (cmps_i), 0.023 (min), 0.005 (plain); the double pass is exact to 1e-6. The
+// tolerances sit 4x above the measured, so that losing a factor of the coordinates' precision
+// (positions not centred, a conversion inside the pair loop) fails.
+TEST(PressureGradient, SinglePrecisionIsExactForLinearFieldsToItsRoundOff) {
+    GradSetup s([](Real x, Real y) { return 3000 - 9810 * y + 300 * x; });
+    for (const GradientForm f : {GradientForm::Plain, GradientForm::MinI, GradientForm::Symmetric,
+                                 GradientForm::CmpsI, GradientForm::PndWeighted}) {
+        s.run(f, Precision::Single);
+        const bool sum_form = f != GradientForm::Plain && f != GradientForm::MinI;
+        const Real tol = sum_form ? 1.0 : 0.1;  // Pa/m
+        Real worst = 0;
+        for (const Index i : s.lat.interior(8 * s.l0)) {
+            const auto k = static_cast<std::size_t>(i);
+            worst = std::max({worst, std::abs(s.gx[k] - 300), std::abs(s.gy[k] + 9810)});
+        }
+        EXPECT_LT(worst, tol) << static_cast<int>(f);
+        EXPECT_GT(worst, 0) << "single precision left no round-off: not the float pass";
     }
 }
 

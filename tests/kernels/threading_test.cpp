@@ -67,69 +67,80 @@ TEST(Threading, NumberDensity) {
     expect_bitwise_equal(a, b);
 }
 
-TEST(Threading, PressureGradientEveryForm) {
+TEST(Threading, PressureGradientEveryFormInBothPrecisions) {
     Scene s;
-    for (const GradientForm f :
-         {GradientForm::Plain, GradientForm::MinI, GradientForm::Symmetric, GradientForm::Cmps,
-          GradientForm::CmpsI, GradientForm::PndWeighted}) {
+    for (const Precision pr : {Precision::Double, Precision::Single})
+        for (const GradientForm f :
+             {GradientForm::Plain, GradientForm::MinI, GradientForm::Symmetric, GradientForm::Cmps,
+              GradientForm::CmpsI, GradientForm::PndWeighted}) {
+            auto [a, b] = both([&] {
+                std::vector<Real> gx(s.n()), gy(s.n()), scratch(s.n());
+                std::vector<std::int32_t> flag(s.n());
+                GradientExtras ex;
+                ex.p_over_n = scratch.data();
+                ex.precision = pr;
+                ex.near_flag = flag.data();
+                ex.near = 0.006;
+                pressure_gradient(f, s.lat.size(), s.lat.x(), s.lat.y(), s.p.data(), s.pmin.data(),
+                                  s.nd.data(), s.lat.store.data(IntField::Kind), s.lat.cells.view(),
+                                  s.w, 0.5, gx.data(), gy.data(), ex);
+                gx.insert(gx.end(), gy.begin(), gy.end());
+                gx.insert(gx.end(), flag.begin(), flag.end());
+                return gx;
+            });
+            expect_bitwise_equal(a, b);
+        }
+}
+
+TEST(Threading, VelocityDerivativesAndSpsInBothPrecisions) {
+    Scene s;
+    for (const Precision pr : {Precision::Double, Precision::Single}) {
         auto [a, b] = both([&] {
-            std::vector<Real> gx(s.n()), gy(s.n()), scratch(s.n());
-            GradientExtras ex;
-            ex.p_over_n = scratch.data();
-            pressure_gradient(f, s.lat.size(), s.lat.x(), s.lat.y(), s.p.data(), s.pmin.data(),
-                              s.nd.data(), s.lat.store.data(IntField::Kind), s.lat.cells.view(),
-                              s.w, 0.5, gx.data(), gy.data(), ex);
-            gx.insert(gx.end(), gy.begin(), gy.end());
-            return gx;
+            std::vector<Real> o(7 * s.n());
+            Real* q = o.data();
+            const std::size_t n = s.n();
+            VelocityDerivatives out{q, q + n, q + 2 * n, q + 3 * n, q + 4 * n};
+            std::vector<Real> kind_real(n);
+            kinds_as_real(s.lat.size(), s.lat.store.data(IntField::Kind), kind_real.data());
+            out.nut = s.p.data();
+            out.kind_real = kind_real.data();
+            out.gx_nut = q + 5 * n;
+            out.gy_nut = q + 6 * n;
+            out.precision = pr;
+            velocity_derivatives(s.lat.size(), s.lat.x(), s.lat.y(), s.u.data(), s.v.data(),
+                                 s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w, 3.0,
+                                 0.5, out);
+            std::vector<Real> nut(n), gx(n), gy(n);
+            sps_eddy_viscosity(s.lat.size(), s.lat.store.data(IntField::Kind), q + 2 * n, q + 3 * n,
+                               q + 4 * n, 0.15, 0.01, nut.data());
+            scalar_gradient(s.lat.size(), s.lat.x(), s.lat.y(), nut.data(),
+                            s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w, 0.5,
+                            gx.data(), gy.data());
+            o.insert(o.end(), nut.begin(), nut.end());
+            o.insert(o.end(), gx.begin(), gx.end());
+            return o;
         });
         expect_bitwise_equal(a, b);
     }
 }
 
-TEST(Threading, VelocityDerivativesAndSps) {
-    Scene s;
-    auto [a, b] = both([&] {
-        std::vector<Real> o(7 * s.n());
-        Real* q = o.data();
-        const std::size_t n = s.n();
-        VelocityDerivatives out{q, q + n, q + 2 * n, q + 3 * n, q + 4 * n};
-        std::vector<Real> kind_real(n);
-        kinds_as_real(s.lat.size(), s.lat.store.data(IntField::Kind), kind_real.data());
-        out.nut = s.p.data();
-        out.kind_real = kind_real.data();
-        out.gx_nut = q + 5 * n;
-        out.gy_nut = q + 6 * n;
-        velocity_derivatives(s.lat.size(), s.lat.x(), s.lat.y(), s.u.data(), s.v.data(),
-                             s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w, 3.0, 0.5,
-                             out);
-        std::vector<Real> nut(n), gx(n), gy(n);
-        sps_eddy_viscosity(s.lat.size(), s.lat.store.data(IntField::Kind), q + 2 * n, q + 3 * n,
-                           q + 4 * n, 0.15, 0.01, nut.data());
-        scalar_gradient(s.lat.size(), s.lat.x(), s.lat.y(), nut.data(),
-                        s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w, 0.5, gx.data(),
-                        gy.data());
-        o.insert(o.end(), nut.begin(), nut.end());
-        o.insert(o.end(), gx.begin(), gx.end());
-        return o;
-    });
-    expect_bitwise_equal(a, b);
-}
-
 // The heavy passes take each thread's targets from the cell list's cost-balanced shares
 // (CellListView::share_begin) when the team size matches: any split must give the same bits.
-TEST(Threading, HeavyPassesGiveTheSameBitsForAnySplitOfTheTargets) {
+TEST(Threading, HeavyPassesGiveTheSameBitsForAnySplitOfTheTargetsInBothPrecisions) {
     Scene s;
     const Index n = s.lat.size();
     std::vector<Real> kind_real(s.n());
     kinds_as_real(n, s.lat.store.data(IntField::Kind), kind_real.data());
+    Precision pr = Precision::Double;
     const auto run = [&](const CellListView& view) {
-        std::vector<Real> o(16 * s.n());
+        std::vector<Real> o(17 * s.n());
         Real* q = o.data();
         const std::size_t m = s.n();
         DensityMoments mo{q, q + m, q + 2 * m, q + 3 * m, q + 4 * m, 1 / 6.0};
         mo.u = s.u.data();
         mo.v = s.v.data();
         mo.rate = q + 5 * m;
+        mo.precision = pr;
         number_density_moments(n, s.lat.x(), s.lat.y(), s.lat.store.data(IntField::Kind), view, s.w,
                                q + 6 * m, mo);
         VelocityDerivatives vd{q + 7 * m, q + 8 * m, q + 9 * m, q + 10 * m, q + 11 * m};
@@ -137,29 +148,38 @@ TEST(Threading, HeavyPassesGiveTheSameBitsForAnySplitOfTheTargets) {
         vd.kind_real = kind_real.data();
         vd.gx_nut = q + 12 * m;
         vd.gy_nut = q + 13 * m;
+        vd.precision = pr;
         velocity_derivatives(n, s.lat.x(), s.lat.y(), s.u.data(), s.v.data(),
                              s.lat.store.data(IntField::Kind), view, s.w, 3.0, 0.5, vd);
         GradientExtras ex;
         std::vector<Real> scratch(m);
         ex.p_over_n = scratch.data();
+        ex.precision = pr;
         pressure_gradient(GradientForm::Symmetric, n, s.lat.x(), s.lat.y(), s.p.data(),
                           s.pmin.data(), s.nd.data(), s.lat.store.data(IntField::Kind), view, s.w,
                           0.5, q + 14 * m, q + 15 * m, ex);
+        if (pr == Precision::Single)
+            number_density_single(n, s.lat.x(), s.lat.y(), view, s.w, q + 16 * m);
+        else
+            number_density(n, s.lat.x(), s.lat.y(), view, s.w, q + 16 * m);
         return o;
     };
     const int nt = omp_get_max_threads();
-    omp_set_num_threads(1);
-    const std::vector<Real> serial = run(s.lat.cells.view());
-    omp_set_num_threads(2);
-    // Even (no shares), lopsided, and one thread with nothing to do.
-    for (const Index cut : {Index(-1), Index(8), n / 8 * 8 - 8, Index(0)}) {
-        CellListView view = s.lat.cells.view();
-        const Index split[3] = {0, cut, n};
-        if (cut >= 0) {
-            view.share_begin = split;
-            view.shares = 2;
+    for (const Precision p : {Precision::Double, Precision::Single}) {
+        pr = p;
+        omp_set_num_threads(1);
+        const std::vector<Real> serial = run(s.lat.cells.view());
+        omp_set_num_threads(2);
+        // Even (no shares), lopsided, and one thread with nothing to do.
+        for (const Index cut : {Index(-1), Index(8), n / 8 * 8 - 8, Index(0)}) {
+            CellListView view = s.lat.cells.view();
+            const Index split[3] = {0, cut, n};
+            if (cut >= 0) {
+                view.share_begin = split;
+                view.shares = 2;
+            }
+            expect_bitwise_equal(serial, run(view));
         }
-        expect_bitwise_equal(serial, run(view));
     }
     omp_set_num_threads(nt);
 }

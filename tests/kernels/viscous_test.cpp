@@ -76,12 +76,14 @@ TEST(Divergence, LinearVelocityFieldIsExact) {
         EXPECT_NEAR(div[static_cast<std::size_t>(i)], 6.0, 1e-10);
 }
 
-TEST(VelocityDerivatives, GradientAndLaplacianOfAKnownField) {
+namespace {
+/// The worst errors of velocity_derivatives on u = x^2 + 2 y, v = 3 x - y^2 (grad u = (2x, 2),
+/// grad v = (3, -2y), lap u = 2, lap v = -2) and the scalar nu = 3 x + y (grad = (3, 1)) over
+/// a lattice interior: {Laplacians, velocity gradients, grad nu}.
+std::array<Real, 3> known_field_errors(Precision pr) {
     Field2D s;
-    // u = x^2 + 2 y, v = 3 x - y^2: grad u = (2x, 2), grad v = (3, -2y), lap u = 2, lap v = -2.
     auto u = s.lat.sample([](Real x, Real y) { return x * x + 2 * y; });
     auto v = s.lat.sample([](Real x, Real y) { return 3 * x - y * y; });
-    // nu = 3 x + y as the scalar of the optional gradient: grad = (3, 1).
     const auto nu = s.lat.sample([](Real x, Real y) { return 3 * x + y; });
     std::vector<Real> lu(s.n()), lv(s.n()), a(s.n()), b(s.n()), d(s.n()), gx(s.n()), gy(s.n());
     VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
@@ -91,19 +93,43 @@ TEST(VelocityDerivatives, GradientAndLaplacianOfAKnownField) {
     out.kind_real = kind_real.data();
     out.gx_nut = gx.data();
     out.gy_nut = gy.data();
+    out.precision = pr;
     velocity_derivatives(s.lat.size(), s.lat.x(), s.lat.y(), u.data(), v.data(),
                          s.lat.store.data(IntField::Kind), s.lat.cells.view(), s.w, s.lap_coef(),
                          s.grad_coef(), out);
+    std::array<Real, 3> e{};
     for (const Index i : s.lat.interior(4 * s.l0)) {
         const auto k = static_cast<std::size_t>(i);
-        EXPECT_NEAR(lu[k], 2.0, 1e-8);
-        EXPECT_NEAR(lv[k], -2.0, 1e-8);
-        EXPECT_NEAR(a[k], 2 * s.lat.x()[i], 1e-10);  // odd terms cancel: exact for quadratics
-        EXPECT_NEAR(b[k], 2.0 + 3.0, 1e-10);         // du/dy + dv/dx
-        EXPECT_NEAR(d[k], -2 * s.lat.y()[i], 1e-10);
-        EXPECT_NEAR(gx[k], 3.0, 1e-10);
-        EXPECT_NEAR(gy[k], 1.0, 1e-10);
+        e[0] = std::max({e[0], std::abs(lu[k] - 2.0), std::abs(lv[k] + 2.0)});
+        // odd terms cancel: exact for quadratics
+        e[1] = std::max({e[1], std::abs(a[k] - 2 * s.lat.x()[i]), std::abs(b[k] - 5.0),
+                         std::abs(d[k] + 2 * s.lat.y()[i])});  // b: du/dy + dv/dx
+        e[2] = std::max({e[2], std::abs(gx[k] - 3.0), std::abs(gy[k] - 1.0)});
     }
+    return e;
+}
+}  // namespace
+
+TEST(VelocityDerivatives, GradientAndLaplacianOfAKnownField) {
+    const auto e = known_field_errors(Precision::Double);
+    EXPECT_LT(e[0], 1e-8);
+    EXPECT_LT(e[1], 1e-10);
+    EXPECT_LT(e[2], 1e-10);
+}
+
+// The same in single precision (solver.precision = "single"), to the float round-off: u and v
+// (|u| <= 0.7 here) round by 2^-24 of themselves, and the Laplacian's coefficient
+// 2d/(lambda n0) ~ 1/l0^2 amplifies that to about 1e-3 (the gradients' d/n0 / l0 ~ 1/l0 to
+// about 1e-5). Measured worst errors: Laplacians 7.0e-4, velocity gradients 3.4e-6, grad nu
+// 2.9e-6 (double: 1e-8 and 1e-10). The bounds sit 4x above, so that losing a factor of the
+// inputs' precision fails. In a run nu lap u carries nu = 1e-6 m^2/s (nu_t ~ 1e-5): the
+// Laplacian's round-off is 1e-8 m/s^2 there.
+TEST(VelocityDerivatives, SinglePrecisionKnownFieldToItsRoundOff) {
+    const auto e = known_field_errors(Precision::Single);
+    EXPECT_LT(e[0], 3e-3);
+    EXPECT_LT(e[1], 1.5e-5);
+    EXPECT_LT(e[2], 1.2e-5);
+    EXPECT_GT(e[0] + e[1] + e[2], 0) << "no round-off: not the float pass";
 }
 
 TEST(VelocityDerivatives, DiffusionOverWallNeighboursConservesTheContinuityPnd) {
@@ -131,28 +157,34 @@ TEST(VelocityDerivatives, DiffusionOverWallNeighboursConservesTheContinuityPnd) 
     wall_pnd_rate_and_diffusion(n, lat.x(), lat.y(), u.data(), v.data(), kind_real.data(),
                                 nc.data(), lat.cells.view(), w, hc, nullptr, nullptr, rate.data(),
                                 wd.data());
-    for (const bool walls : {true, false}) {
-        VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
-        out.nc = nc.data();
-        out.diffusion = fd.data();
-        out.hydro_coef = hc;
-        out.diffusion_walls = walls;
-        out.kind_real = kind_real.data();
-        velocity_derivatives(n, lat.x(), lat.y(), u.data(), v.data(), kind, lat.cells.view(), w,
-                             1.0, 1.0, out);
-        Real total = 0, scale = 0;
-        for (Index i = 0; i < n; ++i) {
-            const auto k = static_cast<std::size_t>(i);
-            const Real e = kind[i] == kFluid ? fd[k] : (kind[i] == kWall ? wd[k] : 0);
-            total += e;
-            scale += std::abs(e);
+    for (const Precision pr : {Precision::Double, Precision::Single})
+        for (const bool walls : {true, false}) {
+            VelocityDerivatives out{lu.data(), lv.data(), a.data(), b.data(), d.data()};
+            out.precision = pr;
+            out.nc = nc.data();
+            out.diffusion = fd.data();
+            out.hydro_coef = hc;
+            out.diffusion_walls = walls;
+            out.kind_real = kind_real.data();
+            velocity_derivatives(n, lat.x(), lat.y(), u.data(), v.data(), kind, lat.cells.view(), w,
+                                 1.0, 1.0, out);
+            Real total = 0, scale = 0;
+            for (Index i = 0; i < n; ++i) {
+                const auto k = static_cast<std::size_t>(i);
+                const Real e = kind[i] == kFluid ? fd[k] : (kind[i] == kWall ? wd[k] : 0);
+                total += e;
+                scale += std::abs(e);
+            }
+            ASSERT_GT(scale, 1.0);
+            // In single precision the fluid's sum is float and the walls' double: each pair term
+            // rounds by 2^-24 of itself, so the total is within 2^-23 of the scale (measured
+            // 2.0e-9 of it; double 5e-18).
+            const Real tol = pr == Precision::Double ? 1e-12 : 1.2e-7;
+            if (walls)
+                EXPECT_NEAR(total, 0, tol * scale);
+            else
+                EXPECT_GT(std::abs(total), 1e-3 * scale);
         }
-        ASSERT_GT(scale, 1.0);
-        if (walls)
-            EXPECT_NEAR(total, 0, 1e-12 * scale);
-        else
-            EXPECT_GT(std::abs(total), 1e-3 * scale);
-    }
 }
 
 TEST(VelocityDerivatives, DiffusionTakesTheCheckerboardByTheLatticeWorstMode) {
