@@ -38,7 +38,7 @@ void number_density(Index n, const Real* x, const Real* y, const CellListView& c
 void number_density_single(Index n, const Real* x, const Real* y, const CellListView& cells,
                            const CubicWeight& w, Real* n_out) {
     namespace s = detail::simd;
-    detail::FloatCopies fc(x, y, n);
+    const detail::FloatCopies fc(x, y, n);
     const float* WCMPS_RESTRICT fx = fc.x();
     const float* WCMPS_RESTRICT fy = fc.y();
     const auto re2 = static_cast<float>(w.re2), inv_re = static_cast<float>(w.inv_re);
@@ -169,7 +169,9 @@ inline __attribute__((always_inline)) MomentsSingleSums moments_single_target(
             sxy = s::fma(sx, dy, sxy);
             if constexpr (kRate) rate = s::fma(g, s::fma(dx, load(fu), s::mul(dy, load(fv))), rate);
         });
-    return {s::sum(nn), s::sum(gx), s::sum(gy), s::sum(sxx), s::sum(sxy), s::sum(rate)};
+    float o[8];
+    s::sums8({nn, gx, gy, sxx, sxy, rate, z, z}, o);
+    return {o[0], o[1], o[2], o[3], o[4], o[5]};
 }
 
 /// moments_impl in single precision for the fluid targets (DensityMoments::precision), from
@@ -179,11 +181,11 @@ void moments_single(Index n, const Real* x, const Real* y, const std::int32_t* W
                     const CellListView& cells, const CubicWeight& w, Real* WCMPS_RESTRICT n_out,
                     const DensityMoments& out) {
     constexpr bool kRate = kExtra == MomentsExtra::Rate;
-    detail::FloatCopies fc(x, y, n);
+    const detail::FloatCopies fc(x, y, n, {{kRate ? out.u : nullptr}, {kRate ? out.v : nullptr}});
     const float* fx = fc.x();
     const float* fy = fc.y();
-    const float* fu = kRate ? fc.add(out.u) : nullptr;
-    const float* fv = kRate ? fc.add(out.v) : nullptr;
+    const float* fu = fc.field(0);
+    const float* fv = fc.field(1);
     detail::CulledPass pass(x, y, n);
     detail::CulledPass* bbp = &pass;
 #pragma omp parallel default(none) \

@@ -68,7 +68,9 @@ inline __attribute__((always_inline)) GradientSingleSums gradient_single_target(
             if constexpr (kFlag)
                 close = static_cast<v::M>(close | v::lt(v::gt(lanes, r2, vzero), r2, vnear2));
         });
-    return {v::sum(sx), v::sum(sy), v::sum(tx), v::sum(ty), v::min_of(mn), close != 0};
+    float o[8];
+    v::sums8({sx, sy, tx, ty, vzero, vzero, vzero, vzero}, o);
+    return {o[0], o[1], o[2], o[3], v::min_of(mn), close != 0};
 }
 
 /// gradient_impl in single precision (GradientExtras::precision): the same sums over the same
@@ -86,14 +88,16 @@ void gradient_single(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RE
     Real* WCMPS_RESTRICT h_out = ex.p_min_out;
     std::int32_t* WCMPS_RESTRICT near_flag = ex.near_flag;
     if constexpr (F == GradientForm::PndWeighted) pressure_over_density(n, p, nd, ex.p_over_n);
-    FloatCopies fc(x, y, n);
     constexpr bool kCmps = F == GradientForm::Cmps, kPnd = F == GradientForm::PndWeighted;
+    const FloatCopies fc(
+        x, y, n,
+        {{p}, {kCmps ? h_in : nullptr}, {kPnd ? ex.p_over_n : nullptr}, {kPnd ? nd : nullptr}});
     const GradientSingleInputs in{fc.x(),
                                   fc.y(),
-                                  fc.add(p),
-                                  kCmps ? fc.add(h_in) : nullptr,
-                                  kPnd ? fc.add(ex.p_over_n) : nullptr,
-                                  kPnd ? fc.add(nd) : nullptr,
+                                  fc.field(0),
+                                  fc.field(1),
+                                  fc.field(2),
+                                  fc.field(3),
                                   static_cast<float>(w.re2),
                                   static_cast<float>(w.inv_re),
                                   static_cast<float>(w.tiny_r2()),  // 1e-30 re^2: a normal float

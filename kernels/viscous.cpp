@@ -194,8 +194,14 @@ inline __attribute__((always_inline)) ViscousSingleSums viscous_single_target(
                 }
             }
         });
-    return {s::sum(lu), s::sum(lv), s::sum(gxx), s::sum(gsh), s::sum(gyy),
-            s::sum(nx), s::sum(ny), s::sum(df),  s::sum(ax),  s::sum(ay)};
+    ViscousSingleSums r;
+    float out8[8];
+    s::sums8({lu, lv, gxx, gsh, gyy, nx, ny, df}, out8);
+    r.lu = out8[0], r.lv = out8[1], r.gxx = out8[2], r.gsh = out8[3], r.gyy = out8[4];
+    r.nx = out8[5], r.ny = out8[6], r.df = out8[7];
+    r.ax = kWithAv ? s::sum(ax) : 0.0f;
+    r.ay = kWithAv ? s::sum(ay) : 0.0f;
+    return r;
 }
 
 /// velocity_derivatives_impl in single precision (VelocityDerivatives::precision): the same sums
@@ -207,24 +213,25 @@ void velocity_derivatives_single(Index n, const Real* x, const Real* y, const Re
                                  const CellListView& cells, const CubicWeight& w, Real lap_coef,
                                  Real grad_coef, const VelocityDerivatives& out) {
     constexpr bool kWithDiff = kDiff > 0;
-    detail::FloatCopies fc(x, y, n);
-    Real nc_ref = 0;
-    if constexpr (kWithDiff) {
-        const Real* nc = out.nc;
-#pragma omp parallel for default(none) firstprivate(n, nc) reduction(max : nc_ref) schedule(static)
-        for (Index i = 0; i < n; ++i)
-            nc_ref = std::max(nc_ref, nc[i]);  // exact: no dependence on the thread count
-    }
     const bool reads_kind = kWithNut || kWithDiff || kWithAv;
+    const detail::FloatCopies fc(
+        x, y, n,
+        {{u},
+         {v},
+         {reads_kind ? out.kind_real : nullptr},
+         {kWithNut ? out.nut : nullptr},
+         {kWithDiff ? out.nc : nullptr, true},  // relative to its largest value
+         {kDiff == 2 ? out.diffusion_gx : nullptr},
+         {kDiff == 2 ? out.diffusion_gy : nullptr}});
     const ViscousSingleInputs in{fc.x(),
                                  fc.y(),
-                                 fc.add(u),
-                                 fc.add(v),
-                                 reads_kind ? fc.add(out.kind_real) : nullptr,
-                                 kWithNut ? fc.add(out.nut) : nullptr,
-                                 kWithDiff ? fc.add(out.nc, nc_ref) : nullptr,
-                                 kDiff == 2 ? fc.add(out.diffusion_gx) : nullptr,
-                                 kDiff == 2 ? fc.add(out.diffusion_gy) : nullptr,
+                                 fc.field(0),
+                                 fc.field(1),
+                                 fc.field(2),
+                                 fc.field(3),
+                                 fc.field(4),
+                                 fc.field(5),
+                                 fc.field(6),
                                  static_cast<float>(w.re2),
                                  static_cast<float>(w.inv_re),
                                  static_cast<float>(w.tiny_r2()),

@@ -93,12 +93,15 @@ def headline(path, n, threads, md_path):
     if ref is None:
         sys.exit(f"bench_report: no BM_NumberDensity/{n}/{threads} in {path}")
     t_ref = secs(ref)
+    ref_single = find("NumberDensitySingle")
     out = [f"At N = {n:,} particles, {threads} threads ({ctx.get('date', '')}; "
            f"{ctx.get('num_cpus', '?')} CPUs). `x ND` is the time over that of the number "
            "density (the engine's simplest pass, double precision) in the same run; pairs "
-           "vs ND is the pair rate over its pair rate.", "",
-           "| benchmark | time [ms] | M particle(-step)s/s | G pairs/s | x ND | pairs vs ND |",
-           "|---|---|---|---|---|---|"]
+           "vs ND is the pair rate over its pair rate; `x ND of its precision` divides a "
+           "single-precision row by the single-precision number density instead.", "",
+           "| benchmark | time [ms] | M particle(-step)s/s | G pairs/s | x ND | pairs vs ND | "
+           "x ND of its precision |",
+           "|---|---|---|---|---|---|---|"]
     order = [("WholeStep", "/0", "whole WC-MPS step, plain"),
              ("WholeStep", "/1", "whole WC-MPS step, plain, single"),
              ("WholeStepQuiet", "/0", "whole WC-MPS step, quiet preset"),
@@ -123,7 +126,7 @@ def headline(path, n, threads, md_path):
     for prefix, extra, label in order:
         b = find(prefix, extra)
         if b is None:
-            out.append(f"| {label} | not in this run | | | | |")
+            out.append(f"| {label} | not in this run | | | | | |")
             continue
         t = secs(b)
         pps = b.get("particles_per_s", n / t) / 1e6
@@ -132,7 +135,11 @@ def headline(path, n, threads, md_path):
         # A pass over some targets only is compared with the simplest pass over the same ones.
         rb = find(REFERENCES[prefix]) if prefix in REFERENCES else ref
         vs = f"{pairs / rb['pairs_per_s']:.2f}" if pairs and rb and rb.get("pairs_per_s") else ""
-        out.append(f"| {label} | {t * 1e3:.2f} | {pps:.2f} | {pr} | {t / t_ref:.2f} | {vs} |")
+        single = ", single" in label
+        same = ref_single if single else ref
+        own = f"{t / secs(same):.2f}" if same is not None and prefix not in REFERENCES else ""
+        out.append(f"| {label} | {t * 1e3:.2f} | {pps:.2f} | {pr} | {t / t_ref:.2f} | {vs} | "
+                   f"{own} |")
     text = "\n".join(out) + "\n"
     print(text, end="")
     if md_path:

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 namespace wcmps::kernels::detail {
 
@@ -109,11 +110,6 @@ StencilBlocks& CulledPass::blocks_of_this_thread() {
 }
 
 namespace {
-void to_float(const Real* WCMPS_RESTRICT a, Index n, Real shift, float* WCMPS_RESTRICT f) {
-#pragma omp parallel for default(none) firstprivate(a, n, shift, f) schedule(static)
-    for (Index i = 0; i < n; ++i)
-        f[i] = static_cast<float>(a[i] - shift);
-}
 /// The buffers of the calling thread's FloatCopies objects, innermost last.
 std::vector<std::vector<float>>& float_pool() {
     static thread_local std::vector<std::vector<float>> pool;
@@ -134,36 +130,65 @@ float* FloatCopies::take() {
     return b.data();
 }
 
-FloatCopies::FloatCopies(const Real* x, const Real* y, Index n) : n_(n), first_(float_pool_used()) {
+FloatCopies::FloatCopies(const Real* x, const Real* y, Index n, std::initializer_list<Source> more)
+    : n_(n), first_(float_pool_used()) {
+    if (more.size() > static_cast<std::size_t>(kMaxFields))
+        throw std::invalid_argument("FloatCopies: more than kMaxFields fields");
     x_ = take();
     y_ = take();
-    Real x0 = std::numeric_limits<Real>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-#pragma omp parallel for default(none) firstprivate(x, y, n) reduction(min       \
-                                                                       : x0, y0) \
-    reduction(max                                                                \
-              : x1, y1) schedule(static)
-    for (Index i = 0; i < n; ++i) {
-        x0 = std::min(x0, x[i]);
-        x1 = std::max(x1, x[i]);
-        y0 = std::min(y0, y[i]);
-        y1 = std::max(y1, y[i]);
+    const Real* src[kMaxFields] = {};
+    bool by_max[kMaxFields] = {};
+    int nf = 0;
+    for (const Source& m : more) {
+        src[nf] = m.a;
+        by_max[nf] = m.a != nullptr && m.shift_by_max;
+        if (m.a) fields_[nf] = take();
+        ++nf;
     }
-    // min and max are exact, so the centre does not depend on the thread count. A NaN
-    // position is skipped by min/max and stays NaN in its copy.
-    const Real cx = n > 0 && x0 <= x1 ? Real(0.5) * (x0 + x1) : Real(0);
-    const Real cy = n > 0 && y0 <= y1 ? Real(0.5) * (y0 + y1) : Real(0);
-    to_float(x, n, cx, x_);
-    to_float(y, n, cy, y_);
+    Real x0 = std::numeric_limits<Real>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+    Real mx[kMaxFields];
+    for (Real& m : mx)
+        m = -std::numeric_limits<Real>::infinity();
+    float* fx = x_;
+    float* fy = y_;
+    float* const* dst = fields_;
+#pragma omp parallel default(none) shared(x0, x1, y0, y1, mx) \
+    firstprivate(x, y, n, nf, src, by_max, fx, fy, dst)
+    {
+#pragma omp for reduction(min : x0, y0) reduction(max : x1, y1, mx[:kMaxFields]) schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            x0 = std::min(x0, x[i]);
+            x1 = std::max(x1, x[i]);
+            y0 = std::min(y0, y[i]);
+            y1 = std::max(y1, y[i]);
+            for (int k = 0; k < nf; ++k)
+                if (by_max[k]) mx[k] = std::max(mx[k], src[k][i]);
+        }
+        // The implicit barrier of the loop above has combined the reductions. min and max are
+        // exact, so the centre does not depend on the thread count; a NaN position is skipped
+        // by them and stays NaN in its copy.
+        const Real cx = n > 0 && x0 <= x1 ? Real(0.5) * (x0 + x1) : Real(0);
+        const Real cy = n > 0 && y0 <= y1 ? Real(0.5) * (y0 + y1) : Real(0);
+#pragma omp for schedule(static) nowait
+        for (Index i = 0; i < n; ++i) {
+            fx[i] = static_cast<float>(x[i] - cx);
+            fy[i] = static_cast<float>(y[i] - cy);
+        }
+        for (int k = 0; k < nf; ++k) {
+            if (!src[k]) continue;
+            const Real* WCMPS_RESTRICT a = src[k];
+            float* WCMPS_RESTRICT f = dst[k];
+            const Real shift =
+                by_max[k] && mx[k] > -std::numeric_limits<Real>::infinity() ? mx[k] : Real(0);
+#pragma omp for schedule(static) nowait
+            for (Index i = 0; i < n; ++i)
+                f[i] = static_cast<float>(a[i] - shift);
+        }
+    }
 }
 
 FloatCopies::~FloatCopies() {
     float_pool_used() = first_;
-}
-
-const float* FloatCopies::add(const Real* a, Real shift) {
-    float* f = take();
-    to_float(a, n_, shift, f);
-    return f;
 }
 
 }  // namespace wcmps::kernels::detail

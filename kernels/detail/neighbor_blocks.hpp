@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -256,16 +257,26 @@ inline __attribute__((always_inline)) void for_each_block_pair_culled(const Cell
 /// faults and zeroing on every pass, 20 % of the single-precision gradient.
 class FloatCopies {
   public:
-    /// x, y relative to the centre of their bounding box.
-    FloatCopies(const Real* x, const Real* y, Index n);
+    /// One more field to copy: a[n], or nothing (a null). shift_by_max: store a - max(a), so that
+    /// values near the largest (the continuity PND about n0) keep the digits of their
+    /// differences.
+    struct Source {
+        const Real* a = nullptr;
+        bool shift_by_max = false;
+    };
+    static constexpr int kMaxFields = 8;
+    /// x, y relative to the centre of their bounding box, and the fields `more` (at most
+    /// kMaxFields), in one parallel region: a pass over a few thousand particles pays for each
+    /// region it opens (the Martin & Moyce case at 4,912 particles ran slower in single with one
+    /// region per copy).
+    FloatCopies(const Real* x, const Real* y, Index n, std::initializer_list<Source> more = {});
     ~FloatCopies();
     FloatCopies(const FloatCopies&) = delete;
     FloatCopies& operator=(const FloatCopies&) = delete;
     const float* x() const { return x_; }
     const float* y() const { return y_; }
-    /// A float copy of a - shift [n] (valid until this object goes). A shift near the values
-    /// keeps the digits of their differences (the continuity PND about n0).
-    const float* add(const Real* a, Real shift = 0);
+    /// The copy of more[k] (null where its source was null).
+    const float* field(int k) const { return fields_[k]; }
 
   private:
     float* take();
@@ -273,6 +284,7 @@ class FloatCopies {
     std::size_t first_;  ///< the pool's buffers from here on are this object's
     float* x_ = nullptr;
     float* y_ = nullptr;
+    float* fields_[kMaxFields] = {};
 };
 
 }  // namespace wcmps::kernels::detail

@@ -229,6 +229,43 @@ inline float sum(F a) {
     const __m128 s2 = _mm_add_ps(s4, _mm_movehl_ps(s4, s4));
     return _mm_cvtss_f32(_mm_add_ss(s2, _mm_shuffle_ps(s2, s2, 1)));
 }
+/// The sums of eight vectors at once, each in the order of sum() (so bit-identical to eight
+/// calls of it): 128-bit chunks first across the vectors (two shuffles and an add per pair),
+/// then within the chunks. About 25 operations against 8 x 9.
+inline void sums8(const F (&v)[8], float* out) {
+    // The maskz forms with every lane: GCC 12's unmasked shuffles start from an undefined vector.
+    const auto kAll16 = static_cast<M>(0xFFFF);
+    F s[4], t[2];
+    for (int k = 0; k < 4; ++k) {
+        // [a0 a1 b0 b1] + [a2 a3 b2 b3]: chunks 0 + 2 and 1 + 3 of a and of b
+        const F lo =
+            _mm512_maskz_shuffle_f32x4(kAll16, v[2 * k], v[2 * k + 1], _MM_SHUFFLE(1, 0, 1, 0));
+        const F hi =
+            _mm512_maskz_shuffle_f32x4(kAll16, v[2 * k], v[2 * k + 1], _MM_SHUFFLE(3, 2, 3, 2));
+        s[k] = _mm512_add_ps(lo, hi);
+    }
+    for (int k = 0; k < 2; ++k) {
+        // chunk c of t[k]: (chunk 0 + 2) + (chunk 1 + 3) of vector 4k + c
+        const F lo =
+            _mm512_maskz_shuffle_f32x4(kAll16, s[2 * k], s[2 * k + 1], _MM_SHUFFLE(2, 0, 2, 0));
+        const F hi =
+            _mm512_maskz_shuffle_f32x4(kAll16, s[2 * k], s[2 * k + 1], _MM_SHUFFLE(3, 1, 3, 1));
+        t[k] = _mm512_add_ps(lo, hi);
+    }
+    // Within each chunk [q0 q1 q2 q3] of t[0] (vectors 0-3) and t[1] (4-7): (q0 + q2) + (q1 + q3).
+    const F x = _mm512_maskz_shuffle_ps(kAll16, t[0], t[1],
+                                        _MM_SHUFFLE(1, 0, 1, 0));  // t0_0 t0_1 t1_0 t1_1
+    const F y = _mm512_maskz_shuffle_ps(kAll16, t[0], t[1],
+                                        _MM_SHUFFLE(3, 2, 3, 2));  // t0_2 t0_3 t1_2 t1_3
+    const F z = _mm512_add_ps(x, y);
+    const F r = _mm512_add_ps(z, _mm512_maskz_shuffle_ps(kAll16, z, z, _MM_SHUFFLE(2, 3, 0, 1)));
+    float lanes[kWidth];
+    _mm512_storeu_ps(lanes, r);
+    for (int c = 0; c < 4; ++c) {
+        out[c] = lanes[4 * c];
+        out[c + 4] = lanes[4 * c + 2];
+    }
+}
 /// The least lane (exact: no order to fix).
 inline float min_of(F a) {
     const __m128 s4 = detail16::halves(a, true);
@@ -243,6 +280,10 @@ inline float sum(F a) {
         for (int l = 0; l < w; ++l)
             t[l] += t[l + w];
     return t[0];
+}
+inline void sums8(const F (&v)[8], float* out) {
+    for (int k = 0; k < 8; ++k)
+        out[k] = sum(v[k]);
 }
 inline float min_of(F a) {
     float t[kWidth];
