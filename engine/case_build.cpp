@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace wcmps::case_detail {
 
@@ -211,6 +212,28 @@ void check_diffusion_stability(const Origins& o, const CaseConfig& c) {
                      fmt_number(kDiffusionModeLimit / per_delta) + " or lower time.courant");
 }
 
+/// Single precision stores positions in float relative to the centre of the particles' box:
+/// a coordinate rounds by up to 2^-25 of the extent. The passes were validated at 1e-5 l0 (the
+/// Zhou tank, 3.22 m at l0 = 0.01 m: ten-run ensemble) and 2.7e-5 l0 (LaRocque); beyond
+/// 1e-4 l0 (an extent of 3,355 l0) the rounding of r_j - r_i would reach 1e-4 of a pair's
+/// distance and the number density's error grows with it (method.md §1.9): refused there.
+constexpr double kSingleRoundingMax = 1e-4;  // of l0
+
+void check_precision(const Origins& o, const CaseConfig& c) {
+    if (c.precision != kernels::Precision::Single || !(c.spacing > 0)) return;
+    const double extent = std::max(c.tank.length, c.tank.height);
+    const double rounding = std::ldexp(extent, -25) / c.spacing;
+    if (rounding > kSingleRoundingMax) {
+        std::ostringstream m;
+        m << "single precision rounds a coordinate by " << rounding
+          << " of l0 in this tank (extent " << extent << " m / l0 " << c.spacing << " m); at most "
+          << kSingleRoundingMax << " (an extent of "
+          << std::floor(kSingleRoundingMax * std::ldexp(1.0, 25)) << " l0) is allowed: use "
+          << "solver.precision = \"double\"";
+        fail(o, {"solver.precision", "particles.spacing"}, m.str());
+    }
+}
+
 void check_analysis(const Origins& o, const CaseConfig& c) {
     if (!c.osc_window.empty() && (c.osc_window.size() != 2 || !(c.osc_window[1] > c.osc_window[0])))
         fail(o, {"oscillation.window"}, "must be empty or [t0, t1] with t1 > t0");
@@ -235,6 +258,7 @@ CaseConfig build(const toml::table& t, const Origins& o) {
     read_implicit(t, c.implicit_mps, c.iisph);
     check_solvers(o, c);
     check_diffusion_stability(o, c);
+    check_precision(o, c);
     read_analysis(t, c);
     check_analysis(o, c);
     build_geometry(t, o, c);

@@ -185,6 +185,14 @@ TEST(CaseLoader, SinglePrecisionIsForWcmpsOnly) {
     }
     EXPECT_NE(error_of(kMinimal, {"solver.precision=half"}).find("solver.precision"),
               std::string::npos);
+    // The float coordinates round by 2^-25 of the extent: refused beyond 1e-4 l0, an extent of
+    // 3,355 l0 (kMinimal's tank is 1 m long: l0 = 0.25 mm gives 1.2e-4 l0, 0.5 mm 6e-5).
+    const std::string far =
+        error_of(kMinimal, {"solver.precision=single", "particles.spacing=0.00025"});
+    EXPECT_NE(far.find("solver.precision"), std::string::npos) << far;
+    EXPECT_NE(far.find("rounds a coordinate"), std::string::npos) << far;
+    EXPECT_EQ(load(kMinimal, {"solver.precision=single", "particles.spacing=0.0005"}).precision,
+              kernels::Precision::Single);
 }
 
 // The options removed on 2026-12-18 (docs/notebook/2026-12-18-removed-options.md): a case or
