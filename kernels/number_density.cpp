@@ -146,6 +146,7 @@ inline __attribute__((always_inline)) MomentsSingleSums moments_single_target(
     namespace s = detail::simd;
     constexpr bool kRate = kExtra == MomentsExtra::Rate;
     const s::F vxi = s::set1(fx[i]), vyi = s::set1(fy[i]), z = s::zero(), one = s::set1(1.0f);
+    const s::F ui = s::set1(kRate ? fu[i] : 0.0f), vi = s::set1(kRate ? fv[i] : 0.0f);
     const s::F vinv = s::set1(static_cast<float>(w.inv_re)),
                vtiny = s::set1(static_cast<float>(w.tiny_r2())),
                m3inv = s::set1(static_cast<float>(-3 * w.inv_re));
@@ -167,7 +168,14 @@ inline __attribute__((always_inline)) MomentsSingleSums moments_single_target(
             const s::F sx = s::mul(s::mul(wr, inv_r2), dx);
             sxx = s::fma(sx, dx, sxx);
             sxy = s::fma(sx, dy, sxy);
-            if constexpr (kRate) rate = s::fma(g, s::fma(dx, load(fu), s::mul(dy, load(fv))), rate);
+            // The rate from the velocity differences (the copies relative to the centre of their
+            // range): the double pass's split into sum g r.u_j and u_i.grad n cancels
+            // |u| / |u_j - u_i| digits (a 3 m/s front against 0.05 m/s differences: 60), which
+            // float does not have (tests/kernels/number_density_test.cpp, Galilean invariance).
+            if constexpr (kRate) {
+                const s::F du = s::sub(load(fu), ui), dv = s::sub(load(fv), vi);
+                rate = s::fma(g, s::fma(dx, du, s::mul(dy, dv)), rate);
+            }
         });
     float o[8];
     s::sums8({nn, gx, gy, sxx, sxy, rate, z, z}, o);
@@ -181,7 +189,10 @@ void moments_single(Index n, const Real* x, const Real* y, const std::int32_t* W
                     const CellListView& cells, const CubicWeight& w, Real* WCMPS_RESTRICT n_out,
                     const DensityMoments& out) {
     constexpr bool kRate = kExtra == MomentsExtra::Rate;
-    const detail::FloatCopies fc(x, y, n, {{kRate ? out.u : nullptr}, {kRate ? out.v : nullptr}});
+    using Shift = detail::FloatCopies::Shift;
+    const detail::FloatCopies fc(
+        x, y, n,
+        {{kRate ? out.u : nullptr, Shift::Centre}, {kRate ? out.v : nullptr, Shift::Centre}});
     const float* fx = fc.x();
     const float* fy = fc.y();
     const float* fu = fc.field(0);
@@ -206,8 +217,7 @@ void moments_single(Index n, const Real* x, const Real* y, const std::int32_t* W
         out.mxx[i] = Real(r.sxx) * out.inv_n0;
         out.mxy[i] = Real(r.sxy) * out.inv_n0;
         out.myy[i] = (nsum - Real(r.sxx)) * out.inv_n0;
-        if constexpr (kRate)
-            out.rate[i] = Real(r.rate) + out.u[i] * out.gnx[i] + out.v[i] * out.gny[i];
+        if constexpr (kRate) out.rate[i] = r.rate;
     }
 }
 }  // namespace

@@ -206,7 +206,10 @@ inline __attribute__((always_inline)) ViscousSingleSums viscous_single_target(
 
 /// velocity_derivatives_impl in single precision (VelocityDerivatives::precision): the same sums
 /// over the same kept blocks, two blocks per 16-lane vector, from float copies of the inputs (the
-/// continuity PND relative to its largest value, so that its differences keep their digits).
+/// velocities relative to the centre of their range, the continuity PND to its largest value,
+/// so that their differences keep their digits).
+using Shift = detail::FloatCopies::Shift;
+
 template <bool kWithNut, int kDiff, bool kWithAv>
 void velocity_derivatives_single(Index n, const Real* x, const Real* y, const Real* u,
                                  const Real* v, const std::int32_t* WCMPS_RESTRICT kind,
@@ -214,15 +217,14 @@ void velocity_derivatives_single(Index n, const Real* x, const Real* y, const Re
                                  Real grad_coef, const VelocityDerivatives& out) {
     constexpr bool kWithDiff = kDiff > 0;
     const bool reads_kind = kWithNut || kWithDiff || kWithAv;
-    const detail::FloatCopies fc(
-        x, y, n,
-        {{u},
-         {v},
-         {reads_kind ? out.kind_real : nullptr},
-         {kWithNut ? out.nut : nullptr},
-         {kWithDiff ? out.nc : nullptr, true},  // relative to its largest value
-         {kDiff == 2 ? out.diffusion_gx : nullptr},
-         {kDiff == 2 ? out.diffusion_gy : nullptr}});
+    const detail::FloatCopies fc(x, y, n,
+                                 {{u, Shift::Centre},
+                                  {v, Shift::Centre},
+                                  {reads_kind ? out.kind_real : nullptr},
+                                  {kWithNut ? out.nut : nullptr},
+                                  {kWithDiff ? out.nc : nullptr, Shift::Max},
+                                  {kDiff == 2 ? out.diffusion_gx : nullptr},
+                                  {kDiff == 2 ? out.diffusion_gy : nullptr}});
     const ViscousSingleInputs in{fc.x(),
                                  fc.y(),
                                  fc.field(0),

@@ -137,36 +137,43 @@ FloatCopies::FloatCopies(const Real* x, const Real* y, Index n, std::initializer
     x_ = take();
     y_ = take();
     const Real* src[kMaxFields] = {};
-    bool by_max[kMaxFields] = {};
+    Shift shift[kMaxFields] = {};
     int nf = 0;
     for (const Source& m : more) {
         src[nf] = m.a;
-        by_max[nf] = m.a != nullptr && m.shift_by_max;
+        shift[nf] = m.a != nullptr ? m.shift : Shift::None;
         if (m.a) fields_[nf] = take();
         ++nf;
     }
-    Real x0 = std::numeric_limits<Real>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-    Real mx[kMaxFields];
-    for (Real& m : mx)
-        m = -std::numeric_limits<Real>::infinity();
+    const Real inf = std::numeric_limits<Real>::infinity();
+    Real x0 = inf, x1 = -inf, y0 = inf, y1 = -inf;
+    Real lo[kMaxFields], hi[kMaxFields];
+    for (int k = 0; k < kMaxFields; ++k)
+        lo[k] = inf, hi[k] = -inf;
     float* fx = x_;
     float* fy = y_;
     float* const* dst = fields_;
-#pragma omp parallel default(none) shared(x0, x1, y0, y1, mx) \
-    firstprivate(x, y, n, nf, src, by_max, fx, fy, dst)
+#pragma omp parallel default(none) shared(x0, x1, y0, y1, lo, hi) \
+    firstprivate(x, y, n, nf, src, shift, fx, fy, dst, inf)
     {
-#pragma omp for reduction(min : x0, y0) reduction(max : x1, y1, mx[:kMaxFields]) schedule(static)
+#pragma omp for reduction(min                                                             \
+                          : x0, y0, lo[:kMaxFields]) reduction(max                        \
+                                                               : x1, y1, hi[:kMaxFields]) \
+    schedule(static)
         for (Index i = 0; i < n; ++i) {
             x0 = std::min(x0, x[i]);
             x1 = std::max(x1, x[i]);
             y0 = std::min(y0, y[i]);
             y1 = std::max(y1, y[i]);
             for (int k = 0; k < nf; ++k)
-                if (by_max[k]) mx[k] = std::max(mx[k], src[k][i]);
+                if (shift[k] != Shift::None) {
+                    lo[k] = std::min(lo[k], src[k][i]);
+                    hi[k] = std::max(hi[k], src[k][i]);
+                }
         }
         // The implicit barrier of the loop above has combined the reductions. min and max are
-        // exact, so the centre does not depend on the thread count; a NaN position is skipped
-        // by them and stays NaN in its copy.
+        // exact, so the shifts do not depend on the thread count; a NaN is skipped by them and
+        // stays NaN in its copy.
         const Real cx = n > 0 && x0 <= x1 ? Real(0.5) * (x0 + x1) : Real(0);
         const Real cy = n > 0 && y0 <= y1 ? Real(0.5) * (y0 + y1) : Real(0);
 #pragma omp for schedule(static) nowait
@@ -178,11 +185,14 @@ FloatCopies::FloatCopies(const Real* x, const Real* y, Index n, std::initializer
             if (!src[k]) continue;
             const Real* WCMPS_RESTRICT a = src[k];
             float* WCMPS_RESTRICT f = dst[k];
-            const Real shift =
-                by_max[k] && mx[k] > -std::numeric_limits<Real>::infinity() ? mx[k] : Real(0);
+            const bool seen = lo[k] <= hi[k];
+            const Real s = !seen                       ? Real(0)
+                           : shift[k] == Shift::Max    ? hi[k]
+                           : shift[k] == Shift::Centre ? Real(0.5) * (lo[k] + hi[k])
+                                                       : Real(0);
 #pragma omp for schedule(static) nowait
             for (Index i = 0; i < n; ++i)
-                f[i] = static_cast<float>(a[i] - shift);
+                f[i] = static_cast<float>(a[i] - s);
         }
     }
 }

@@ -257,12 +257,15 @@ inline __attribute__((always_inline)) void for_each_block_pair_culled(const Cell
 /// faults and zeroing on every pass, 20 % of the single-precision gradient.
 class FloatCopies {
   public:
-    /// One more field to copy: a[n], or nothing (a null). shift_by_max: store a - max(a), so that
-    /// values near the largest (the continuity PND about n0) keep the digits of their
-    /// differences.
+    /// What a copy subtracts before rounding, so that the differences of neighbours keep their
+    /// digits: nothing, the largest value (the continuity PND, about n0), or the centre of the
+    /// values' range (velocities: a uniform stream then drops out, and a dam-break front of
+    /// 0-5 m/s rounds as 2.5 m/s).
+    enum class Shift { None, Max, Centre };
+    /// One more field to copy: a[n], or nothing (a null).
     struct Source {
         const Real* a = nullptr;
-        bool shift_by_max = false;
+        Shift shift = Shift::None;
     };
     static constexpr int kMaxFields = 8;
     /// x, y relative to the centre of their bounding box, and the fields `more` (at most

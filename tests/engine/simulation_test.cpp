@@ -215,11 +215,11 @@ TEST(StillTank, QuietPresetKeepsHydrostatics) {
     expect_continuity_hydrostatics(still_tank({"remedies.preset=quiet"}), 0.02);
 }
 
-// The same with the pressure gradient in single precision (solver.precision = "single"): the
-// float round-off of the gradient (1e-4 of rho0 g at most, tests/kernels/pressure_test.cpp) is
-// far below what shifting and the corrected gradient stir, so the tank must hold as tightly.
-// Measured: RMS departure 0.0133 of rho0 g H (double 0.0127), mean ratio 1.013 (1.013), top row
-// averaged over 1.0-1.5 s 0.2943 m (0.2948 m): bounds as the double test's.
+// The same in single precision (solver.precision = "single": the four heavy passes in float).
+// Their round-off (a few 1e-7 of each sum's scale, tests/kernels/) is far below what shifting and
+// the corrected gradient stir, so the tank must hold as tightly. Measured: RMS departure 0.0132
+// of rho0 g H (double 0.0127), mean ratio 1.013 (1.013), top row averaged over 1.0-1.5 s
+// 0.2942 m (0.2948 m): bounds as the double test's.
 TEST(StillTank, QuietPresetInSinglePrecisionKeepsHydrostatics) {
     const StillTankResult r = still_tank({"remedies.preset=quiet", "solver.precision=single"});
     expect_continuity_hydrostatics(r, 0.02);

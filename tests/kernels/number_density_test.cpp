@@ -226,6 +226,47 @@ TEST(NumberDensityMoments, SinglePrecisionAgreesWithDoubleToItsRoundOff) {
     EXPECT_GT(en, 0);
 }
 
+// The continuity rate sums g (r_j - r_i).(u_j - u_i): a uniform velocity U added to every
+// particle changes nothing. In single precision the pass copies the velocities relative to the
+// centre of their range and forms the differences from those copies. A 5 m/s, -2 m/s stream
+// over a +-0.05 m/s field: the rates agree to 1e-7 of their scale (measured: exactly). Without
+// the shift the float copies of u + U round by 2^-24 x 5 m/s and the rates differed by 3.4e-6
+// of their scale; summing g r.u_j and adding u_i.grad n, as the double pass does, by 8.7e-6
+// (the cancellation that moved a LaRocque ensemble's velocity at 0.5 s by 3.9 standard errors).
+TEST(NumberDensityMoments, SinglePrecisionRateIsGalileanInvariant) {
+    const Real l0 = 0.01;
+    test::Lattice lat(16, 16, l0, 4.2 * l0, 0.3, 5);
+    const std::int32_t* kind = lat.store.data(IntField::Kind);
+    const Index n = lat.size();
+    const auto sz = static_cast<std::size_t>(n);
+    const CubicWeight w(4 * l0);
+    const Real n0 = square_lattice_constants(w, l0).n0;
+    std::vector<Real> rate[2];
+    for (int shifted = 0; shifted < 2; ++shifted) {
+        std::vector<Real> u(sz), v(sz);
+        for (Index i = 0; i < n; ++i) {
+            const Real x = lat.x()[i], y = lat.y()[i];
+            u[static_cast<std::size_t>(i)] = std::sin(40 * x) * 0.05 + (shifted ? 5.0 : 0.0);
+            v[static_cast<std::size_t>(i)] = std::cos(30 * y) * 0.05 + (shifted ? -2.0 : 0.0);
+        }
+        std::vector<Real> nd(sz), gx(sz), gy(sz), m1(sz), m2(sz), m3(sz);
+        rate[shifted].resize(sz);
+        DensityMoments mo{gx.data(), gy.data(), m1.data(), m2.data(), m3.data(), 1 / n0};
+        mo.u = u.data();
+        mo.v = v.data();
+        mo.rate = rate[shifted].data();
+        mo.precision = Precision::Single;
+        number_density_moments(n, lat.x(), lat.y(), kind, lat.cells.view(), w, nd.data(), mo);
+    }
+    Real e = 0, scale = 0;
+    for (std::size_t k = 0; k < sz; ++k) {
+        e = std::max(e, std::abs(rate[1][k] - rate[0][k]));
+        scale = std::max(scale, std::abs(rate[0][k]));
+    }
+    ASSERT_GT(scale, 1.0);
+    EXPECT_LE(e, 1e-7 * scale);
+}
+
 TEST(WallPnd, RateIsTheTimeDerivativeAndDiffusionKeepsTheHydrostaticField) {
     // Walls (a quarter of a jittered cloud, moving with a velocity field of their own, as a
     // gate does) among fluid and dummies. (a) The wall rate is d/dt of the summation (central
