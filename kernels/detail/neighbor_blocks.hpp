@@ -109,21 +109,6 @@ class CulledPass {
     std::vector<StencilBlocks> blocks_;
 };
 
-/// As for_each_candidate, but the body runs only for the blocks whose bounding box comes
-/// within sqrt(reach2) of (xi, yi): a block beyond cannot hold a neighbour within the reach.
-///
-/// Why: a 3 x 3 stencil of cells of 4.2 l0 holds about 186 candidates (23 blocks) per
-/// particle, of which 47 lie within re = 4 l0; 49 % of the blocks have no lane within re and
-/// their boxes put 39 % of them beyond (bench fixture, 10^5 particles). The test takes one
-/// vector pass per 8 blocks of the cell's packed stencil (4 loads, a distance, a compare and
-/// a compress of the block indices). That pays for a body of 20-40 vector operations
-/// (viscous, SPS, gradients, moments), not for the number density's 12: its plain loop stays
-/// faster (bench/README.md).
-///
-/// Results are bit-identical to for_each_candidate for bodies that add exactly 0 beyond the
-/// reach (every kernel's weight is 0 there): a skipped block added +0 or -0 to each lane,
-/// which leaves a sum unchanged, and the kept blocks keep their order. A NaN target keeps
-/// every block (the unordered compare), so its sums stay NaN.
 /// The whole blocks of particle i's stencil whose bounding box comes within sqrt(reach2) of
 /// (xi, yi), into the calling thread's StencilBlocks::kept (ascending); returns their count.
 /// The leftovers at the end of the arrays are StencilBlocks::tail_begin .. tail_end.
@@ -217,7 +202,8 @@ inline __attribute__((always_inline)) void for_each_candidate_culled(const CellL
 /// one vector of 16 lanes (simd16.hpp). body(load, lanes) gets a loader, load(a) = the 16
 /// candidates' values of the float array a, and the mask of the lanes that hold a candidate:
 /// the body must weigh the others 0 (a lone last block fills lanes 0-7, a leftover candidate
-/// lane 0; the empty lanes read 0, a position that may lie within the reach).
+/// lane 0; the empty lanes read 0, a position that may lie within the reach). The number
+/// density takes it too: in 16 lanes the block test costs less than the blocks it skips.
 template <class Body>
 inline __attribute__((always_inline)) void for_each_block_pair_culled(const CellListView& cells,
                                                                       CulledPass& pass, Index i,
@@ -253,8 +239,8 @@ inline __attribute__((always_inline)) void for_each_block_pair_culled(const Cell
 /// converts anything.
 ///
 /// The memory (not the values: every element is written before it is read) comes from a pool
-/// of the calling thread that outlives the call: fresh buffers of 10^5 floats cost their page
-/// faults and zeroing on every pass, 20 % of the single-precision gradient.
+/// of the calling thread that outlives the call: fresh buffers would cost their page faults and
+/// zeroing on every pass, a large share of a float pass.
 class FloatCopies {
   public:
     /// What a copy subtracts before rounding, so that the differences of neighbours keep their
@@ -270,8 +256,8 @@ class FloatCopies {
     static constexpr int kMaxFields = 8;
     /// x, y relative to the centre of their bounding box, and the fields `more` (at most
     /// kMaxFields), in one parallel region: a pass over a few thousand particles pays for each
-    /// region it opens (the Martin & Moyce case at 4,912 particles ran slower in single with one
-    /// region per copy).
+    /// region it opens (with one region per copy the small Martin & Moyce case ran slower in
+    /// single than in double).
     FloatCopies(const Real* x, const Real* y, Index n, std::initializer_list<Source> more = {});
     ~FloatCopies();
     FloatCopies(const FloatCopies&) = delete;

@@ -7,8 +7,8 @@
 ///
 /// Why 16 lanes and not 8: on AMD Zen 4 (this project's machine) an 8-lane float vector (ymm)
 /// costs what an 8-lane double one (zmm) does, so single precision pays only in a whole 512-bit
-/// register; the pressure gradient with 8 float lanes ran 1.04x the double pass, with 16 lanes
-/// 1.6x (docs/notebook/2026-12-24-issue24-single-precision.md).
+/// register: with 8 float lanes the pressure gradient gained nothing over double
+/// (docs/notebook/2026-12-24-issue24-single-precision.md).
 #pragma once
 
 #include <cmath>
