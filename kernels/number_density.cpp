@@ -74,6 +74,16 @@ void number_density_of_kind(Index n, const Real* x, const Real* y, const std::in
 }
 
 namespace {
+/// A wall or dummy target of the moments pass (either precision): its number density in double,
+/// every other output 0.
+template <bool kRate, class Weight>
+inline void boundary_moments(Index i, const Real* x, const Real* y, const CellListView& cells,
+                             const Weight& w, Real* n_out, const DensityMoments& out) {
+    n_out[i] = density_sum(i, x, y, cells, w);
+    out.gnx[i] = out.gny[i] = out.mxx[i] = out.mxy[i] = out.myy[i] = 0;
+    if constexpr (kRate) out.rate[i] = 0;
+}
+
 /// What the moments pass computes besides n, grad n and M: nothing, or the kernel rate of the
 /// continuity PND. A template argument so that the block loop carries only its own
 /// accumulators (the pass is bound by its operation count).
@@ -91,9 +101,7 @@ void moments_impl(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RESTR
 #pragma omp parallel default(none) firstprivate(n, x, y, kind, cells, w, n_out, out, u, v, bbp)
     for (auto [i, end] = detail::thread_share(cells, n); i < end; ++i) {
         if (kind[i] != kFluid) {
-            n_out[i] = density_sum(i, x, y, cells, w);
-            out.gnx[i] = out.gny[i] = out.mxx[i] = out.mxy[i] = out.myy[i] = 0;
-            if constexpr (kRate) out.rate[i] = 0;
+            boundary_moments<kRate>(i, x, y, cells, w, n_out, out);
             continue;
         }
         const Real xi = x[i], yi = y[i];
@@ -203,9 +211,7 @@ void moments_single(Index n, const Real* x, const Real* y, const std::int32_t* W
     firstprivate(n, x, y, kind, cells, w, n_out, out, fx, fy, fu, fv, bbp)
     for (auto [i, end] = detail::thread_share(cells, n); i < end; ++i) {
         if (kind[i] != kFluid) {
-            n_out[i] = density_sum(i, x, y, cells, w);
-            out.gnx[i] = out.gny[i] = out.mxx[i] = out.mxy[i] = out.myy[i] = 0;
-            if constexpr (kRate) out.rate[i] = 0;
+            boundary_moments<kRate>(i, x, y, cells, w, n_out, out);
             continue;
         }
         const MomentsSingleSums r =

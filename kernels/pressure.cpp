@@ -338,24 +338,9 @@ void pressure_gradient(GradientForm form, Index n, const Real* x, const Real* y,
                 "pressure_gradient: single precision takes the cubic weight of WC-MPS only");
         return;
     }
-    switch (form) {
-#define WCMPS_CASE(F)                                                                              \
-    case GradientForm::F:                                                                          \
-        if (ex.near_flag)                                                                          \
-            gradient_impl<GradientForm::F, true>(n, x, y, p, p_min, nd, kind, cells, w, coef, ex,  \
-                                                 gx, gy);                                          \
-        else                                                                                       \
-            gradient_impl<GradientForm::F, false>(n, x, y, p, p_min, nd, kind, cells, w, coef, ex, \
-                                                  gx, gy);                                         \
-        break;
-        WCMPS_CASE(Plain)
-        WCMPS_CASE(MinI)
-        WCMPS_CASE(Symmetric)
-        WCMPS_CASE(Cmps)
-        WCMPS_CASE(CmpsI)
-        WCMPS_CASE(PndWeighted)
-#undef WCMPS_CASE
-    }
+    detail::with_gradient_form(form, ex.near_flag != nullptr, [&]<GradientForm F, bool kFlag>() {
+        gradient_impl<F, kFlag>(n, x, y, p, p_min, nd, kind, cells, w, coef, ex, gx, gy);
+    });
 }
 
 template void pressure_gradient<CubicWeight>(GradientForm, Index, const Real*, const Real*,

@@ -138,24 +138,9 @@ void pressure_gradient_single(GradientForm form, Index n, const Real* x, const R
                               const std::int32_t* kind, const CellListView& cells,
                               const CubicWeight& w, Real coef, Real* gx, Real* gy,
                               const GradientExtras& ex) {
-    switch (form) {
-#define WCMPS_CASE(F)                                                                            \
-    case GradientForm::F:                                                                        \
-        if (ex.near_flag)                                                                        \
-            gradient_single<GradientForm::F, true>(n, x, y, p, p_min, nd, kind, cells, w, coef,  \
-                                                   ex, gx, gy);                                  \
-        else                                                                                     \
-            gradient_single<GradientForm::F, false>(n, x, y, p, p_min, nd, kind, cells, w, coef, \
-                                                    ex, gx, gy);                                 \
-        return;
-        WCMPS_CASE(Plain)
-        WCMPS_CASE(MinI)
-        WCMPS_CASE(Symmetric)
-        WCMPS_CASE(Cmps)
-        WCMPS_CASE(CmpsI)
-        WCMPS_CASE(PndWeighted)
-#undef WCMPS_CASE
-    }
+    with_gradient_form(form, ex.near_flag != nullptr, [&]<GradientForm F, bool kFlag>() {
+        gradient_single<F, kFlag>(n, x, y, p, p_min, nd, kind, cells, w, coef, ex, gx, gy);
+    });
 }
 
 }  // namespace wcmps::kernels::detail

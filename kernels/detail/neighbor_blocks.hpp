@@ -110,11 +110,11 @@ class CulledPass {
 };
 
 /// The whole blocks of particle i's stencil whose bounding box comes within sqrt(reach2) of
-/// (xi, yi), into the calling thread's StencilBlocks::kept (ascending); returns their count.
-/// The leftovers at the end of the arrays are StencilBlocks::tail_begin .. tail_end.
+/// (xi, yi), into sb.kept (ascending; sb the calling thread's StencilBlocks); returns their
+/// count. The leftovers at the end of the arrays are sb.tail_begin .. tail_end.
 inline __attribute__((always_inline)) int kept_blocks(const CellListView& cells, CulledPass& pass,
-                                                      Index i, Real xi, Real yi, Real reach2) {
-    StencilBlocks& sb = pass.blocks_of_this_thread();
+                                                      StencilBlocks& sb, Index i, Real xi, Real yi,
+                                                      Real reach2) {
     const Index c = cells.cell_of[i];
     if (c != sb.cell) sb.load(cells, pass.boxes(), c);
     const Real* WCMPS_RESTRICT bx0 = sb.x0.data();
@@ -183,8 +183,8 @@ inline __attribute__((always_inline)) void for_each_candidate_culled(const CellL
                                                                      CulledPass& pass, Index i,
                                                                      Real xi, Real yi, Real reach2,
                                                                      Body&& body) {
-    const int cnt = kept_blocks(cells, pass, i, xi, yi, reach2);
-    const StencilBlocks& sb = pass.blocks_of_this_thread();
+    StencilBlocks& sb = pass.blocks_of_this_thread();
+    const int cnt = kept_blocks(cells, pass, sb, i, xi, yi, reach2);
     const Index* WCMPS_RESTRICT lst = sb.kept.data();
     for (int q = 0; q < cnt; ++q) {
         const Index j0 = lst[q];
@@ -209,8 +209,8 @@ inline __attribute__((always_inline)) void for_each_block_pair_culled(const Cell
                                                                       CulledPass& pass, Index i,
                                                                       Real xi, Real yi, Real reach2,
                                                                       Body&& body) {
-    const int cnt = kept_blocks(cells, pass, i, xi, yi, reach2);
-    const StencilBlocks& sb = pass.blocks_of_this_thread();
+    StencilBlocks& sb = pass.blocks_of_this_thread();
+    const int cnt = kept_blocks(cells, pass, sb, i, xi, yi, reach2);
     const Index* WCMPS_RESTRICT lst = sb.kept.data();
     int q = 0;
     for (; q + 2 <= cnt; q += 2) {

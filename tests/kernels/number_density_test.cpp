@@ -88,6 +88,25 @@ std::vector<Real> central_difference_rate(const test::Lattice& lat, const std::v
         rate[k] = (np[k] - nm[k]) / (2 * h);
     return rate;
 }
+
+/// A disordered cloud (jitter 0.3 l0, l0 = 0.01 m) whose lowest 4 l0 are walls at rest, the
+/// fluid moving with a smooth velocity field.
+struct MovingCloud {
+    test::Lattice lat{16, 16, 0.01, 4.2 * 0.01, 0.3, 5};
+    std::vector<Real> u, v;
+    MovingCloud() {
+        lat.set_bottom_layers(-std::numeric_limits<Real>::infinity(), 4 * 0.01);
+        const std::int32_t* kind = lat.store.data(IntField::Kind);
+        u.resize(static_cast<std::size_t>(lat.size()));
+        v.resize(u.size());
+        for (Index i = 0; i < lat.size(); ++i) {
+            const Real x = lat.x()[i], y = lat.y()[i];
+            const bool wall = kind[i] != kFluid;
+            u[static_cast<std::size_t>(i)] = wall ? 0 : std::sin(40 * x) + 3 * y;
+            v[static_cast<std::size_t>(i)] = wall ? 0 : std::cos(30 * y) - 2 * x * x;
+        }
+    }
+};
 }  // namespace
 
 TEST(NumberDensityMoments, KernelRateIsTheTimeDerivativeOfTheSummation) {
@@ -95,17 +114,12 @@ TEST(NumberDensityMoments, KernelRateIsTheTimeDerivativeOfTheSummation) {
     // velocity field: the kernel rate sum w'(r) (r_j - r_i).(u_j - u_i) / r must be
     // d/dt of the summation n_i(r + t u) at t = 0 (central difference, step 1e-6 s).
     const Real l0 = 0.01;
-    test::Lattice lat(16, 16, l0, 4.2 * l0, 0.3, 5);
-    lat.set_bottom_layers(-std::numeric_limits<Real>::infinity(), 4 * l0);
+    MovingCloud cloud;
+    const test::Lattice& lat = cloud.lat;
+    const std::vector<Real>& u = cloud.u;
+    const std::vector<Real>& v = cloud.v;
     const std::int32_t* kind = lat.store.data(IntField::Kind);
     const Index n = lat.size();
-    std::vector<Real> u(static_cast<std::size_t>(n)), v(u.size());
-    for (Index i = 0; i < n; ++i) {
-        const Real x = lat.x()[i], y = lat.y()[i];
-        const bool wall = kind[i] != kFluid;
-        u[static_cast<std::size_t>(i)] = wall ? 0 : std::sin(40 * x) + 3 * y;
-        v[static_cast<std::size_t>(i)] = wall ? 0 : std::cos(30 * y) - 2 * x * x;
-    }
     const CubicWeight w(4 * l0);
     const Real n0 = square_lattice_constants(w, l0).n0;
     std::vector<Real> nd(u.size()), gx(u.size()), gy(u.size()), m1(u.size()), m2(u.size()),
@@ -169,18 +183,13 @@ TEST(NumberDensityMoments, KernelRateIsTheTimeDerivativeOfTheSummation) {
 // fails.
 TEST(NumberDensityMoments, SinglePrecisionAgreesWithDoubleToItsRoundOff) {
     const Real l0 = 0.01;
-    test::Lattice lat(16, 16, l0, 4.2 * l0, 0.3, 5);
-    lat.set_bottom_layers(-std::numeric_limits<Real>::infinity(), 4 * l0);
+    MovingCloud cloud;
+    const test::Lattice& lat = cloud.lat;
+    const std::vector<Real>& u = cloud.u;
+    const std::vector<Real>& v = cloud.v;
     const std::int32_t* kind = lat.store.data(IntField::Kind);
     const Index n = lat.size();
     const auto sz = static_cast<std::size_t>(n);
-    std::vector<Real> u(sz), v(sz);
-    for (Index i = 0; i < n; ++i) {
-        const Real x = lat.x()[i], y = lat.y()[i];
-        const bool wall = kind[i] != kFluid;
-        u[static_cast<std::size_t>(i)] = wall ? 0 : std::sin(40 * x) + 3 * y;
-        v[static_cast<std::size_t>(i)] = wall ? 0 : std::cos(30 * y) - 2 * x * x;
-    }
     const CubicWeight w(4 * l0);
     const Real n0 = square_lattice_constants(w, l0).n0;
     std::array<std::vector<Real>, 2> f[7];
