@@ -105,7 +105,7 @@ void read_implicit(const toml::table& t, ImplicitMpsConfig& m, IisphConfig& i) {
 void read_run(const toml::table& t, CaseConfig& c) {
     c.walls.layers = int32_at(t, "walls.layers");
     c.method = named_at(t, "solver.method", kMethods);
-    c.precision = named_at(t, "solver.precision", kPrecisions);
+    c.precision_choice = named_at(t, "solver.precision", kPrecisionChoices);
     c.sps.enabled = bool_at(t, "sps.enabled");
     c.sps.cs = real_at(t, "sps.cs");
     c.t_end = real_at(t, "time.end");
@@ -161,7 +161,7 @@ void check_solvers(const Origins& o, const CaseConfig& c) {
         fail(o, {"iisph.min_iterations", "iisph.max_iterations"},
              "must not exceed iisph.max_iterations");
     if (c.method == Method::Wcmps) return;
-    if (c.precision != kernels::Precision::Double)
+    if (c.precision_choice == PrecisionChoice::Single)
         fail(o, {"solver.precision", "solver.method"},
              "single precision is implemented for solver.method = \"wcmps\" only");
     // The remedies of method.md §4 are cures of the weakly compressible scheme; the implicit
@@ -219,19 +219,43 @@ void check_diffusion_stability(const Origins& o, const CaseConfig& c) {
 /// distance and the number density's error grows with it (method.md §1.9): refused there.
 constexpr double kSingleRoundingMax = 1e-4;  // of l0
 
-void check_precision(const Origins& o, const CaseConfig& c) {
-    if (c.precision != kernels::Precision::Single || !(c.spacing > 0)) return;
+/// solver.precision resolved: single, asked for or by auto, where the passes have a float form
+/// (WC-MPS) and the tank's rounding stays within kSingleRoundingMax; an explicit single beyond it
+/// is refused, auto falls back to double and says why.
+void resolve_precision(const Origins& o, CaseConfig& c) {
+    using kernels::Precision;
+    if (c.precision_choice == PrecisionChoice::Double) {
+        c.precision = Precision::Double;
+        c.precision_reason = "solver.precision = \"double\"";
+        return;
+    }
+    const bool asked = c.precision_choice == PrecisionChoice::Single;
+    const std::string by = asked ? "solver.precision = \"single\"" : "solver.precision = \"auto\"";
+    if (c.method != Method::Wcmps) {  // an explicit single was refused by check_solvers
+        c.precision = Precision::Double;
+        c.precision_reason = by + ": double, the only precision of solver.method = \"" +
+                             std::string(name_of(kMethods, c.method)) + "\"";
+        return;
+    }
     const double extent = std::max(c.tank.length, c.tank.height);
-    const double rounding = std::ldexp(extent, -25) / c.spacing;
+    const double rounding = c.spacing > 0 ? std::ldexp(extent, -25) / c.spacing : 0.0;
     if (rounding > kSingleRoundingMax) {
         std::ostringstream m;
         m << "single precision rounds a coordinate by " << rounding
           << " of l0 in this tank (extent " << extent << " m / l0 " << c.spacing << " m); at most "
           << kSingleRoundingMax << " (an extent of "
-          << std::floor(kSingleRoundingMax * std::ldexp(1.0, 25)) << " l0) is allowed: use "
-          << "solver.precision = \"double\"";
-        fail(o, {"solver.precision", "particles.spacing"}, m.str());
+          << std::floor(kSingleRoundingMax * std::ldexp(1.0, 25)) << " l0) is allowed";
+        if (asked)
+            fail(o, {"solver.precision", "particles.spacing"},
+                 m.str() + ": use solver.precision = \"double\"");
+        c.precision = Precision::Double;
+        c.precision_reason = by + ": double, as " + m.str();
+        return;
     }
+    c.precision = Precision::Single;
+    c.precision_reason = by + ": single, WC-MPS in a tank of " + fmt_number(extent / c.spacing) +
+                         " l0 (at most " +
+                         fmt_number(std::floor(kSingleRoundingMax * std::ldexp(1.0, 25))) + ")";
 }
 
 void check_analysis(const Origins& o, const CaseConfig& c) {
@@ -258,7 +282,7 @@ CaseConfig build(const toml::table& t, const Origins& o) {
     read_implicit(t, c.implicit_mps, c.iisph);
     check_solvers(o, c);
     check_diffusion_stability(o, c);
-    check_precision(o, c);
+    resolve_precision(o, c);
     read_analysis(t, c);
     check_analysis(o, c);
     build_geometry(t, o, c);

@@ -184,10 +184,14 @@ inline constexpr std::array<Named<kernels::GradientForm>, 6> kGradientForms{{
     {"symmetric", kernels::GradientForm::Symmetric},
     {"pnd", kernels::GradientForm::PndWeighted},
 }};
-/// solver.precision (engine/core/options.hpp, method.md §1.9)
-inline constexpr std::array<Named<kernels::Precision>, 2> kPrecisions{{
-    {"double", kernels::Precision::Double},
-    {"single", kernels::Precision::Single},
+/// solver.precision as the case asks for it (method.md §1.9): auto, the loader's choice (single
+/// where WC-MPS runs and the tank's extent allows it, double elsewhere), or one of the two.
+enum class PrecisionChoice { Auto, Double, Single };
+/// solver.precision
+inline constexpr std::array<Named<PrecisionChoice>, 3> kPrecisionChoices{{
+    {"auto", PrecisionChoice::Auto},
+    {"double", PrecisionChoice::Double},
+    {"single", PrecisionChoice::Single},
 }};
 /// Poisson-equation source and Laplacian of implicit MPS (method.md §3.1, §3.3).
 enum class PpeSource { Pnd, Mixed, Hs, HsEcs };
@@ -342,7 +346,9 @@ struct CaseConfig {
     WallsConfig walls;
     RemediesConfig remedies;
     Method method{};
-    kernels::Precision precision{};  ///< of the heavy neighbour passes (solver.precision)
+    PrecisionChoice precision_choice{};  ///< solver.precision as given
+    kernels::Precision precision{};      ///< of the heavy neighbour passes, as resolved
+    std::string precision_reason;        ///< why, for the banner and summary.json
     ImplicitMpsConfig implicit_mps;
     IisphConfig iisph;
     SpsConfig sps;

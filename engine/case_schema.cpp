@@ -20,7 +20,7 @@ using T = KeyType;
 constexpr auto kEndKindNames = names_of(kEndKinds);
 constexpr auto kGradientFormNames = names_of(kGradientForms);
 constexpr auto kMethodNames = names_of(kMethods);
-constexpr auto kPrecisionNames = names_of(kPrecisions);
+constexpr auto kPrecisionNames = names_of(kPrecisionChoices);
 constexpr auto kPpeSourceNames = names_of(kPpeSources);
 constexpr auto kPpeLaplacianNames = names_of(kPpeLaplacians);
 constexpr auto kPreconditionerNames = names_of(kPreconditioners);
@@ -76,7 +76,7 @@ constexpr std::array kSchema{
     KeySpec{"mps.collision_restitution", T::Number, "1", "0.2", 0, 1, false, {}, "restitution coefficient of the collision step"},
 
     KeySpec{"solver.method", T::Text, "", "\"wcmps\"", -kInf, kInf, false, kMethodNames, "pressure solver on the same particles, walls, neighbour search and probes: wcmps (weakly compressible MPS, Tait equation of state, method.md §1), mps (implicit MPS, a pressure Poisson equation, method.md §3) or iisph (implicit incompressible SPH, method.md §5). The keys of [implicit_mps] and [iisph] act with their method only: a case may set them for each method it is run with (--set solver.method=...), and the resolved case lists them all"},
-    KeySpec{"solver.precision", T::Text, "", "\"double\"", -kInf, kInf, false, kPrecisionNames, "arithmetic of the heavy neighbour passes of WC-MPS (method.md §1.9): double, or single (the number density or density moments, the viscous and SPS pass and the pressure gradient in float, 16 pairs per AVX-512 vector, over float copies of their inputs with positions relative to the centre of the particles' bounding box: the whole step 1.25x faster at 10^5 particles on 2 threads); positions, velocities, the number densities, the continuity PND, the pressure and the clock stay double, and so do the sums once per particle"},
+    KeySpec{"solver.precision", T::Text, "", "\"auto\"", -kInf, kInf, false, kPrecisionNames, "arithmetic of the heavy neighbour passes of WC-MPS (method.md §1.9): auto (single for solver.method = \"wcmps\" where the tank's extent is at most 3,355 l0, double otherwise; the banner and summary.json's solver.precision say which and why), double, or single (the number density or density moments, the viscous and SPS pass and the pressure gradient in float, 16 pairs per AVX-512 vector, over float copies of their inputs with positions relative to the centre of the particles' bounding box: the whole step 1.25x faster at 10^5 particles on 2 threads; refused with the implicit solvers and beyond 3,355 l0); positions, velocities, the number densities, the continuity PND, the pressure and the clock stay double, and so do the sums once per particle"},
     KeySpec{"implicit_mps.source", T::Text, "", "\"pnd\"", -kInf, kInf, false, kPpeSourceNames, "source of the pressure Poisson equation (method.md §3.1, §3.3): pnd (Koshizuka-Oka), mixed (divergence plus gamma_r PND, Tanaka-Masunaga / Kondo-Koshizuka), hs (Khayyer-Gotoh 2009) or hs_ecs (hs plus the error-compensating source, Khayyer-Gotoh 2011)"},
     KeySpec{"implicit_mps.laplacian", T::Text, "", "\"standard\"", -kInf, kInf, false, kPpeLaplacianNames, "Laplacian of the Poisson equation: standard (2d/(lambda n0) sum w) or hl (Khayyer-Gotoh 2010, 3 re / r^3)"},
     KeySpec{"implicit_mps.re_density", T::Number, "l0", "3.1", 1, 4, true, {}, "effective radius of the weight (the cubic (1 - r/re)^3 of WC-MPS, finite at r = 0: a still tank holds hydrostatics for 20 s) for the number density, the gradient and the sources"},

@@ -20,7 +20,8 @@ scatter of a ten-run ensemble of today's code").
 
 Metrics (summary.json): H1, H2 depth RMSE [m]; wall pressure RMSE low-passed at 20 Hz [Pa];
 the first-impact peak error and the arrival error (absolute values); noise RMS at 10 and 50 Hz / (rho0 g H);
-peak density error [1] (the spatial noise needs snapshots, which ensembles leave off); every
+peak density error [1] (the spatial noise needs snapshots, which ensembles leave off); the
+RMSE and first-peak error of another case's series probes (Martin & Moyce's front and height); every
 error a case reports at given times (LaRocque's surface and velocity profiles, the Jánosi bore:
 "surface RMSE, t = 1 s"); wall time [s] and particle-steps/s (not judged: ensembles run two at a
 time). Another case: pass its file and its sound speed, e.g.
@@ -112,6 +113,15 @@ def collect(folders):
                 row[name] = get(d)
             except (KeyError, TypeError):
                 row[name] = None
+        # The other cases' series probes (Martin & Moyce's front and column height): their RMSE
+        # and absolute first-peak error, in the probe's unit.
+        for key, e in d.get("errors", {}).items():
+            if key in ("H1", "H2", "P") or not isinstance(e, dict) or "rmse" not in e:
+                continue
+            unit = "Pa" if "Pa" in str(e.get("unit", "")) else "m"
+            row[f"{key} RMSE [{unit}]"] = _num(e["rmse"])
+            if e.get("first_peak_error_rel") is not None:
+                row[f"{key} first-peak error, absolute [1]"] = abs(float(e["first_peak_error_rel"]))
         # The other cases' errors at given times (profiles of LaRocque, the Jánosi bore).
         for key, e in d.get("errors", {}).items():
             for t in e.get("times", []) if isinstance(e, dict) else []:
@@ -126,7 +136,8 @@ def metric_kinds(rows):
     kinds = {name: kind for name, (_, kind) in METRICS.items()}
     for r in rows:
         for name in r:
-            if name.endswith(" s") and " RMSE, t = " in name:
+            if (name.endswith(" s") and " RMSE, t = " in name) or name.endswith(
+                    (" RMSE [m]", " RMSE [Pa]", " first-peak error, absolute [1]")):
                 kinds.setdefault(name, "error")
     return kinds
 

@@ -173,26 +173,43 @@ TEST(CaseLoader, QuietPresetFillsTheUnsetRemedyKeys) {
               std::string::npos);
 }
 
-// solver.precision: double by default, single for WC-MPS; the implicit solvers' passes have no
-// single-precision form, so asking for it with them is refused, naming both keys.
-TEST(CaseLoader, SinglePrecisionIsForWcmpsOnly) {
-    EXPECT_EQ(load(kMinimal, {}).precision, kernels::Precision::Double);
-    EXPECT_EQ(load(kMinimal, {"solver.precision=single"}).precision, kernels::Precision::Single);
+// solver.precision: auto by default, which takes single for WC-MPS and double for the implicit
+// solvers (their passes have no single-precision form: asking for single with them is refused,
+// naming both keys) and beyond the rounding limit; the reason is kept for the banner and
+// summary.json.
+TEST(CaseLoader, PrecisionIsSingleForWcmpsByDefaultAndDoubleWhereSingleIsNotAllowed) {
+    using kernels::Precision;
+    const CaseConfig dflt = load(kMinimal, {});
+    EXPECT_EQ(dflt.precision_choice, PrecisionChoice::Auto);
+    EXPECT_EQ(dflt.precision, Precision::Single);
+    EXPECT_NE(dflt.precision_reason.find("auto"), std::string::npos) << dflt.precision_reason;
+    EXPECT_EQ(load(kMinimal, {"solver.precision=double"}).precision, Precision::Double);
+    EXPECT_EQ(load(kMinimal, {"solver.precision=single"}).precision, Precision::Single);
     for (const char* m : {"solver.method=mps", "solver.method=iisph"}) {
         const std::string e = error_of(kMinimal, {"solver.precision=single", m});
         EXPECT_NE(e.find("solver.precision"), std::string::npos) << e;
         EXPECT_NE(e.find("wcmps"), std::string::npos) << e;
+        const CaseConfig a = load(kMinimal, {m});
+        EXPECT_EQ(a.precision, Precision::Double) << m;
+        EXPECT_NE(a.precision_reason.find("only precision"), std::string::npos)
+            << a.precision_reason;
     }
     EXPECT_NE(error_of(kMinimal, {"solver.precision=half"}).find("solver.precision"),
               std::string::npos);
-    // The float coordinates round by 2^-25 of the extent: refused beyond 1e-4 l0, an extent of
-    // 3,355 l0 (kMinimal's tank is 1 m long: l0 = 0.25 mm gives 1.2e-4 l0, 0.5 mm 6e-5).
+    // The float coordinates round by 2^-25 of the extent: single is refused beyond 1e-4 l0, an
+    // extent of 3,355 l0 (kMinimal's tank is 1 m long: l0 = 0.25 mm gives 1.2e-4 l0, 0.5 mm
+    // 6e-5), and auto takes double there.
     const std::string far =
         error_of(kMinimal, {"solver.precision=single", "particles.spacing=0.00025"});
     EXPECT_NE(far.find("solver.precision"), std::string::npos) << far;
     EXPECT_NE(far.find("rounds a coordinate"), std::string::npos) << far;
+    const CaseConfig a = load(kMinimal, {"particles.spacing=0.00025"});
+    EXPECT_EQ(a.precision, Precision::Double);
+    EXPECT_NE(a.precision_reason.find("rounds a coordinate"), std::string::npos)
+        << a.precision_reason;
     EXPECT_EQ(load(kMinimal, {"solver.precision=single", "particles.spacing=0.0005"}).precision,
-              kernels::Precision::Single);
+              Precision::Single);
+    EXPECT_EQ(load(kMinimal, {"particles.spacing=0.0005"}).precision, Precision::Single);
 }
 
 // The options removed on 2026-12-18 (docs/notebook/2026-12-18-removed-options.md): a case or

@@ -5,11 +5,11 @@
 // default) changes the hashes it touches, and the commit that records them again
 // (WCMPS_RECORD_GOLDEN=1 ctest --test-dir build/release -R Golden -j1: one at a time, both tests
 // write the one file) says which changed, why and by how much.
-// The set: the Zhou case as shipped (quiet preset) and with remedies.preset = none, implicit MPS
-// and IISPH, each to 0.5 s; every case folder at the coarsest resolution of the validation
-// (tools/run_validation.sh) to 0.5 s (Martin & Moyce to its end, 0.48 s).
-// Bitwise: the hashes hold for this build on this machine kind (GCC 12, -march=native on
-// AVX-512, any thread count: Threads.* checks that); another compiler or instruction set changes
+// The set: the Zhou case as shipped (quiet preset) and with remedies.preset = none, in the
+// default precision and in double, implicit MPS and IISPH, each to 0.5 s; every case folder at the
+// coarsest resolution of the validation (tools/run_validation.sh) to 0.5 s (Martin & Moyce to its
+// end, 0.48 s). Bitwise: the hashes hold for this build on this machine kind (GCC 12, -march=native
+// on AVX-512, any thread count: Threads.* checks that); another compiler or instruction set changes
 // the last bits of every run.
 #include "engine/case_loader.hpp"
 #include "engine/driver/run.hpp"
@@ -51,6 +51,12 @@ const std::vector<GoldenRun> kMethodRuns{
     {"zhou_plain",
      "zhou_1999/case.toml",
      {"time.end=0.5", "remedies.preset=none", "time.courant=0.25"}},
+    // The two above in the engine's default precision (single: solver.precision = "auto"),
+    // these two in double.
+    {"zhou_quiet_double", "zhou_1999/case.toml", {"time.end=0.5", "solver.precision=double"}},
+    {"zhou_plain_double",
+     "zhou_1999/case.toml",
+     {"time.end=0.5", "remedies.preset=none", "time.courant=0.25", "solver.precision=double"}},
     {"zhou_mps", "zhou_1999/case.toml", {"time.end=0.5", "solver.method=mps", "time.courant=0.25"}},
     {"zhou_iisph",
      "zhou_1999/case.toml",

@@ -210,12 +210,15 @@ TEST(StillTank, WallsOwnPndDiffusionKeepsHydrostatics) {
 // 0.02, which a doubling fails and plain fails. Mean ratio 1.013 (within 2 %), top row averaged
 // over 1.0-1.5 s 0.2948 m (within 3/4 l0 of its start). Over 20 s (docs/oscillations.md, "The quiet
 // preset") the RMS departure is 0.026 in the case's own measure (plain 0.087) and the wall heights
-// stay at 0.286-0.291 m.
+// stay at 0.286-0.291 m. In double precision (solver.precision = "double"; the default, auto,
+// takes single for WC-MPS: the test below).
 TEST(StillTank, QuietPresetKeepsHydrostatics) {
-    expect_continuity_hydrostatics(still_tank({"remedies.preset=quiet"}), 0.02);
+    expect_continuity_hydrostatics(
+        still_tank({"remedies.preset=quiet", "solver.precision=double"}), 0.02);
 }
 
-// The same in single precision (solver.precision = "single": the four heavy passes in float).
+// The same in single precision (solver.precision = "single", which auto, the default, takes for
+// WC-MPS: the four heavy passes in float).
 // Their round-off (a few 1e-7 of each sum's scale, tests/kernels/) is far below what shifting and
 // the corrected gradient stir, so the tank must hold as tightly. Measured: RMS departure 0.0132
 // of rho0 g H (double 0.0127), mean ratio 1.013 (1.013), top row averaged over 1.0-1.5 s
