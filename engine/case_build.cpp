@@ -253,9 +253,11 @@ void resolve_precision(const Origins& o, CaseConfig& c) {
         return;
     }
     c.precision = Precision::Single;
-    c.precision_reason = by + ": single, WC-MPS in a tank of " + fmt_number(extent / c.spacing) +
-                         " l0 (at most " +
-                         fmt_number(std::floor(kSingleRoundingMax * std::ldexp(1.0, 25))) + ")";
+    std::ostringstream m;
+    m << by << ": single, WC-MPS in a tank of " << std::lround(extent / c.spacing)
+      << " l0 (at most " << std::lround(std::floor(kSingleRoundingMax * std::ldexp(1.0, 25)))
+      << ")";
+    c.precision_reason = m.str();
 }
 
 void check_analysis(const Origins& o, const CaseConfig& c) {

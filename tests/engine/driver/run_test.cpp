@@ -235,6 +235,30 @@ TEST(Run, SnapshotsHoldOnlyTheFieldsTheMethodComputes) {
     }
 }
 
+// summary.json says which precision ran and why (solver.precision "auto": single for WC-MPS,
+// double for the implicit solvers; an explicit choice is taken as given).
+TEST(Run, SummarySaysWhichPrecisionRanAndWhy) {
+    struct Case {
+        std::vector<std::string> sets;
+        const char* precision;
+        const char* reason;
+    };
+    const std::vector<Case> cases{
+        {{}, "single", "\"auto\": single"},
+        {{"solver.precision=double"}, "double", "\"double\""},
+        {{"solver.method=mps"}, "double", "the only precision of solver.method = \"mps\""},
+    };
+    int k = 0;
+    for (const Case& c : cases) {
+        const fs::path out = scratch("precision" + std::to_string(k++));
+        ASSERT_EQ(run(with(c.sets, with(kCoarse, {"time.end=0.002"})), out).exit_code, kExitOk);
+        const auto j = nlohmann::json::parse(read(out / "summary.json"));
+        EXPECT_EQ(j["solver"]["precision"], c.precision) << k;
+        const std::string why = j["solver"]["precision_reason"].get<std::string>();
+        EXPECT_NE(why.find(c.reason), std::string::npos) << why;
+    }
+}
+
 TEST(Run, AStopRequestDuringTheSetUpEndsItWithoutWritingAnything) {
     // A scene of 1.15 million fluid particles (Zhou at l0 = 0.8 mm) takes seconds to build; the
     // signal comes 0.2 s into it. Had the stop waited for the end of the set-up, the run would
