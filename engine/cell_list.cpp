@@ -125,21 +125,30 @@ void CellList::build_shares(const std::int32_t* kind, Index n) {
     // dummy targets, the density moments give them the plain number density (about half a
     // fluid target's sums); 0.25 balances the three together. An even split of the sorted
     // order gives a dam break's threads unequal work: the water starts at one end of the tank.
-    const auto cost = [kind](Index i) { return kind[i] == kFluid ? 1.0 : 0.25; };
+    // In quarters, per whole block of kRangeAlignment (shares start on block boundaries, as the
+    // candidate ranges do): integer sums, exact, so the split is the one-at-a-time sum's.
     const int nt = std::max(1, omp_get_max_threads());
     share_begin_.assign(static_cast<std::size_t>(nt) + 1, n);
     share_begin_[0] = 0;
     if (nt == 1) return;
-    double total = 0;
-    for (Index i = 0; i < n; ++i)
-        total += cost(i);
-    double acc = 0;
+    const Index nb = (n + kRangeAlignment - 1) / kRangeAlignment;
+    block_cost_.resize(static_cast<std::size_t>(nb));
+    long long total4 = 0;
+#pragma omp parallel for default(none) shared(kind, n, nb) reduction(+ : total4) schedule(static)
+    for (Index b = 0; b < nb; ++b) {
+        int c = 0;
+        for (Index i = b * kRangeAlignment; i < std::min(n, (b + 1) * kRangeAlignment); ++i)
+            c += kind[i] == kFluid ? 4 : 1;
+        block_cost_[static_cast<std::size_t>(b)] = c;
+        total4 += c;
+    }
+    const double total = 0.25 * static_cast<double>(total4);
+    long long acc4 = 0;
     int t = 1;
-    for (Index i = 0; i < n && t < nt; ++i) {
-        // Shares start on whole blocks of kRangeAlignment, as the candidate ranges do.
-        while (t < nt && acc >= total * t / nt && i % kRangeAlignment == 0)
-            share_begin_[static_cast<std::size_t>(t++)] = i;
-        acc += cost(i);
+    for (Index b = 0; b < nb && t < nt; ++b) {
+        while (t < nt && 0.25 * static_cast<double>(acc4) >= total * t / nt)
+            share_begin_[static_cast<std::size_t>(t++)] = b * kRangeAlignment;
+        acc4 += block_cost_[static_cast<std::size_t>(b)];
     }
 }
 
@@ -168,8 +177,14 @@ void CellList::build_ranges(const CellGrid& grid, Index n) {
     nranges_.resize(static_cast<std::size_t>(nc));
     ranges_.resize(static_cast<std::size_t>(nc) * kMaxRangesPerCell);
     const Index* begin = cell_begin_.data();
-#pragma omp parallel for default(none) shared(grid, nc, begin, n) schedule(static)
+#pragma omp parallel for default(none) shared(grid, nc, begin, n) schedule(dynamic, 1024)
     for (Index c = 0; c < nc; ++c) {
+        // An empty cell's stencil is left empty: stencils are asked for through a particle
+        // (CellListView::stencil), and most cells of a dam-break grid hold air.
+        if (begin[c] == begin[c + 1]) {
+            nranges_[static_cast<std::size_t>(c)] = 0;
+            continue;
+        }
         for (Index i = begin[c]; i < begin[c + 1]; ++i)
             cell_of_[static_cast<std::size_t>(i)] = c;
         IndexRange* out = ranges_.data() + static_cast<std::ptrdiff_t>(c) * kMaxRangesPerCell;

@@ -110,6 +110,7 @@ class CellList {
     AlignedVector<IndexRange> ranges_;
     std::vector<Index> hist_;         // per thread x per cell
     std::vector<Index> share_begin_;  // CellListView::share_begin: threads + 1 entries, or none
+    std::vector<int> block_cost_;     // build_shares: cost of each block of kRangeAlignment
 };
 
 }  // namespace wcmps

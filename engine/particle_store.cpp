@@ -20,46 +20,53 @@ void ParticleStore::resize(Index n) {
 
 namespace {
 template <class T>
-void permute_into(const T* WCMPS_RESTRICT src, T* WCMPS_RESTRICT dst, const Index* perm, Index n) {
-    for (Index i = 0; i < n; ++i)
+void permute_into(const T* WCMPS_RESTRICT src, T* WCMPS_RESTRICT dst, const Index* perm,
+                  Index begin, Index end) {
+    for (Index i = begin; i < end; ++i)
         dst[i] = src[perm[i]];
 }
+/// Particles per chunk of reorder(): the chunk's permutation (16 kB) stays in L1 while every
+/// field gathers through it.
+constexpr Index kReorderChunk = 4096;
 }  // namespace
 
 void ParticleStore::reorder(std::span<const Index> perm, bool all_fields) {
     if (static_cast<Index>(perm.size()) != size_)
         throw std::logic_error("ParticleStore::reorder: permutation size mismatch");
-    // Whole fields per thread, in one parallel region: a time step permutes some 30 fields,
-    // and at 10^4 particles one parallel loop per field cost more in forks and joins than the
-    // copies themselves (the sort was slower on 2 threads than on 1).
-    std::array<int, kNumRealFields + kNumIntFields> todo{};
-    int count = 0;
+    // One parallel region over chunks of particles, every field of a chunk in turn: the
+    // permutation is read once per chunk, not once per field, and the threads share the work
+    // evenly whatever the number of fields (whole fields per thread left one thread with 8 of
+    // 15 fields).
+    std::array<Real*, kNumRealFields> rs{}, rd{};
+    std::array<std::int32_t*, kNumIntFields> is{}, id{};
+    int nr = 0, ni = 0;
+    const auto n = static_cast<std::size_t>(size_);
     for (int f = 0; f < kNumRealFields; ++f)
-        if (all_fields || kRealFieldInfo[f].role == FieldRole::Persistent) todo[count++] = f;
+        if (all_fields || kRealFieldInfo[f].role == FieldRole::Persistent) {
+            tmp_real_[f].resize(n);
+            rs[nr] = real_[f].data(), rd[nr++] = tmp_real_[f].data();
+        }
+    for (int f = 0; f < kNumIntFields; ++f)
+        if (all_fields || kIntFieldInfo[f].role == FieldRole::Persistent) {
+            tmp_int_[f].resize(n);
+            is[ni] = int_[f].data(), id[ni++] = tmp_int_[f].data();
+        }
+    const Index* p = perm.data();
+    const Index m = size_;
+#pragma omp parallel for default(none) shared(rs, rd, is, id, nr, ni, p, m) schedule(static)
+    for (Index b = 0; b < m; b += kReorderChunk) {
+        const Index e = std::min(m, b + kReorderChunk);
+        for (int k = 0; k < nr; ++k)
+            permute_into(rs[k], rd[k], p, b, e);
+        for (int k = 0; k < ni; ++k)
+            permute_into(is[k], id[k], p, b, e);
+    }
+    for (int f = 0; f < kNumRealFields; ++f)
+        if (all_fields || kRealFieldInfo[f].role == FieldRole::Persistent)
+            std::swap(real_[f], tmp_real_[f]);
     for (int f = 0; f < kNumIntFields; ++f)
         if (all_fields || kIntFieldInfo[f].role == FieldRole::Persistent)
-            todo[count++] = kNumRealFields + f;
-    const int nt = std::max(1, std::min(omp_get_max_threads(), count));
-    if (static_cast<int>(tmp_real_.size()) < nt) tmp_real_.resize(static_cast<std::size_t>(nt));
-    if (static_cast<int>(tmp_int_.size()) < nt) tmp_int_.resize(static_cast<std::size_t>(nt));
-    const Index* p = perm.data();
-    const Index n = size_;
-#pragma omp parallel for default(none) shared(todo, count, p, n) num_threads(nt) schedule(static, 1)
-    for (int k = 0; k < count; ++k) {
-        const int t = omp_get_thread_num();
-        const int f = todo[static_cast<std::size_t>(k)];
-        if (f < kNumRealFields) {
-            AlignedVector<Real>& tmp = tmp_real_[static_cast<std::size_t>(t)];
-            tmp.resize(static_cast<std::size_t>(n));
-            permute_into(real_[f].data(), tmp.data(), p, n);
-            std::swap(real_[f], tmp);
-        } else {
-            AlignedVector<std::int32_t>& tmp = tmp_int_[static_cast<std::size_t>(t)];
-            tmp.resize(static_cast<std::size_t>(n));
-            permute_into(int_[f - kNumRealFields].data(), tmp.data(), p, n);
-            std::swap(int_[f - kNumRealFields], tmp);
-        }
-    }
+            std::swap(int_[f], tmp_int_[f]);
 }
 
 void ParticleStore::copy_state_from(const ParticleStore& src) {

@@ -54,10 +54,9 @@ class ParticleStore {
     Index size_ = 0;
     std::array<AlignedVector<Real>, kNumRealFields> real_;
     std::array<AlignedVector<std::int32_t>, kNumIntFields> int_;
-    // One scratch array of each type per OpenMP thread: reorder() gives each thread whole
-    // fields (one parallel region for the whole permutation).
-    std::vector<AlignedVector<Real>> tmp_real_;
-    std::vector<AlignedVector<std::int32_t>> tmp_int_;
+    // The destination of each field reorder() permutes (swapped with the field after it).
+    std::array<AlignedVector<Real>, kNumRealFields> tmp_real_;
+    std::array<AlignedVector<std::int32_t>, kNumIntFields> tmp_int_;
 };
 
 }  // namespace wcmps

@@ -2,8 +2,12 @@
 #include "engine/particle_store.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <numeric>
+#include <random>
 #include <vector>
 
 namespace wcmps {
@@ -47,6 +51,41 @@ TEST(ParticleStore, ReorderPermutesEveryPersistentFieldConsistently) {
             }
         }
     }
+}
+
+// reorder() gathers chunk by chunk of particles, every field of a chunk in turn, into one spare
+// array per field: over several chunks (and a partial last one), twice in a row (the spares
+// then hold the first permutation's fields), on 1 and 2 threads, every persistent field must be
+// the plain gather of the composed permutation.
+TEST(ParticleStore, ReorderOverManyChunksIsThePlainGatherOnAnyThreadCount) {
+    const Index n = 3 * 4096 + 17;
+    std::vector<Index> p1(static_cast<std::size_t>(n)), p2(p1.size());
+    std::iota(p1.begin(), p1.end(), 0);
+    std::iota(p2.begin(), p2.end(), 0);
+    std::shuffle(p1.begin(), p1.end(), std::mt19937(1));
+    std::shuffle(p2.begin(), p2.end(), std::mt19937(2));
+    const int nt = omp_get_max_threads();
+    for (const int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        ParticleStore s(n);
+        fill(s);
+        s.reorder(p1);
+        s.reorder(p2);
+        for (Index i = 0; i < n; ++i) {
+            const Index src = p1[static_cast<std::size_t>(p2[static_cast<std::size_t>(i)])];
+            for (int f = 0; f < kNumRealFields; ++f) {
+                if (kRealFieldInfo[f].role != FieldRole::Persistent) continue;
+                ASSERT_EQ(s.data(static_cast<RealField>(f))[i], 1000.0 * f + src)
+                    << kRealFieldInfo[f].name << " " << i << " threads " << threads;
+            }
+            for (int f = 0; f < kNumIntFields; ++f) {
+                if (kIntFieldInfo[f].role != FieldRole::Persistent) continue;
+                ASSERT_EQ(s.data(static_cast<IntField>(f))[i], 1000 * f + src)
+                    << kIntFieldInfo[f].name << " " << i << " threads " << threads;
+            }
+        }
+    }
+    omp_set_num_threads(nt);
 }
 
 TEST(ParticleStore, ReorderAllFieldsPermutesScratchToo) {
