@@ -18,55 +18,59 @@ void ParticleStore::resize(Index n) {
     size_ = n;
 }
 
-namespace {
-template <class T>
-void permute_into(const T* WCMPS_RESTRICT src, T* WCMPS_RESTRICT dst, const Index* perm,
-                  Index begin, Index end) {
-    for (Index i = begin; i < end; ++i)
-        dst[i] = src[perm[i]];
-}
-/// Particles per chunk of reorder(): the chunk's permutation (16 kB) stays in L1 while every
-/// field gathers through it.
-constexpr Index kReorderChunk = 4096;
-}  // namespace
-
 void ParticleStore::reorder(std::span<const Index> perm, bool all_fields) {
     if (static_cast<Index>(perm.size()) != size_)
         throw std::logic_error("ParticleStore::reorder: permutation size mismatch");
-    // One parallel region over chunks of particles, every field of a chunk in turn: the
-    // permutation is read once per chunk, not once per field, and the threads share the work
-    // evenly whatever the number of fields (whole fields per thread left one thread with 8 of
-    // 15 fields).
-    std::array<Real*, kNumRealFields> rs{}, rd{};
-    std::array<std::int32_t*, kNumIntFields> is{}, id{};
+    // Field by field, each split over the threads, in one parallel region: each field is
+    // gathered into the storage of the field before it (the first into a spare array), which
+    // that field's gather has just read, so that the writes find their lines in cache; the
+    // storages rotate along the fields afterwards. (Whole fields per thread gave one thread 8
+    // of 15 fields; one spare per field wrote to cold memory, 1.7x slower on a shuffled order.)
+    std::array<int, kNumRealFields> fr{};
+    std::array<int, kNumIntFields> fi{};
     int nr = 0, ni = 0;
-    const auto n = static_cast<std::size_t>(size_);
     for (int f = 0; f < kNumRealFields; ++f)
-        if (all_fields || kRealFieldInfo[f].role == FieldRole::Persistent) {
-            tmp_real_[f].resize(n);
-            rs[nr] = real_[f].data(), rd[nr++] = tmp_real_[f].data();
-        }
+        if (all_fields || kRealFieldInfo[f].role == FieldRole::Persistent) fr[nr++] = f;
     for (int f = 0; f < kNumIntFields; ++f)
-        if (all_fields || kIntFieldInfo[f].role == FieldRole::Persistent) {
-            tmp_int_[f].resize(n);
-            is[ni] = int_[f].data(), id[ni++] = tmp_int_[f].data();
-        }
+        if (all_fields || kIntFieldInfo[f].role == FieldRole::Persistent) fi[ni++] = f;
+    const auto n = static_cast<std::size_t>(size_);
+    spare_real_.resize(n);
+    spare_int_.resize(n);
+    std::array<const Real*, kNumRealFields> rs{};
+    std::array<Real*, kNumRealFields> rd{};
+    std::array<const std::int32_t*, kNumIntFields> is{};
+    std::array<std::int32_t*, kNumIntFields> id{};
+    for (int k = 0; k < nr; ++k) {
+        rs[k] = real_[fr[k]].data();
+        rd[k] = k == 0 ? spare_real_.data() : real_[fr[k - 1]].data();
+    }
+    for (int k = 0; k < ni; ++k) {
+        is[k] = int_[fi[k]].data();
+        id[k] = k == 0 ? spare_int_.data() : int_[fi[k - 1]].data();
+    }
     const Index* p = perm.data();
     const Index m = size_;
-#pragma omp parallel for default(none) shared(rs, rd, is, id, nr, ni, p, m) schedule(static)
-    for (Index b = 0; b < m; b += kReorderChunk) {
-        const Index e = std::min(m, b + kReorderChunk);
-        for (int k = 0; k < nr; ++k)
-            permute_into(rs[k], rd[k], p, b, e);
-        for (int k = 0; k < ni; ++k)
-            permute_into(is[k], id[k], p, b, e);
+#pragma omp parallel default(none) shared(rs, rd, is, id, nr, ni, p, m)
+    {
+        // The implicit barrier of each loop: field k - 1 is read whole before field k
+        // overwrites its storage.
+        for (int k = 0; k < nr; ++k) {
+#pragma omp for schedule(static)
+            for (Index i = 0; i < m; ++i)
+                rd[k][i] = rs[k][p[i]];
+        }
+        for (int k = 0; k < ni; ++k) {
+#pragma omp for schedule(static)
+            for (Index i = 0; i < m; ++i)
+                id[k][i] = is[k][p[i]];
+        }
     }
-    for (int f = 0; f < kNumRealFields; ++f)
-        if (all_fields || kRealFieldInfo[f].role == FieldRole::Persistent)
-            std::swap(real_[f], tmp_real_[f]);
-    for (int f = 0; f < kNumIntFields; ++f)
-        if (all_fields || kIntFieldInfo[f].role == FieldRole::Persistent)
-            std::swap(int_[f], tmp_int_[f]);
+    // Field k now lives in the storage of field k - 1 (field 0 in the spare); the last field's
+    // old storage becomes the spare.
+    for (int k = 0; k < nr; ++k)
+        std::swap(spare_real_, real_[fr[k]]);
+    for (int k = 0; k < ni; ++k)
+        std::swap(spare_int_, int_[fi[k]]);
 }
 
 void ParticleStore::copy_state_from(const ParticleStore& src) {

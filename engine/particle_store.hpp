@@ -54,9 +54,9 @@ class ParticleStore {
     Index size_ = 0;
     std::array<AlignedVector<Real>, kNumRealFields> real_;
     std::array<AlignedVector<std::int32_t>, kNumIntFields> int_;
-    // The destination of each field reorder() permutes (swapped with the field after it).
-    std::array<AlignedVector<Real>, kNumRealFields> tmp_real_;
-    std::array<AlignedVector<std::int32_t>, kNumIntFields> tmp_int_;
+    // reorder()'s spare storage of each type (it rotates along the fields it permutes).
+    AlignedVector<Real> spare_real_;
+    AlignedVector<std::int32_t> spare_int_;
 };
 
 }  // namespace wcmps
