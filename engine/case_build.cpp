@@ -2,6 +2,7 @@
 // build(): the typed CaseConfig of a resolved case, one reader per section, with the checks
 // that involve several keys; default_config() from the schema's defaults.
 #include "engine/case_loader_internal.hpp"
+#include "engine/scene.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"
 
@@ -213,9 +214,10 @@ void check_diffusion_stability(const Origins& o, const CaseConfig& c) {
 }
 
 /// Single precision stores positions in float relative to the centre of the particles' box:
-/// a coordinate rounds by up to 2^-25 of the extent. The passes were validated at 1e-5 l0 (the
-/// Zhou tank, 3.22 m at l0 = 0.01 m: ten-run ensemble) and 2.7e-5 l0 (LaRocque); beyond
-/// 1e-4 l0 (an extent of 3,355 l0) the rounding of r_j - r_i would reach 1e-4 of a pair's
+/// a coordinate rounds by up to 2^-25 of the extent (the modelled tank with its wall layers:
+/// tank.truncate may cut a long channel far shorter than tank.length). The passes were validated at
+/// 1e-5 l0 (the Zhou tank, 3.22 m at l0 = 0.01 m: ten-run ensemble) and 2.7e-5 l0 (LaRocque);
+/// beyond 1e-4 l0 (an extent of 3,355 l0) the rounding of r_j - r_i would reach 1e-4 of a pair's
 /// distance and the number density's error grows with it (method.md §1.9): refused there.
 constexpr double kSingleRoundingMax = 1e-4;  // of l0
 
@@ -237,7 +239,9 @@ void resolve_precision(const Origins& o, CaseConfig& c) {
                              std::string(name_of(kMethods, c.method)) + "\"";
         return;
     }
-    const double extent = std::max(c.tank.length, c.tank.height);
+    const SceneInfo sc = scene_extent(c, c.mps.re * c.spacing);
+    const double walls = 2.0 * sc.wall_layers * c.spacing;
+    const double extent = std::max(sc.length, c.tank.height) + walls;
     const double rounding = c.spacing > 0 ? std::ldexp(extent, -25) / c.spacing : 0.0;
     if (rounding > kSingleRoundingMax) {
         std::ostringstream m;
@@ -254,7 +258,7 @@ void resolve_precision(const Origins& o, CaseConfig& c) {
     }
     c.precision = Precision::Single;
     std::ostringstream m;
-    m << by << ": single, WC-MPS in a tank of " << std::lround(extent / c.spacing)
+    m << by << ": single, WC-MPS in a modelled tank of " << std::lround(extent / c.spacing)
       << " l0 (at most " << std::lround(std::floor(kSingleRoundingMax * std::ldexp(1.0, 25)))
       << ")";
     c.precision_reason = m.str();
@@ -284,10 +288,10 @@ CaseConfig build(const toml::table& t, const Origins& o) {
     read_implicit(t, c.implicit_mps, c.iisph);
     check_solvers(o, c);
     check_diffusion_stability(o, c);
-    resolve_precision(o, c);
     read_analysis(t, c);
     check_analysis(o, c);
     build_geometry(t, o, c);
+    resolve_precision(o, c);  // after the geometry: the modelled channel sets the extent
     build_probes(t, o, c);
     return c;
 }

@@ -196,20 +196,27 @@ TEST(CaseLoader, PrecisionIsSingleForWcmpsByDefaultAndDoubleWhereSingleIsNotAllo
     }
     EXPECT_NE(error_of(kMinimal, {"solver.precision=half"}).find("solver.precision"),
               std::string::npos);
-    // The float coordinates round by 2^-25 of the extent: single is refused beyond 1e-4 l0, an
-    // extent of 3,355 l0 (kMinimal's tank is 1 m long: l0 = 0.25 mm gives 1.2e-4 l0, 0.5 mm
-    // 6e-5), and auto takes double there.
+    // The float coordinates round by 2^-25 of the extent, the modelled tank with its wall layers:
+    // single is refused beyond 1e-4 l0, an extent of 3,355 l0, and auto takes double there.
+    // kMinimal's tank, 1 m long, uncut (tank.truncate = false): l0 = 0.25 mm gives 1.2e-4 l0
+    // (4,032 l0 with the walls), 0.5 mm 6e-5.
+    const std::string uncut = "tank.truncate=false";
     const std::string far =
-        error_of(kMinimal, {"solver.precision=single", "particles.spacing=0.00025"});
+        error_of(kMinimal, {"solver.precision=single", "particles.spacing=0.00025", uncut});
     EXPECT_NE(far.find("solver.precision"), std::string::npos) << far;
     EXPECT_NE(far.find("rounds a coordinate"), std::string::npos) << far;
-    const CaseConfig a = load(kMinimal, {"particles.spacing=0.00025"});
+    const CaseConfig a = load(kMinimal, {"particles.spacing=0.00025", uncut});
     EXPECT_EQ(a.precision, Precision::Double);
     EXPECT_NE(a.precision_reason.find("rounds a coordinate"), std::string::npos)
         << a.precision_reason;
-    EXPECT_EQ(load(kMinimal, {"solver.precision=single", "particles.spacing=0.0005"}).precision,
-              Precision::Single);
-    EXPECT_EQ(load(kMinimal, {"particles.spacing=0.0005"}).precision, Precision::Single);
+    EXPECT_EQ(
+        load(kMinimal, {"solver.precision=single", "particles.spacing=0.0005", uncut}).precision,
+        Precision::Single);
+    EXPECT_EQ(load(kMinimal, {"particles.spacing=0.0005", uncut}).precision, Precision::Single);
+    // Cut to the front's reach at time.end (0.1 s: about 0.66 m), the same l0 = 0.25 mm is 2,700
+    // l0 long: single (the Jánosi case's 9.93 m channel is modelled as 2.455 m the same way).
+    const CaseConfig cut = load(kMinimal, {"particles.spacing=0.00025"});
+    EXPECT_EQ(cut.precision, Precision::Single) << cut.precision_reason;
 }
 
 // The options removed on 2026-12-18 (docs/notebook/2026-12-18-removed-options.md): a case or
