@@ -220,6 +220,8 @@ void check_diffusion_stability(const Origins& o, const CaseConfig& c) {
 /// beyond 1e-4 l0 (an extent of 3,355 l0) the rounding of r_j - r_i would reach 1e-4 of a pair's
 /// distance and the number density's error grows with it (method.md §1.9): refused there.
 constexpr double kSingleRoundingMax = 1e-4;  // of l0
+/// The extent [l0] at which the rounding reaches kSingleRoundingMax: 3,355.
+constexpr long kSingleExtentMax = static_cast<long>(kSingleRoundingMax * (1L << 25));
 
 /// solver.precision resolved: single, asked for or by auto, where the passes have a float form
 /// (WC-MPS) and the tank's rounding stays within kSingleRoundingMax; an explicit single beyond it
@@ -247,8 +249,7 @@ void resolve_precision(const Origins& o, CaseConfig& c) {
         std::ostringstream m;
         m << "single precision rounds a coordinate by " << rounding
           << " of l0 in this tank (extent " << extent << " m / l0 " << c.spacing << " m); at most "
-          << kSingleRoundingMax << " (an extent of "
-          << std::floor(kSingleRoundingMax * std::ldexp(1.0, 25)) << " l0) is allowed";
+          << kSingleRoundingMax << " (an extent of " << kSingleExtentMax << " l0) is allowed";
         if (asked)
             fail(o, {"solver.precision", "particles.spacing"},
                  m.str() + ": use solver.precision = \"double\"");
@@ -259,8 +260,7 @@ void resolve_precision(const Origins& o, CaseConfig& c) {
     c.precision = Precision::Single;
     std::ostringstream m;
     m << by << ": single, WC-MPS in a modelled tank of " << std::lround(extent / c.spacing)
-      << " l0 (at most " << std::lround(std::floor(kSingleRoundingMax * std::ldexp(1.0, 25)))
-      << ")";
+      << " l0 (at most " << kSingleExtentMax << ")";
     c.precision_reason = m.str();
 }
 

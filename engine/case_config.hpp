@@ -193,6 +193,10 @@ inline constexpr std::array<Named<PrecisionChoice>, 3> kPrecisionChoices{{
     {"double", PrecisionChoice::Double},
     {"single", PrecisionChoice::Single},
 }};
+/// The name of a resolved precision, as the banner, --print-case and summary.json write it.
+constexpr const char* precision_name(kernels::Precision p) {
+    return p == kernels::Precision::Single ? "single" : "double";
+}
 /// Poisson-equation source and Laplacian of implicit MPS (method.md §3.1, §3.3).
 enum class PpeSource { Pnd, Mixed, Hs, HsEcs };
 /// implicit_mps.source

@@ -204,12 +204,12 @@ inline __attribute__((always_inline)) ViscousSingleSums viscous_single_target(
     return r;
 }
 
+using Shift = detail::FloatCopies::Shift;
+
 /// velocity_derivatives_impl in single precision (VelocityDerivatives::precision): the same sums
 /// over the same kept blocks, two blocks per 16-lane vector, from float copies of the inputs (the
 /// velocities relative to the centre of their range, the continuity PND to its largest value,
 /// so that their differences keep their digits).
-using Shift = detail::FloatCopies::Shift;
-
 template <bool kWithNut, int kDiff, bool kWithAv>
 void velocity_derivatives_single(Index n, const Real* x, const Real* y, const Real* u,
                                  const Real* v, const std::int32_t* WCMPS_RESTRICT kind,

@@ -66,8 +66,7 @@ std::string derived_comment(const CaseConfig& c) {
        << ", Tait B = " << c.rho0 * sound_speed(c) * sound_speed(c) / c.gamma << " Pa\n"
        << "#   re = " << effective_radius(c) << " m (" << effective_radius(c) / c.spacing
        << " l0)\n"
-       << "#   " << (c.precision == kernels::Precision::Single ? "single" : "double")
-       << " precision (" << c.precision_reason << ")\n"
+       << "#   " << precision_name(c.precision) << " precision (" << c.precision_reason << ")\n"
        << "#   dt <= " << e.dt_upper_s << " s (time.dt_max " << c.dt_max << " s, acoustic "
        << acoustic_dt(c) << " s, body force " << body_force_dt(c) << " s); at least "
        << std::llround(e.steps) << " steps to time.end\n"

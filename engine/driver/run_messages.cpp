@@ -56,8 +56,7 @@ void print_banner(const Simulation& sim, const CaseConfig& cfg, const ResourceEs
               << " dummy" << (s.n_gate ? " (" + std::to_string(s.n_gate) + " in the gate)" : "")
               << "; " << s.wall_layers << " wall layers (1 wall + " << s.wall_layers - 1
               << " dummy)\n"
-              << "  method " << method_name(cfg.method) << " ("
-              << (cfg.precision == kernels::Precision::Single ? "single" : "double")
+              << "  method " << method_name(cfg.method) << " (" << precision_name(cfg.precision)
               << " precision: " << cfg.precision_reason << ")\n"
               << "  l0 = " << d.l0 << " m, re = " << printf_text("%.3g", d.re / d.l0)
               << " l0, n0 = " << printf_text("%.4f", d.n0)

@@ -118,7 +118,7 @@ nlohmann::json phase_times_json(const PhaseTimes& pt) {
 nlohmann::json solver_json(const CaseConfig& cfg, const SolverStats& ss) {
     return {
         {"method", std::string(name_of(kMethods, cfg.method))},
-        {"precision", cfg.precision == kernels::Precision::Single ? "single" : "double"},
+        {"precision", precision_name(cfg.precision)},
         {"precision_reason", cfg.precision_reason},
         {"solves", ss.solves},
         {"iterations", ss.iterations},

@@ -232,26 +232,27 @@ inline float sum(F a) {
 /// The sums of eight vectors at once, each in the order of sum() (so bit-identical to eight
 /// calls of it): 128-bit chunks first across the vectors (two shuffles and an add per pair),
 /// then within the chunks. About 25 operations against 8 x 9.
+namespace detail16 {
+/// The 128-bit chunks Lo of a, b (in _mm512_shuffle_f32x4's selector form) plus their chunks Hi.
+/// The maskz form with every lane: GCC 12's unmasked shuffle starts from an undefined vector.
+template <int Lo, int Hi>
+inline F add_chunks(F a, F b) {
+    const auto all = static_cast<M>(0xFFFF);
+    return _mm512_add_ps(_mm512_maskz_shuffle_f32x4(all, a, b, Lo),
+                         _mm512_maskz_shuffle_f32x4(all, a, b, Hi));
+}
+}  // namespace detail16
 inline void sums8(const F (&v)[8], float* out) {
-    // The maskz forms with every lane: GCC 12's unmasked shuffles start from an undefined vector.
     const auto kAll16 = static_cast<M>(0xFFFF);
     F s[4], t[2];
-    for (int k = 0; k < 4; ++k) {
-        // [a0 a1 b0 b1] + [a2 a3 b2 b3]: chunks 0 + 2 and 1 + 3 of a and of b
-        const F lo =
-            _mm512_maskz_shuffle_f32x4(kAll16, v[2 * k], v[2 * k + 1], _MM_SHUFFLE(1, 0, 1, 0));
-        const F hi =
-            _mm512_maskz_shuffle_f32x4(kAll16, v[2 * k], v[2 * k + 1], _MM_SHUFFLE(3, 2, 3, 2));
-        s[k] = _mm512_add_ps(lo, hi);
-    }
-    for (int k = 0; k < 2; ++k) {
-        // chunk c of t[k]: (chunk 0 + 2) + (chunk 1 + 3) of vector 4k + c
-        const F lo =
-            _mm512_maskz_shuffle_f32x4(kAll16, s[2 * k], s[2 * k + 1], _MM_SHUFFLE(2, 0, 2, 0));
-        const F hi =
-            _mm512_maskz_shuffle_f32x4(kAll16, s[2 * k], s[2 * k + 1], _MM_SHUFFLE(3, 1, 3, 1));
-        t[k] = _mm512_add_ps(lo, hi);
-    }
+    // [a0 a1 b0 b1] + [a2 a3 b2 b3]: chunks 0 + 2 and 1 + 3 of a and of b
+    for (int k = 0; k < 4; ++k)
+        s[k] = detail16::add_chunks<_MM_SHUFFLE(1, 0, 1, 0), _MM_SHUFFLE(3, 2, 3, 2)>(v[2 * k],
+                                                                                      v[2 * k + 1]);
+    // chunk c of t[k]: (chunk 0 + 2) + (chunk 1 + 3) of vector 4k + c
+    for (int k = 0; k < 2; ++k)
+        t[k] = detail16::add_chunks<_MM_SHUFFLE(2, 0, 2, 0), _MM_SHUFFLE(3, 1, 3, 1)>(s[2 * k],
+                                                                                      s[2 * k + 1]);
     // Within each chunk [q0 q1 q2 q3] of t[0] (vectors 0-3) and t[1] (4-7): (q0 + q2) + (q1 + q3).
     const F x = _mm512_maskz_shuffle_ps(kAll16, t[0], t[1],
                                         _MM_SHUFFLE(1, 0, 1, 0));  // t0_0 t0_1 t1_0 t1_1
