@@ -155,8 +155,7 @@ inline __attribute__((always_inline)) MomentsSingleSums moments_single_target(
     constexpr bool kRate = kExtra == MomentsExtra::Rate;
     const s::F vxi = s::set1(fx[i]), vyi = s::set1(fy[i]), z = s::zero(), one = s::set1(1.0f);
     const s::F ui = s::set1(kRate ? fu[i] : 0.0f), vi = s::set1(kRate ? fv[i] : 0.0f);
-    const s::F vinv = s::set1(static_cast<float>(w.inv_re)),
-               vtiny = s::set1(static_cast<float>(w.tiny_r2())),
+    const s::F vinv = s::set1(static_cast<float>(w.inv_re)), vtiny = s::set1(w.tiny_r2_single()),
                m3inv = s::set1(static_cast<float>(-3 * w.inv_re));
     s::F nn = z, gx = z, gy = z, sxx = z, sxy = z, rate = z;
     detail::for_each_block_pair_culled(

@@ -100,7 +100,7 @@ void gradient_single(Index n, const Real* WCMPS_RESTRICT x, const Real* WCMPS_RE
                                   fc.field(3),
                                   static_cast<float>(w.re2),
                                   static_cast<float>(w.inv_re),
-                                  static_cast<float>(w.tiny_r2()),  // 1e-30 re^2: a normal float
+                                  w.tiny_r2_single(),
                                   static_cast<float>(w.re2 * (1 - 1e-6)),  // r = re, round-off
                                   static_cast<float>(ex.near * ex.near)};
     CulledPass pass(x, y, n);

@@ -236,7 +236,7 @@ void velocity_derivatives_single(Index n, const Real* x, const Real* y, const Re
                                  fc.field(6),
                                  static_cast<float>(w.re2),
                                  static_cast<float>(w.inv_re),
-                                 static_cast<float>(w.tiny_r2()),
+                                 w.tiny_r2_single(),
                                  static_cast<float>(out.hydro_coef),
                                  out.diffusion_walls ? float(kWall) : float(kFluid),
                                  out.av_compressive_only};

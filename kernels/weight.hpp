@@ -47,6 +47,13 @@ struct CubicWeight {
     /// (at most 1e30 / re^2) at r = 0, and r^2 + tiny == r^2 in double for every r > 1e-7 re,
     /// so the sums are bit-identical to those that mask the self pair. [m^2]
     Real tiny_r2() const { return Real(1e-30) * re2; }
+    /// tiny_r2 of the float passes (method.md §1.9): 1e-20 re^2. The self pair's w / tiny then
+    /// stays 1e20 / re^2, and a product with it (a pressure sum p_i + p_j in the gradient) below
+    /// the float maximum 3.4e38 for any pressure under 3.4e18 re^2 Pa. With 1e-30 re^2 that bound
+    /// was 3.4e8 re^2 Pa: 2.8 kPa at re = 2.9 mm, where Martin & Moyce at a/80 overflowed to a
+    /// NaN. Still r^2 + tiny == r^2 in float for every r > 4.2e-7 re, so the sums are those that
+    /// mask the self pair. [m^2]
+    float tiny_r2_single() const { return static_cast<float>(1e-20 * re2); }
     /// w'(r) / r = -3 (1 - r/re)^2 / (re r), 0 outside (0, re)   [1/m^2]
     Real masked_dw_over_r(Real r2) const {
         const bool in = (r2 > Real(0)) & (r2 < re2);

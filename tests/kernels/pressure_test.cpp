@@ -67,13 +67,17 @@ TEST(DummyPressure, ParentPlusHydrostaticIncrementWhereWetted) {
 
 namespace {
 struct GradSetup {
-    Real l0 = 0.01;
-    test::Lattice lat{30, 30, 0.01, 4.2 * 0.01};
-    CubicWeight w{4 * 0.01};
-    Real n0 = square_lattice_constants(w, 0.01).n0;
+    Real l0;
+    test::Lattice lat;
+    CubicWeight w;
+    Real n0;
     std::vector<Real> p, pmin, nd, scratch;
     std::vector<Real> gx, gy;
-    explicit GradSetup(const std::function<Real(Real, Real)>& f) {
+    explicit GradSetup(const std::function<Real(Real, Real)>& f, Real spacing = 0.01)
+        : l0(spacing),
+          lat(30, 30, spacing, 4.2 * spacing),
+          w(4 * spacing),
+          n0(square_lattice_constants(w, spacing).n0) {
         p = lat.sample(f);
         pmin.resize(p.size());
         scratch.resize(p.size());
@@ -131,6 +135,32 @@ TEST(PressureGradient, SinglePrecisionIsExactForLinearFieldsToItsRoundOff) {
         }
         EXPECT_LT(worst, tol) << static_cast<int>(f);
         EXPECT_GT(worst, 0) << "single precision left no round-off: not the float pass";
+    }
+}
+
+// The self pair's w / (r^2 + tiny) is 1 / tiny, and the sum forms multiply it by p_i + p_j
+// before the factor dx = 0: with tiny = 1e-30 re^2 that product passed the float maximum
+// (3.4e38) for p_i + p_j > 3.4e8 re^2 Pa, 1.4 kPa at l0 = 0.5 mm, and the target's gradient
+// became NaN (Martin & Moyce at a/80 blew up so; CubicWeight::tiny_r2_single). Here l0 = 0.5 mm
+// under 1 m of water (p about 9.8 kPa; the tank's extent 2,000 l0 is within what
+// solver.precision = "auto" runs in single). The float round-off of a sum form grows with
+// p / l0: the test above scaled by 2 x 9810 Pa / 5e-4 m over 2 x 5900 Pa / 0.01 m (33x) gives
+// 8 Pa/m for its 0.24; measured worst 14 Pa/m (symmetric, pnd), 2.7 (cmps_i), 1.7 (min), 0.25
+// (plain). The tolerances, 60 and 7 Pa/m (0.6 % and 0.07 % of the gradient), sit 4x above.
+TEST(PressureGradient, SinglePrecisionStaysFiniteAndExactAtFineResolutionUnderHighPressure) {
+    const Real l0 = 5e-4;
+    GradSetup s([](Real x, Real y) { return 9810 * (1.0 - y) + 300 * x; }, l0);
+    for (const GradientForm f : {GradientForm::Plain, GradientForm::MinI, GradientForm::Symmetric,
+                                 GradientForm::CmpsI, GradientForm::PndWeighted}) {
+        s.run(f, Precision::Single);
+        const bool sum_form = f != GradientForm::Plain && f != GradientForm::MinI;
+        Real worst = 0;
+        for (const Index i : s.lat.interior(8 * s.l0)) {
+            const auto k = static_cast<std::size_t>(i);
+            ASSERT_TRUE(std::isfinite(s.gx[k]) && std::isfinite(s.gy[k])) << static_cast<int>(f);
+            worst = std::max({worst, std::abs(s.gx[k] - 300), std::abs(s.gy[k] + 9810)});
+        }
+        EXPECT_LT(worst, sum_form ? 60.0 : 7.0) << static_cast<int>(f);
     }
 }
 
