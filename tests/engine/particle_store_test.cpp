@@ -53,10 +53,11 @@ TEST(ParticleStore, ReorderPermutesEveryPersistentFieldConsistently) {
     }
 }
 
-// reorder() gathers chunk by chunk of particles, every field of a chunk in turn, into one spare
-// array per field: over several chunks (and a partial last one), twice in a row (the spares
-// then hold the first permutation's fields), on 1 and 2 threads, every persistent field must be
-// the plain gather of the composed permutation.
+// reorder() gathers each field, split over the threads, into the storage of the field before it
+// (the first into a spare) and then rotates the storages along the fields: twice in a row (the
+// second reorder starts from the rotated storages), over a size that no thread split divides
+// evenly, on 1 and 2 threads, every persistent field must be the plain gather of the composed
+// permutation.
 TEST(ParticleStore, ReorderOverManyChunksIsThePlainGatherOnAnyThreadCount) {
     const Index n = 3 * 4096 + 17;
     std::vector<Index> p1(static_cast<std::size_t>(n)), p2(p1.size());
