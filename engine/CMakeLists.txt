@@ -3,16 +3,16 @@
 add_library(wcmps_engine
   particle_store.cpp
   cell_list.cpp
-  case_schema.cpp
-  case_loader.cpp
-  case_presets.cpp
-  case_resolve.cpp
-  case_build.cpp
-  case_geometry.cpp
-  case_probes.cpp
-  case_toml.cpp
-  scene.cpp
-  dam_break_front.cpp
+  case/schema.cpp
+  case/loader.cpp
+  case/presets.cpp
+  case/resolve.cpp
+  case/build.cpp
+  case/scene_keys.cpp
+  case/probe_keys.cpp
+  case/toml_text.cpp
+  scene/scene.cpp
+  scene/dam_break_front.cpp
   simulation.cpp
   stop.cpp
   step_state.cpp

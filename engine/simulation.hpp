@@ -6,7 +6,7 @@
 /// escaping particles. The method's own sequence of stages is its solver's step().
 #pragma once
 
-#include "engine/case_config.hpp"
+#include "engine/case/config.hpp"
 #include "engine/step_state.hpp"
 
 #include <nlohmann/json_fwd.hpp>

@@ -6,10 +6,10 @@
 /// failure). Simulation owns one; each solver keeps only its own weights, parameters and scratch.
 #pragma once
 
-#include "engine/case_config.hpp"
+#include "engine/case/config.hpp"
 #include "engine/cell_list.hpp"
 #include "engine/particle_store.hpp"
-#include "engine/scene.hpp"
+#include "engine/scene/scene.hpp"
 
 #include <omp.h>
 

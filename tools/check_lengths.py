@@ -28,13 +28,13 @@ MAX_FUNCTION_LINES = 80
 
 # (file relative to the root, name of the definition): why it may be long. Tables only.
 ALLOWED = {
-    ("engine/case_schema.cpp", "kSchema"):
+    ("engine/case/schema.cpp", "kSchema"):
         "the case-file key table: one row per key (type, unit, default, range, help)",
     ("engine/core/fields.hpp", "kRealFieldInfo"):
         "the particle-field table: one row per real field (name, unit, role)",
     ("engine/core/fields.hpp", "kIntFieldInfo"):
         "the particle-field table: one row per integer field (name, unit, role)",
-    ("engine/case_schema.cpp", "kProbeKeyUses"):
+    ("engine/case/schema.cpp", "kProbeKeyUses"):
         "which probe kinds read each probe key: one row per key",
 }
 

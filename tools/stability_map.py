@@ -15,7 +15,7 @@ SPEC (TOML):
   x = { key = "time.courant", label = "Courant number C", values = [0.1, 0.25, 0.5] }
   y = { key = "eos.sound_speed", label = "c0 [m/s]", values = [5, 10, 35] }
   refused_from = 0.7                              # optional: x values the loader must refuse
-                                                  # (checked by tests/engine/case_loader_test.cpp)
+                                                  # (checked by tests/engine/case/loader_test.cpp)
 
 Every (x, y) pair is one run (OUT_DIR/<name>/<x>_<y>/). Its outcome comes from its summary.json:
 "stable" when it reached time.end, or the failure kind that stopped it, with the time: blow-up

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Regenerate the key table of cases/README.md from the schema (engine/case_schema.cpp).
+"""Regenerate the key table of cases/README.md from the schema (engine/case/schema.cpp).
 
 Usage: tools/update_key_table.py [BIN]   (BIN: the dambreak_dry executable, default
                                            build/release/apps/dambreak_dry)
@@ -12,7 +12,7 @@ import os
 import subprocess
 import sys
 
-BEGIN = "<!-- key table: generated from engine/case_schema.cpp by tools/update_key_table.py -->"
+BEGIN = "<!-- key table: generated from engine/case/schema.cpp by tools/update_key_table.py -->"
 END = "<!-- end of the generated key table -->"
 
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "apps/common/app_main.hpp"
 
-#include "engine/case_loader.hpp"
-#include "engine/case_schema.hpp"
+#include "engine/case/loader.hpp"
+#include "engine/case/schema.hpp"
 #include "engine/driver/output_folder.hpp"
 #include "engine/driver/resources.hpp"
 #include "engine/driver/run.hpp"

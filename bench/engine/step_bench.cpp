@@ -2,7 +2,7 @@
 // A whole WC-MPS step on the Zhou dam break scaled to N particles (l0 from N): plain WC-MPS
 // (BM_WholeStep, BM_WholeStepMethod) and the case as shipped, with its quiet preset.
 #include "bench/support/fixtures.hpp"
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/simulation.hpp"
 
 #include <benchmark/benchmark.h>

@@ -4,9 +4,9 @@
 /// pressure averaged over a sensor's diameter, surge-front position, residual column height.
 #pragma once
 
-#include "engine/case_config.hpp"
+#include "engine/case/config.hpp"
 #include "engine/particle_store.hpp"
-#include "engine/scene.hpp"
+#include "engine/scene/scene.hpp"
 
 #include <string>
 #include <vector>

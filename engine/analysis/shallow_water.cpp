@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/analysis/shallow_water.hpp"
 
-#include "engine/dam_break_front.hpp"
+#include "engine/scene/dam_break_front.hpp"
 
 #include <cmath>
 

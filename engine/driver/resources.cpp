@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "engine/driver/resources.hpp"
 
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/core/fields.hpp"
-#include "engine/scene.hpp"
+#include "engine/scene/scene.hpp"
 #include "engine/simulation.hpp"
 
 #include <algorithm>

@@ -6,7 +6,7 @@
 /// figure, of a run that cannot fit or cannot end.
 #pragma once
 
-#include "engine/case_config.hpp"
+#include "engine/case/config.hpp"
 
 #include <filesystem>
 #include <string>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/driver/restart.hpp"
 
-#include "engine/case_loader.hpp"
-#include "engine/scene.hpp"
+#include "engine/case/loader.hpp"
+#include "engine/scene/scene.hpp"
 
 #include <bit>
 #include <cmath>

@@ -12,7 +12,7 @@
 /// old cut's end wall is gone.
 #pragma once
 
-#include "engine/case_config.hpp"
+#include "engine/case/config.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/simulation.hpp"
 

@@ -3,7 +3,7 @@
 
 #include "engine/analysis/oscillation.hpp"
 #include "engine/analysis/probes.hpp"
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/driver/output_folder.hpp"
 #include "engine/driver/probe_recorder.hpp"
 #include "engine/driver/resources.hpp"

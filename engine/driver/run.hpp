@@ -6,7 +6,7 @@
 /// result (engine/driver/output_folder.hpp has the rule of what may be replaced).
 #pragma once
 
-#include "engine/case_config.hpp"
+#include "engine/case/config.hpp"
 
 #include <string>
 

@@ -5,7 +5,7 @@
 /// the closing line of a completed run.
 #pragma once
 
-#include "engine/case_config.hpp"
+#include "engine/case/config.hpp"
 #include "engine/driver/output_folder.hpp"
 #include "engine/driver/resources.hpp"
 #include "engine/simulation.hpp"

@@ -7,7 +7,7 @@
 #pragma once
 
 #include "engine/analysis/probes.hpp"
-#include "engine/case_config.hpp"
+#include "engine/case/config.hpp"
 #include "engine/simulation.hpp"
 
 #include <nlohmann/json.hpp>

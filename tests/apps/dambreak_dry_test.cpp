@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // apps/dambreak_dry as a user runs it: exit status, messages and outputs.
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/core/fields.hpp"
 #include "engine/driver/resources.hpp"
 #include "engine/io/checkpoint.hpp"

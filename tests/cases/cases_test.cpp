@@ -3,7 +3,7 @@
 // 1.5 x the error measured when the bound was set (so that a change that doubles an error
 // fails), below a ceiling from the physics, stated with it. The full resolutions and the report:
 // tools/run_validation.sh (ctest label `validation`).
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/driver/run.hpp"
 #include "tests/support/scratch.hpp"
 

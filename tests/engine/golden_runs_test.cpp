@@ -11,7 +11,7 @@
 // end, 0.48 s). Bitwise: the hashes hold for this build on this machine kind (GCC 12, -march=native
 // on AVX-512, any thread count: Threads.* checks that); another compiler or instruction set changes
 // the last bits of every run.
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/driver/run.hpp"
 #include "engine/io/snapshot_writer.hpp"
 #include "tests/support/files.hpp"

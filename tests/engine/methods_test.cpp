@@ -3,7 +3,7 @@
 // (method.md §5) on the particles, walls and cell list of WC-MPS. Their kernels are tested in
 // tests/kernels/ppe_test.cpp and iisph_test.cpp; here: the case keys, a still tank that must
 // start hydrostatic, the detection of a solver that fails, and thread independence.
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/simulation.hpp"
 #include "tests/support/cases.hpp"
 

@@ -4,7 +4,7 @@
 // independence of the thread count.
 #include "engine/simulation.hpp"
 
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "tests/support/cases.hpp"
 
 #include <gtest/gtest.h>

@@ -3,7 +3,7 @@
 // (tools/sweeps/stability_zhou.toml, docs/stability.md) must stop with the right
 // diagnosis, and runs just inside it must be stable and accurate. All on the Zhou dam break at
 // l0 = 0.02 m, where the maps were drawn.
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/driver/run.hpp"
 #include "engine/simulation.hpp"
 #include "tests/support/cases.hpp"

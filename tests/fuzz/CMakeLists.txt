@@ -10,8 +10,8 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 find_package(tomlplusplus REQUIRED)
 get_filename_component(root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
-set(loader case_loader case_presets case_resolve case_build case_geometry case_probes case_toml
-           case_schema io/series_csv)
+set(loader case/loader case/presets case/resolve case/build case/scene_keys case/probe_keys
+           case/toml_text case/schema io/series_csv)
 list(TRANSFORM loader PREPEND ${root}/engine/)
 list(TRANSFORM loader APPEND .cpp)
 add_executable(case_loader_fuzz case_loader_fuzz.cpp ${loader})

@@ -3,7 +3,7 @@
 // file, optionally preceded by lines "--set KEY=VALUE" that are applied as overrides. Every
 // input must either load or be rejected with a CaseError: any other exception, a crash, a hang
 // (libFuzzer -timeout) or unbounded memory (-rss_limit_mb) is a finding.
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -188,7 +188,7 @@ TEST(VelocityDerivatives, DiffusionOverWallNeighboursConservesTheContinuityPnd) 
 }
 
 TEST(VelocityDerivatives, DiffusionTakesTheCheckerboardByTheLatticeWorstMode) {
-    // The loader's stability rule for the explicit PND diffusion (engine/case_build.cpp) rests on
+    // The loader's stability rule for the explicit PND diffusion (engine/case/build.cpp) rests on
     // the lattice's worst mode S_max (kernels::diffusion_worst_mode): on an interior particle the
     // diffusion sum of the checkerboard nc = n0 + e (-1)^(a+b) is -n0 S(pi, pi) e (-1)^(a+b),
     // and S(pi, pi) is S_max. Checked on the kernel's own sum, hydrostatic term off.

@@ -9,7 +9,7 @@
 //
 // Record the baselines (after a deliberate change of the scheme, stating why in the commit):
 //   WCMPS_RECORD=1 build/release/tests/test_engine_analysis_oscillation_regression
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/driver/run.hpp"
 #include "tests/support/cases.hpp"
 #include "tests/support/scratch.hpp"

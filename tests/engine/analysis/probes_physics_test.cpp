@@ -6,7 +6,7 @@
 // plain mean of the wall-layer centres it replaced, evaluated on the same particle states.
 #include "engine/analysis/probes.hpp"
 #include "engine/analysis/signal.hpp"
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/simulation.hpp"
 #include "tests/support/cases.hpp"
 #include "tests/support/old_sensor.hpp"

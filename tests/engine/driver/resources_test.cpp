@@ -3,8 +3,8 @@
 // refusal of runs that cannot fit or cannot end, naming the key that drives the figure.
 #include "engine/driver/resources.hpp"
 
-#include "engine/case_loader.hpp"
-#include "engine/scene.hpp"
+#include "engine/case/loader.hpp"
+#include "engine/scene/scene.hpp"
 #include "engine/simulation.hpp"
 #include "tests/support/cases.hpp"
 

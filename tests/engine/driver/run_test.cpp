@@ -5,7 +5,7 @@
 #include "engine/driver/run.hpp"
 
 #include "engine/analysis/signal.hpp"
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "tests/support/cases.hpp"
 #include "tests/support/files.hpp"

@@ -4,7 +4,7 @@
 // version, layout or case are refused with a message.
 #include "engine/io/checkpoint.hpp"
 
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 #include "engine/driver/run.hpp"
 #include "engine/io/snapshot_writer.hpp"
 #include "engine/simulation.hpp"

@@ -3,7 +3,7 @@
 // 0.050000000000000003); a case is printed here with the shortest text that reads back to the
 // same double (std::to_chars), in toml++'s layout (tables in name order, a table's keys before
 // its sub-tables).
-#include "engine/case_loader_internal.hpp"
+#include "engine/case/loader_internal.hpp"
 
 #include <algorithm>
 #include <array>

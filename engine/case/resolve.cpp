@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // resolve(): every key's type and range checked against the schema, the defaults filled, the
 // probe keys refused or required by the probe's kind; and the legacy probe keys dropped.
-#include "engine/case_loader_internal.hpp"
+#include "engine/case/loader_internal.hpp"
 
 #include <algorithm>
 #include <array>

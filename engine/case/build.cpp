@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // build(): the typed CaseConfig of a resolved case, one reader per section, with the checks
 // that involve several keys; default_config() from the schema's defaults.
-#include "engine/case_loader_internal.hpp"
-#include "engine/scene.hpp"
+#include "engine/case/loader_internal.hpp"
+#include "engine/scene/scene.hpp"
 #include "kernels/lattice.hpp"
 #include "kernels/weight.hpp"
 

@@ -6,9 +6,9 @@
 /// case_probes.cpp (probes and their reference files) and case_toml.cpp (the resolved text).
 #pragma once
 
-#include "engine/case_config.hpp"
-#include "engine/case_loader.hpp"
-#include "engine/case_schema.hpp"
+#include "engine/case/config.hpp"
+#include "engine/case/loader.hpp"
+#include "engine/case/schema.hpp"
 
 #include <toml++/toml.h>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "engine/scene.hpp"
+#include "engine/scene/scene.hpp"
 
-#include "engine/dam_break_front.hpp"
+#include "engine/scene/dam_break_front.hpp"
 #include "engine/stop.hpp"
 
 #include <algorithm>

@@ -2,10 +2,10 @@
 // The loader's entry points, the parse of the case text and of --set, and the removed options.
 // The other stages: case_presets.cpp, case_resolve.cpp, case_build.cpp, case_probes.cpp,
 // case_toml.cpp (case_loader_internal.hpp).
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 
-#include "engine/case_loader_internal.hpp"
-#include "engine/case_schema.hpp"
+#include "engine/case/loader_internal.hpp"
+#include "engine/case/schema.hpp"
 
 #include <toml++/toml.h>
 

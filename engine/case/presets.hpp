@@ -3,7 +3,7 @@
 /// \brief The presets of remedies.preset: the files cases/presets/<name>.toml, embedded into the
 /// binaries at build time (cmake/wcmps_presets.cmake), so that they work from any folder. The
 /// loader merges the named file under the case file and --set (a key the case or --set sets
-/// wins), for solver.method = "wcmps" only (engine/case_presets.cpp).
+/// wins), for solver.method = "wcmps" only (engine/case/presets.cpp).
 #pragma once
 
 #include <optional>

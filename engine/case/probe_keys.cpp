@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The probes of a resolved case, and their reference and peer files read and checked at load.
-#include "engine/case_loader_internal.hpp"
+#include "engine/case/loader_internal.hpp"
 #include "engine/io/series_csv.hpp"
 
 #include <algorithm>

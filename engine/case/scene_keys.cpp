@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The scene's geometry from a resolved case: the extent checks, the water blocks (size, place,
 // overlaps) and the gate.
-#include "engine/case_loader_internal.hpp"
+#include "engine/case/loader_internal.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "engine/scene.hpp"
+#include "engine/scene/scene.hpp"
 
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 
 #include <gtest/gtest.h>
 

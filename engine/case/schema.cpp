@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "engine/case_schema.hpp"
+#include "engine/case/schema.hpp"
 
-#include "engine/case_config.hpp"
+#include "engine/case/config.hpp"
 
 #include "case_presets_data.hpp"
 #include <algorithm>

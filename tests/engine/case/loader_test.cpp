@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-#include "engine/case_loader.hpp"
+#include "engine/case/loader.hpp"
 
-#include "engine/case_presets.hpp"
-#include "engine/case_schema.hpp"
+#include "engine/case/presets.hpp"
+#include "engine/case/schema.hpp"
 #include "tests/support/scratch.hpp"
 
 #include <gtest/gtest.h>
@@ -578,7 +578,7 @@ TEST(CaseSchema, CasesReadmeHoldsTheGeneratedKeyTable) {
     // (tools/update_key_table.py writes it from `dambreak_dry --list-keys=markdown`).
     const std::string text = read_file(source_dir() + "/cases/README.md");
     const std::string begin =
-        "<!-- key table: generated from engine/case_schema.cpp by tools/update_key_table.py -->\n";
+        "<!-- key table: generated from engine/case/schema.cpp by tools/update_key_table.py -->\n";
     const std::string end = "<!-- end of the generated key table -->";
     const auto b = text.find(begin), e = text.find(end);
     ASSERT_NE(b, std::string::npos) << "cases/README.md lacks the key table's first marker";

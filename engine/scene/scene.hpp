@@ -5,7 +5,7 @@
 /// wall layer is a closed ring, corners included) and an optional gate.
 #pragma once
 
-#include "engine/case_config.hpp"
+#include "engine/case/config.hpp"
 #include "engine/particle_store.hpp"
 
 #include <string>

@@ -5,7 +5,7 @@
 /// names the key and the problem.
 #pragma once
 
-#include "engine/case_config.hpp"
+#include "engine/case/config.hpp"
 
 #include <stdexcept>
 #include <string>

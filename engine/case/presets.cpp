@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // remedies.preset: the preset files cases/presets/<name>.toml (embedded at build time,
 // cmake/wcmps_presets.cmake) merged under the case file and --set.
-#include "engine/case_presets.hpp"
+#include "engine/case/presets.hpp"
 
-#include "engine/case_loader_internal.hpp"
+#include "engine/case/loader_internal.hpp"
 
 #include <toml++/toml.h>
 

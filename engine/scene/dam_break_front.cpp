@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/dam_break_front.hpp"
+#include "engine/scene/dam_break_front.hpp"
 
 #include <cmath>
 #include <stdexcept>
