@@ -25,11 +25,13 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Geometry for the scene's polygons
 find_package(Python3 COMPONENTS Interpreter)
 set_package_properties(OpenMP PROPERTIES TYPE REQUIRED PURPOSE "shared-memory parallel kernels")
 set_package_properties(HDF5 PROPERTIES TYPE REQUIRED PURPOSE "particle snapshots")
 set_package_properties(tomlplusplus PROPERTIES TYPE REQUIRED PURPOSE "case files")
 set_package_properties(CLI11 PROPERTIES TYPE REQUIRED PURPOSE "command lines of the apps")
+set_package_properties(Boost PROPERTIES TYPE REQUIRED PURPOSE "the scene's polygons (Boost.Geometry)")
 
 # Option targets instead of global flags.
 add_library(wcmps_warnings INTERFACE)

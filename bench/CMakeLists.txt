@@ -5,6 +5,7 @@ add_executable(wcmps_bench
   kernels/implicit_bench.cpp
   engine/cell_list_bench.cpp
   engine/step_bench.cpp
+  engine/scene_bench.cpp
 )
 target_link_libraries(wcmps_bench PRIVATE wcmps::engine benchmark::benchmark benchmark::benchmark_main
                                           wcmps_warnings)

@@ -98,6 +98,13 @@ void ParticleStore::compact(std::span<const std::uint8_t> keep) {
     resize(m);
 }
 
+void ParticleStore::reserve(Index n) {
+    for (auto& a : real_)
+        a.reserve(static_cast<std::size_t>(n));
+    for (auto& a : int_)
+        a.reserve(static_cast<std::size_t>(n));
+}
+
 Index ParticleStore::append(Kind kind, Real x, Real y, std::int32_t body) {
     const Index i = size_;
     resize(size_ + 1);

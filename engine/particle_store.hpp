@@ -22,6 +22,9 @@ class ParticleStore {
     Index size() const { return size_; }
     /// Resize every field; new entries are zero.
     void resize(Index n);
+    /// Room for n particles in every field without reallocation (a scene's particles are
+    /// appended one by one: growing 40 arrays at a time cost 60 % of building 10^6).
+    void reserve(Index n);
 
     Real* data(RealField f) { return real_[static_cast<int>(f)].data(); }
     const Real* data(RealField f) const { return real_[static_cast<int>(f)].data(); }

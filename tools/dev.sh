@@ -26,7 +26,7 @@ what=${1:-}
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libhdf5-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libhdf5-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libboost-dev
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy python3-scipy python3-h5py
 )

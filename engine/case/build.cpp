@@ -310,7 +310,8 @@ CaseConfig default_config() {
     apply_preset(t, origins);
     for (const KeySpec& k : case_schema()) {
         const auto segs = split_path(k.path);
-        if (k.def == "-" || segs[0] == "gate" || segs[0] == "water" || segs[0] == "probes")
+        if (k.def == "-" || segs[0] == "gate" || segs[0] == "water" || segs[0] == "probes" ||
+            segs[0] == "solids")
             continue;
         if (!t.contains(segs[0])) t.insert(segs[0], toml::table{});
         toml::table& sect = *t[segs[0]].as_table();

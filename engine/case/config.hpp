@@ -97,6 +97,48 @@ struct GateConfig {
     bool operator==(const GateConfig&) const = default;
 };
 
+/// solids.<name>.shape
+enum class SolidShape { Box, Polygon, Circle, Polyline, Profile };
+inline constexpr std::array<Named<SolidShape>, 5> kSolidShapes{{
+    {"box", SolidShape::Box},
+    {"polygon", SolidShape::Polygon},
+    {"circle", SolidShape::Circle},
+    {"polyline", SolidShape::Polyline},
+    {"profile", SolidShape::Profile},
+}};
+/// solids.<name>.close: the side of an open line (polyline, profile) the solid lies on.
+enum class SolidSide { Below, Above, Left, Right };
+inline constexpr std::array<Named<SolidSide>, 4> kSolidSides{{
+    {"below", SolidSide::Below},
+    {"above", SolidSide::Above},
+    {"left", SolidSide::Left},
+    {"right", SolidSide::Right},
+}};
+
+using Point2 = std::array<Real, 2>;  ///< [x, y] [m]
+
+/// A solid of the scene ([solids.<name>]); the keys a shape does not use keep these values.
+/// The shape is drawn, rotated by `rotate` about `pivot` (absent: its centroid), shifted by
+/// `offset`, then united with the solids named in `add` and cut by those in `subtract` (each
+/// drawn the same way). A solid named in another's add or subtract is a part of it, not a
+/// body of its own (engine/scene/solids.hpp).
+struct SolidConfig {
+    std::string name;
+    SolidShape shape{};
+    Real x_min{}, x_max{}, y_min{}, y_max{};  ///< box [m]
+    std::vector<Point2> points;               ///< polygon's outer ring, polyline, profile [m]
+    std::vector<std::vector<Point2>> holes;   ///< polygon's holes [m]
+    Point2 centre{};                          ///< circle [m]
+    Real radius{};                            ///< circle [m]
+    std::string file;                         ///< profile CSV (x_m, y_m), case-folder relative
+    SolidSide close{};                        ///< polyline, profile: where the solid lies
+    Real rotate{};                            ///< counter-clockwise [deg]
+    std::optional<Point2> pivot;              ///< of the rotation [m] (absent: the centroid)
+    Point2 offset{};                          ///< shift after the rotation [m]
+    std::vector<std::string> add, subtract;   ///< names of solids united with / cut from it
+    bool operator==(const SolidConfig&) const = default;
+};
+
 enum class ProbeKind {
     Depth,
     WallPressure,
@@ -336,6 +378,7 @@ struct CaseConfig {
     TankConfig tank;
     std::vector<WaterBlock> water;
     GateConfig gate;
+    std::vector<SolidConfig> solids;  ///< [solids.<name>], in name order
 
     Real spacing{};           ///< l0 [m]
     bool hydrostatic_init{};  ///< compress the initial lattice to hydrostatic density

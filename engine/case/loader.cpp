@@ -217,7 +217,7 @@ void check_leaves(const toml::table& t, std::vector<std::string>& segs, std::str
         } else if (removed) {
             if (!is_kept(*removed, node))
                 throw CaseError(where(node, source) + ": " + removed_message(*removed, node));
-        } else if (node.is_array() && !(spec && spec->type == KeyType::NumberList)) {
+        } else if (node.is_array() && !(spec && is_list_type(spec->type))) {
             throw CaseError(where(node, source) + ": key '" + key +
                             "': " + (spec ? "must not be a list" : "unknown key"));
         } else if (!spec) {
@@ -313,6 +313,7 @@ CaseConfig load_case_text(std::string_view text, std::string_view source, std::s
     c.source_path = std::string(source);
     c.case_dir = std::move(case_dir);
     check_references(c, o);
+    check_solids(c, o);
     c.toml_text = format_case(root);
     return c;
 }

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 /// \file
 /// \brief The stages of the case loader, shared by its files (not a public interface):
-/// case_loader.cpp (parse, --set, removed keys, entry points), case_presets.cpp (remedies.preset),
-/// case_resolve.cpp (types, ranges, defaults), case_build.cpp (toml -> CaseConfig),
-/// case_probes.cpp (probes and their reference files) and case_toml.cpp (the resolved text).
+/// loader.cpp (parse, --set, removed keys, entry points), presets.cpp (remedies.preset),
+/// resolve.cpp (types, ranges, defaults), build.cpp (toml -> CaseConfig),
+/// probe_keys.cpp (probes and their reference files) and toml_text.cpp (the resolved text).
 #pragma once
 
 #include "engine/case/config.hpp"
@@ -66,26 +66,31 @@ std::string default_text(std::string_view path);
 void check_leaves(const toml::table& t, std::vector<std::string>& segs, std::string_view source);
 /// Record the line of every key and table of the case text.
 void record_lines(const toml::table& t, const std::string& prefix, Origins& o);
-/// Drop the probe keys that a resolver before issue 22 filled for every kind (case_resolve.cpp).
+/// Drop the probe keys that a resolver before issue 22 filled for every kind (resolve.cpp).
 void drop_legacy_probe_defaults(toml::table& root);
 /// Apply one --set KEY=VALUE.
 void apply_override(toml::table& root, const std::string& spec, Origins& o);
 /// Drop the removed keys that hold the value the engine now always uses (old resolved cases and
 /// checkpoints list them).
 void drop_removed_keys(toml::table& root);
-/// remedies.preset: merge the preset file under the case and --set (case_presets.cpp).
+/// remedies.preset: merge the preset file under the case and --set (presets.cpp).
 void apply_preset(toml::table& root, Origins& o);
-/// Check every key's type and range, fill the defaults (case_resolve.cpp).
+/// Check every key's type and range, fill the defaults (resolve.cpp).
 void resolve(toml::table& root, const Origins& o);
-/// The typed configuration of a resolved case, with the checks of several keys (case_build.cpp).
+/// The typed configuration of a resolved case, with the checks of several keys (build.cpp).
 CaseConfig build(const toml::table& t, const Origins& o);
-/// The water blocks and the gate, with their checks (case_geometry.cpp).
+/// The water blocks and the gate, with their checks (scene_keys.cpp).
 void build_geometry(const toml::table& t, const Origins& o, CaseConfig& c);
-/// The probes (case_probes.cpp), after the scene and time.end are built.
+/// The solids' keys (solid_keys.cpp), shape by shape.
+void read_solids(const toml::table& t, const Origins& o, CaseConfig& c);
+/// Read the solids' profile files and check the drawn regions (solid_keys.cpp), once the case
+/// folder is known.
+void check_solids(CaseConfig& c, const Origins& o);
+/// The probes (probe_keys.cpp), after the scene and time.end are built.
 void build_probes(const toml::table& t, const Origins& o, CaseConfig& c);
-/// Read and check the probes' reference and peer files (case_probes.cpp).
+/// Read and check the probes' reference and peer files (probe_keys.cpp).
 void check_references(CaseConfig& c, const Origins& o);
-/// The resolved case as TOML text with the shortest exact numbers (case_toml.cpp).
+/// The resolved case as TOML text with the shortest exact numbers (toml_text.cpp).
 std::string format_case(const toml::table& root);
 
 // ---- Reading a resolved table (every key is present and of its type) ----

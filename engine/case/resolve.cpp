@@ -76,6 +76,70 @@ void resolve_list(const KeySpec& spec, const std::string& path, toml::table& par
     parent.insert_or_assign(leaf, std::move(values));
 }
 
+/// A point [x, y] of finite numbers (stored as floats), or "" with the reason.
+std::string point_of(const toml::node& n, toml::array& out) {
+    const toml::array* a = n.as_array();
+    if (!a || a->size() != 2) return "a point must be [x, y]";
+    for (const toml::node& e : *a) {
+        double v = 0;
+        if (auto* i = e.as_integer())
+            v = static_cast<double>(i->get());
+        else if (auto* f = e.as_floating_point())
+            v = f->get();
+        else
+            return "a point must be [x, y] of numbers";
+        if (!std::isfinite(v)) return "coordinates must be finite";
+        out.push_back(v);
+    }
+    return "";
+}
+
+/// Point ([x, y]), Points ([[x, y], ...]) and PointLists ([[[x, y], ...], ...]) in metres.
+void resolve_points(KeyType type, const std::string& path, toml::table& parent,
+                    const std::string& leaf, toml::node& n, const std::string& at) {
+    const char* form = type == KeyType::Point    ? "[x, y]"
+                       : type == KeyType::Points ? "a list of points [[x, y], ...]"
+                                                 : "a list of point lists [[[x, y], ...], ...]";
+    constexpr std::size_t kMaxPoints = 100000;
+    const auto points = [&](const toml::node& list, toml::array& out) {
+        const toml::array* a = list.as_array();
+        if (!a) fail_at(at, path, std::string("must be ") + form);
+        if (a->size() > kMaxPoints) fail_at(at, path, "has more than 100000 points");
+        for (std::size_t k = 0; k < a->size(); ++k) {
+            toml::array p;
+            const std::string why = point_of(*a->get(k), p);
+            if (!why.empty())
+                fail_at(
+                    at, path,
+                    "point " + std::to_string(k + 1) + ": " + why + " (the key is " + form + ")");
+            out.push_back(std::move(p));
+        }
+    };
+    toml::array value;
+    if (type == KeyType::Point) {
+        const std::string why = point_of(n, value);
+        if (!why.empty()) fail_at(at, path, "must be [x, y] (" + why + ")");
+    } else if (type == KeyType::Points) {
+        points(n, value);
+    } else {
+        const toml::array* a = n.as_array();
+        if (!a) fail_at(at, path, std::string("must be ") + form);
+        for (const toml::node& e : *a) {
+            toml::array ring;
+            points(e, ring);
+            value.push_back(std::move(ring));
+        }
+    }
+    parent.insert_or_assign(leaf, std::move(value));
+}
+
+void resolve_text_list(const std::string& path, const toml::node& n, const std::string& at) {
+    const toml::array* a = n.as_array();
+    if (!a) fail_at(at, path, "must be a list of names, e.g. [\"a\", \"b\"]");
+    for (const toml::node& e : *a)
+        if (!e.is_string()) fail_at(at, path, "must be a list of names, e.g. [\"a\", \"b\"]");
+}
+
 void resolve_text(const KeySpec& spec, const std::string& path, const toml::node& n,
                   const std::string& at) {
     const auto* s = n.as_string();
@@ -113,6 +177,14 @@ void resolve_key(const KeySpec& spec, const std::string& path, toml::table& pare
             break;
         case KeyType::NumberList:
             resolve_list(spec, path, parent, leaf, *n, at);
+            break;
+        case KeyType::Point:
+        case KeyType::Points:
+        case KeyType::PointLists:
+            resolve_points(spec.type, path, parent, leaf, *n, at);
+            break;
+        case KeyType::TextList:
+            resolve_text_list(path, *n, at);
             break;
         case KeyType::Text:
             resolve_text(spec, path, *n, at);
@@ -175,8 +247,8 @@ Parents parents_of(toml::table& root, const std::vector<std::string>& segs, cons
             auto ns = names;
             ns.push_back(segs[i]);
             if (!n) {
-                const bool optional_section =
-                    segs[i] == "gate" || segs[i] == "water" || segs[i] == "probes";
+                const bool optional_section = segs[i] == "gate" || segs[i] == "water" ||
+                                              segs[i] == "probes" || segs[i] == "solids";
                 if (optional_section) continue;
                 t->insert(segs[i], toml::table{});
                 n = t->get(segs[i]);

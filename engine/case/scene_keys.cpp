@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The scene's geometry from a resolved case: the extent checks, the water blocks (size, place,
-// overlaps) and the gate.
+// overlaps), the gate and the solids (solid_keys.cpp).
 #include "engine/case/loader_internal.hpp"
 
 #include <algorithm>
@@ -134,6 +134,7 @@ void build_geometry(const toml::table& t, const Origins& o, CaseConfig& c) {
     check_tallest(o, c);
     check_overlaps(o, c);
     if (const toml::table* g = t["gate"].as_table()) read_gate(*g, o, c);
+    read_solids(t, o, c);
 }
 
 }  // namespace wcmps::case_detail

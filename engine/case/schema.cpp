@@ -34,6 +34,8 @@ constexpr auto kProbeKindNames = names_of(kProbeKinds);
 constexpr auto kWallSideNames = names_of(kWallSides);
 constexpr auto kDepthMethodNames = names_of(kDepthMethods);
 constexpr auto kPressureSourceNames = names_of(kPressureSources);
+constexpr auto kSolidShapeNames = names_of(kSolidShapes);
+constexpr auto kSolidSideNames = names_of(kSolidSides);
 
 // clang-format off
 constexpr std::array kSchema{
@@ -50,6 +52,22 @@ constexpr std::array kSchema{
     KeySpec{"water.*.y_min", T::Number, "m", "0.0", 0, kInf, false, {}, "bottom of the block"},
     KeySpec{"water.*.y_max", T::Number, "m", "", 0, kInf, true, {}, "top of the block (the still-water level). Every block is at least 4 particle spacings wide and high (the kernel radius re = 4 l0: below a free surface the two outer layers are free-surface particles), the tallest at least 8 high"},
 
+    KeySpec{"solids.*.shape", T::Text, "", "", -kInf, kInf, false, kSolidShapeNames, "a solid of the scene besides the tank, named by its table (walls of wall and dummy particles along every face the water can reach, method.md §7): box (x_min, x_max, y_min, y_max), polygon (points, holes), circle (centre, radius), polyline (points, closed to the side close: a bed, a slope, a wall profile) or profile (a polyline read from the CSV file, the form a surveyed bed comes in). Each may be rotated (rotate, pivot) and shifted (offset), and combined with other solids (add, subtract)"},
+    KeySpec{"solids.*.x_min", T::Number, "m", "-", -kInf, kInf, false, {}, "box: left edge (box solids only)"},
+    KeySpec{"solids.*.x_max", T::Number, "m", "-", -kInf, kInf, false, {}, "box: right edge"},
+    KeySpec{"solids.*.y_min", T::Number, "m", "-", -kInf, kInf, false, {}, "box: bottom edge"},
+    KeySpec{"solids.*.y_max", T::Number, "m", "-", -kInf, kInf, false, {}, "box: top edge"},
+    KeySpec{"solids.*.points", T::Points, "m", "-", -kInf, kInf, false, {}, "polygon: its outline [[x, y], ...] in either direction (closed automatically; it may not cross itself); polyline: the line, ordered along x when closed below or above, along y when closed left or right"},
+    KeySpec{"solids.*.holes", T::PointLists, "m", "-", -kInf, kInf, false, {}, "polygon: holes [[[x, y], ...], ...], each inside the outline (water can enter a hole only if it is open to the outside)"},
+    KeySpec{"solids.*.centre", T::Point, "m", "-", -kInf, kInf, false, {}, "circle: centre [x, y]"},
+    KeySpec{"solids.*.radius", T::Number, "m", "-", 0, kInf, true, {}, "circle: radius (drawn as a polygon within l0 / 100 of the circle)"},
+    KeySpec{"solids.*.file", T::Text, "", "-", -kInf, kInf, false, {}, "profile: CSV relative to the case folder, a header line (x_m,y_m) then rows x, y in metres with x increasing strictly (closed below or above) or y (closed left or right)"},
+    KeySpec{"solids.*.close", T::Text, "", "-", -kInf, kInf, false, kSolidSideNames, "polyline and profile: the side of the line the solid fills, down to the floor's outer face (below, the default), up to the top of the side walls (above), or out to the outer face of the left or right wall"},
+    KeySpec{"solids.*.rotate", T::Number, "deg", "-", -kInf, kInf, false, {}, "rotation of the drawn shape, counter-clockwise, about pivot"},
+    KeySpec{"solids.*.pivot", T::Point, "m", "-", -kInf, kInf, false, {}, "centre of the rotation [x, y] (absent: the shape's centroid)"},
+    KeySpec{"solids.*.offset", T::Point, "m", "-", -kInf, kInf, false, {}, "shift [dx, dy] applied after the rotation (e.g. to place a surveyed profile)"},
+    KeySpec{"solids.*.add", T::TextList, "", "-", -kInf, kInf, false, {}, "names of other solids united with this one into one body (they are parts of it, not bodies of their own)"},
+    KeySpec{"solids.*.subtract", T::TextList, "", "-", -kInf, kInf, false, {}, "names of other solids cut out of this one (parts, not bodies of their own)"},
     KeySpec{"gate.x", T::Number, "m", "-", 0, kInf, true, {}, "upstream face of a vertical gate (wall + dummy particles); omit the [gate] table for none"},
     KeySpec{"gate.height", T::Number, "m", "-", 0, kInf, true, {}, "gate height above the floor"},
     KeySpec{"gate.lift_speed", T::Number, "m/s", "-", 0, kInf, false, {}, "upward speed of the gate while lifting"},
@@ -201,6 +219,14 @@ std::string type_name(KeyType t) {
             return "string";
         case KeyType::NumberList:
             return "numbers";
+        case KeyType::Point:
+            return "[x, y]";
+        case KeyType::Points:
+            return "[[x, y], ...]";
+        case KeyType::PointLists:
+            return "[[[x, y], ...], ...]";
+        case KeyType::TextList:
+            return "strings";
     }
     return "?";
 }

@@ -14,7 +14,24 @@
 
 namespace wcmps {
 
-enum class KeyType { Number, Integer, Boolean, Text, NumberList };
+/// Point: [x, y]; Points: [[x, y], ...]; PointLists: [[[x, y], ...], ...]; TextList: ["a", ...].
+enum class KeyType {
+    Number,
+    Integer,
+    Boolean,
+    Text,
+    NumberList,
+    Point,
+    Points,
+    PointLists,
+    TextList
+};
+
+/// Whether a key of this type is written as a TOML array.
+constexpr bool is_list_type(KeyType t) {
+    return t == KeyType::NumberList || t == KeyType::Point || t == KeyType::Points ||
+           t == KeyType::PointLists || t == KeyType::TextList;
+}
 
 struct KeySpec {
     std::string_view path;

@@ -4,6 +4,7 @@
 #include "engine/case/loader.hpp"
 #include "engine/core/fields.hpp"
 #include "engine/scene/scene.hpp"
+#include "engine/scene/solids.hpp"
 #include "engine/simulation.hpp"
 
 #include <algorithm>
@@ -90,6 +91,28 @@ fs::path cgroup_dir() {
     return {};
 }
 
+/// An upper bound of the wall and dummy particles of the solids of [solids] (method.md §7.2):
+/// the band of a body is at most layers l0 deep in the maximum norm, sqrt 2 layers l0 across a
+/// slanted face, so at most sqrt 2 layers perimeter / l0 nodes plus a block of layers^2 at each
+/// vertex, and never more than the nodes the solid covers.
+double solid_particles(const CaseConfig& c, const SceneInfo& s) {
+    const scene::SceneFrame f = scene::scene_frame(c, s.length, s.wall_layers);
+    const double l0 = c.spacing, layers = s.wall_layers;
+    double n = 0;
+    for (std::size_t k = 0; k < c.solids.size(); ++k) {
+        if (scene::is_part(c.solids, k)) continue;
+        const scene::Region r = scene::solid_region(c.solids, k, f);
+        double perimeter = 0, vertices = 0;
+        for (const scene::Segment& seg : scene::boundary_segments(r)) {
+            perimeter += std::hypot(seg.b.x() - seg.a.x(), seg.b.y() - seg.a.y());
+            vertices += 1;
+        }
+        n += std::min(std::sqrt(2.0) * layers * perimeter / l0 + vertices * layers * layers,
+                      scene::area(r) / (l0 * l0) + perimeter / l0 + 4);
+    }
+    return n;
+}
+
 }  // namespace
 
 ResourceEstimate estimate_resources(const CaseConfig& c) {
@@ -105,7 +128,8 @@ ResourceEstimate estimate_resources(const CaseConfig& c) {
     const double ny = std::ceil(c.tank.height / l0);
     const double sides = c.tank.right == EndKind::Wall ? 2 : 1;
     e.boundary = nx * layers + sides * ny * layers +
-                 (c.gate.enabled ? std::ceil(c.gate.height / l0) * layers : 0);
+                 (c.gate.enabled ? std::ceil(c.gate.height / l0) * layers : 0) +
+                 solid_particles(c, s);
     e.particles = e.fluid + e.boundary;
 
     e.dt_upper_s = dt_upper_bound(c);

@@ -84,7 +84,16 @@ void print_banner(const Simulation& sim, const CaseConfig& cfg, const ResourceEs
               << " when complete (a failed run goes to " << folder.sibling(".failed").string()
               << ", an interrupted one to " << folder.sibling(".interrupted").string()
               << "; earlier results stay untouched until then)\n";
-    if (s.truncated) std::cerr << "  " << s.truncation_note << "\n";
+    if (!s.truncation_note.empty()) std::cerr << "  " << s.truncation_note << "\n";
+    if (s.bodies.size() > 1) {
+        std::cerr << "  bodies:";
+        for (const BodyInfo& b : s.bodies)
+            std::cerr << " " << b.id << " " << b.name << (b.moving ? " (moving)" : "")
+                      << (&b == &s.bodies.back() ? "" : ",");
+        std::cerr << "\n";
+    }
+    for (const std::string& note : s.notes)
+        std::cerr << "  " << note << "\n";
 }
 
 void print_progress(const Simulation& sim, const CaseConfig& cfg, double wall,

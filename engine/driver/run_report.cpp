@@ -27,6 +27,14 @@ nlohmann::json toml_to_json(const std::string& toml_text) {
     return nlohmann::json::parse(os.str());
 }
 
+/// The bodies of the scene, in id order (the particles' Body field).
+nlohmann::json bodies_json(const SceneInfo& s) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const BodyInfo& b : s.bodies)
+        out.push_back({{"name", b.name}, {"id", b.id}, {"moving", b.moving}});
+    return out;
+}
+
 /// summary.json "derived": the quantities the engine derives from the case.
 nlohmann::json derived_json(const CaseConfig& cfg, const Derived& d) {
     return {
@@ -49,6 +57,8 @@ nlohmann::json derived_json(const CaseConfig& cfg, const Derived& d) {
         {"tank_length_modelled_m", d.scene.length},
         {"tank_truncated", d.scene.truncated},
         {"truncation_note", d.scene.truncation_note},
+        {"bodies", bodies_json(d.scene)},
+        {"scene_notes", d.scene.notes},
     };
 }
 

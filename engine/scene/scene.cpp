@@ -2,6 +2,9 @@
 #include "engine/scene/scene.hpp"
 
 #include "engine/scene/dam_break_front.hpp"
+#include "engine/scene/solids.hpp"
+#include "engine/scene/walls.hpp"
+#include "engine/scene/water.hpp"
 #include "engine/stop.hpp"
 
 #include <algorithm>
@@ -64,6 +67,15 @@ void channel(const CaseConfig& c, Real re, SceneInfo& s) {
     // front, the Ritter (1892) dry-bed front at 2 sqrt(g H) or the Stoker (1957) bore on a wet
     // bed. 20 % and 2 re of margin cover the non-hydrostatic start and the kernel support.
     s.length = c.tank.length;
+    if (c.tank.truncate && !c.solids.empty()) {
+        // The front's reach is that of a dam break on a flat bed; solids change the flow it
+        // bounds (a sill holds it back, a slope speeds it up), so a scene with solids is
+        // modelled whole.
+        s.truncation_note =
+            "tank.truncate is off: the scene has solids, and the dam-break "
+            "front that sets the cut does not know them";
+        return;
+    }
     if (c.tank.truncate) {
         const DamBreakFront front = dam_break_front(
             s.water_height, std::min(s.downstream_depth, 0.999 * s.water_height), c.g);
@@ -93,16 +105,45 @@ SceneInfo scene_extent(const CaseConfig& c, Real re) {
 }
 
 namespace {
-/// Appends particles to the store and counts them in the scene's totals.
+/// Collects the particles of the scene, counts them in its totals, and writes them into the
+/// store at once (one allocation and one pass per field: appending 10^6 particles one by one
+/// to the store's 40 arrays took most of the set-up).
 struct Placer {
-    ParticleStore& store;
     SceneInfo& s;
-    void add(Kind k, Real x, Real y, std::int32_t body) {
-        store.append(k, x, y, body);
+    struct Staged {
+        Real x, y, nx, ny;
+        Kind kind;
+        std::int32_t body;
+    };
+    std::vector<Staged> all;
+    void add(Kind k, Real x, Real y, std::int32_t body, Real nx = 0, Real ny = 0) {
+        all.push_back({x, y, nx, ny, k, body});
         if (k == Kind::Fluid) ++s.n_fluid;
         if (k == Kind::Wall) ++s.n_wall;
         if (k == Kind::Dummy) ++s.n_dummy;
-        if (body == 1) ++s.n_gate;
+        if (body == scene::kGateBody) ++s.n_gate;
+    }
+    /// The store holds the particles in the order they were added, their Id their index.
+    void write(ParticleStore& store) const {
+        store.resize(0);
+        store.resize(static_cast<Index>(all.size()));
+        Real* x = store.data(RealField::X);
+        Real* y = store.data(RealField::Y);
+        Real* nx = store.data(RealField::WallNx);
+        Real* ny = store.data(RealField::WallNy);
+        std::int32_t* kind = store.data(IntField::Kind);
+        std::int32_t* id = store.data(IntField::Id);
+        std::int32_t* body = store.data(IntField::Body);
+        for (std::size_t k = 0; k < all.size(); ++k) {
+            const Staged& q = all[k];
+            x[k] = q.x;
+            y[k] = q.y;
+            nx[k] = q.nx;
+            ny[k] = q.ny;
+            kind[k] = static_cast<std::int32_t>(q.kind);
+            id[k] = static_cast<std::int32_t>(k);
+            body[k] = q.body;
+        }
     }
 };
 
@@ -117,23 +158,26 @@ GateFootprint gate_footprint(const CaseConfig& c, int layers) {
     return {c.gate.enabled, c.gate.x, c.gate.x + layers * c.spacing, c.gate.height};
 }
 
-/// The water blocks, cut at the modelled length L and around the gate.
+/// The water blocks, cut at the modelled length L, around the gate and around the solids.
 void place_water(const CaseConfig& c, Real L, Real stiffness, Real kappa, const GateFootprint& gate,
-                 Placer& p) {
+                 const scene::WaterClearance& clear, Placer& p) {
     const Real l0 = c.spacing;
     // Fluid: each block on its own lattice, x = x_min + (i + 1/2) l0, so that its area is
-    // n l0^2. Points of later blocks that coincide with earlier ones are skipped.
+    // n l0^2. Points of later blocks that coincide with earlier ones are skipped, and so are
+    // the lattice points inside a solid or closer than l0/2 to one (method.md §7.3), before
+    // the hydrostatic compression moves them.
     for (const WaterBlock& b : c.water) {
         const Index nx = lattice_count(std::min(b.x_max, L) - b.x_min, l0);
         const Index ny = lattice_count(b.y_max - b.y_min, l0);
         const Real depth = b.y_max - b.y_min;
         const Real a = c.hydrostatic_init ? c.rho0 * c.g / stiffness : Real(0);
+        long long clipped = 0;
         for (Index j = 0; j < ny; ++j) {
             poll_stop("the set-up (scene)");  // a large scene takes seconds to build
+            const Real eta = (j + Real(0.5)) * l0;
+            const Real y = b.y_min + hydrostatic_row_height(eta, depth, a, kappa * c.gamma);
             for (Index i = 0; i < nx; ++i) {
                 const Real x = b.x_min + (i + Real(0.5)) * l0;
-                const Real y = b.y_min + hydrostatic_row_height((j + Real(0.5)) * l0, depth, a,
-                                                                kappa * c.gamma);
                 if (x >= L || gate.contains(x, y)) continue;
                 bool dup = false;
                 for (const WaterBlock& prev : c.water) {
@@ -141,98 +185,25 @@ void place_water(const CaseConfig& c, Real L, Real stiffness, Real kappa, const 
                     dup = dup ||
                           (x > prev.x_min && x < prev.x_max && y > prev.y_min && y < prev.y_max);
                 }
-                if (!dup) p.add(Kind::Fluid, x, y, -1);
+                if (dup) continue;
+                if (!clear.allows(x, b.y_min + eta)) {
+                    ++clipped;
+                    continue;
+                }
+                p.add(Kind::Fluid, x, y, -1);
             }
         }
+        if (clipped > 0)
+            p.s.notes.push_back("water." + b.name + ": " + std::to_string(clipped) +
+                                " lattice points inside a solid or closer than l0/2 to one left "
+                                "out");
     }
 }
 
-/// The floor and the side walls of the tank (the right one unless the right end is an outflow).
-void place_tank_walls(const CaseConfig& c, Real L, int layers, Placer& p) {
-    const Real l0 = c.spacing;
-    const bool right_wall = c.tank.right == EndKind::Wall;
-    // Tank walls. Layer k = 1..layers outside the face; k = 1 is the wall layer (carries EOS
-    // pressure), k > 1 are dummies. Corners take the larger of the two layer indices, so the
-    // wall layer closes around the corner (method.md §9: a dummy corner leaks).
-    const Index ny_wall = lattice_count(c.tank.height, l0);
-    // Bottom, including the corner blocks below the side walls.
-    std::vector<Real> xs;
-    for (int k = layers; k >= 1; --k)
-        xs.push_back(-(k - Real(0.5)) * l0);
-    for (Index i = 0;; ++i) {
-        const Real x = (i + Real(0.5)) * l0;
-        if (x >= L) break;
-        xs.push_back(x);
-    }
-    if (right_wall)
-        for (int k = 1; k <= layers; ++k)
-            xs.push_back(L + (k - Real(0.5)) * l0);
-    for (int k = 1; k <= layers; ++k) {
-        const Real y = -(k - Real(0.5)) * l0;
-        for (const Real x : xs) {
-            int layer = k;
-            if (x < 0) layer = std::max(layer, static_cast<int>(std::lround(-x / l0 + 0.5)));
-            if (x > L) layer = std::max(layer, static_cast<int>(std::lround((x - L) / l0 + 0.5)));
-            p.add(layer == 1 ? Kind::Wall : Kind::Dummy, x, y, 0);
-        }
-    }
-    // Side walls above the floor.
-    for (Index j = 0; j < ny_wall; ++j) {
-        const Real y = (j + Real(0.5)) * l0;
-        for (int k = 1; k <= layers; ++k) {
-            p.add(k == 1 ? Kind::Wall : Kind::Dummy, -(k - Real(0.5)) * l0, y, 0);
-            if (right_wall)
-                p.add(k == 1 ? Kind::Wall : Kind::Dummy, L + (k - Real(0.5)) * l0, y, 0);
-        }
-    }
-}
-
-/// The gate (body 1), if the case has one.
-void place_gate(const CaseConfig& c, int layers, const GateFootprint& gate, Placer& p) {
-    const Real l0 = c.spacing;
-    // Gate: a plate of `layers` columns, wall layers on both faces, dummies inside.
-    if (c.gate.enabled) {
-        const Index ny_gate = lattice_count(c.gate.height, l0);
-        for (Index j = 0; j < ny_gate; ++j)
-            for (int k = 1; k <= layers; ++k) {
-                const bool face = (k == 1 || k == layers);
-                p.add(face ? Kind::Wall : Kind::Dummy, gate.x0 + (k - Real(0.5)) * l0,
-                      (j + Real(0.5)) * l0, 1);
-            }
-    }
-}
-
-/// WallNx, WallNy of every particle: the wall layer's outward normal, 0 elsewhere.
-void set_wall_normals(ParticleStore& store, Real l0, Real L, const GateFootprint& gate) {
-    // Outward normals of the wall layer (from the fluid into the wall), for the wall-face
-    // collision: floor -y, left wall -x, right wall +x, corners diagonal, gate faces +-x.
-    Real* nx = store.data(RealField::WallNx);
-    Real* ny = store.data(RealField::WallNy);
-    const Real* x = store.data(RealField::X);
-    const Real* y = store.data(RealField::Y);
-    const std::int32_t* kind = store.data(IntField::Kind);
-    const std::int32_t* body = store.data(IntField::Body);
-    const Real h = Real(0.5) * l0, r2 = std::sqrt(Real(0.5));
-    for (Index i = 0; i < store.size(); ++i) {
-        nx[i] = ny[i] = 0;
-        if (kind[i] != kWall) continue;
-        if (body[i] == 1) {
-            nx[i] = x[i] < gate.x0 + h + 1e-9 ? Real(1) : Real(-1);
-            continue;
-        }
-        const bool floor = y[i] < 0, left = x[i]<0, right = x[i]> L;
-        if (floor && left) {
-            nx[i] = -r2;
-            ny[i] = -r2;
-        } else if (floor && right) {
-            nx[i] = r2;
-            ny[i] = -r2;
-        } else if (floor) {
-            ny[i] = -1;
-        } else {
-            nx[i] = left ? Real(-1) : Real(1);
-        }
-    }
+/// The wall and dummy particles of every body, with their outward normals.
+void place_walls(const std::vector<scene::WallNode>& nodes, Placer& p) {
+    for (const scene::WallNode& n : nodes)
+        p.add(n.wall ? Kind::Wall : Kind::Dummy, n.x, n.y, n.body, n.nx, n.ny);
 }
 
 /// Parent of every particle: for a dummy the Id of its wall-layer particle, -1 for the others.
@@ -303,15 +274,24 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
     SceneInfo s = scene_extent(c, re);
     const Real l0 = c.spacing;
     const GateFootprint gate = gate_footprint(c, s.wall_layers);
-    store.resize(0);
-    Placer p{store, s};
-    place_water(c, s.length, stiffness, kappa, gate, p);
+    const scene::SceneFrame frame = scene::scene_frame(c, s.length, s.wall_layers);
+    const std::vector<scene::Body> bodies = scene::scene_bodies(c, frame);
+    const std::vector<scene::WetSegment> wet = scene::wetted_boundary(bodies, frame);
+    const std::vector<scene::WallNode> walls = scene::wall_nodes(bodies, wet, frame, s.wall_layers);
+    Index lattice = 0;  // the water blocks' lattice points, an upper bound of the fluid
+    for (const WaterBlock& b : c.water)
+        lattice += lattice_count(std::min(b.x_max, s.length) - b.x_min, l0) *
+                   lattice_count(b.y_max - b.y_min, l0);
+    Placer p{s, {}};
+    p.all.reserve(static_cast<std::size_t>(lattice) + walls.size());
+    place_water(c, s.length, stiffness, kappa, gate, scene::WaterClearance(bodies, frame), p);
     s.fluid_area = s.n_fluid * l0 * l0;
-    place_tank_walls(c, s.length, s.wall_layers, p);
-    place_gate(c, s.wall_layers, gate, p);
-    set_wall_normals(store, l0, s.length, gate);
+    place_walls(walls, p);
+    p.write(store);
     set_dummy_parents(store, l0, s.wall_layers);
     set_boxes(c, re, s);
+    for (const scene::Body& b : bodies)
+        s.bodies.push_back({b.name, b.id, b.moving});
     return s;
 }
 

@@ -1,16 +1,27 @@
 // SPDX-License-Identifier: MIT
 /// \file
-/// \brief Builds the particles of a scene: fluid blocks on a square lattice, the tank walls
-/// (one wall layer that carries pressure + dummy layers behind it, method.md §1.7 and §9: the
-/// wall layer is a closed ring, corners included) and an optional gate.
+/// \brief Builds the particles of a scene: fluid blocks on a square lattice, and the walls of
+/// every body (the tank, an optional gate, the solids of [solids]: one wall layer that carries
+/// pressure + dummy layers behind it, method.md §1.7, §7 and §9: the wall layer is a closed
+/// ring, corners included). The scene's parts: solids.hpp (bodies and their wetted boundary),
+/// walls.hpp (wall and dummy particles), water.hpp (where water may start), geometry.hpp.
 #pragma once
 
 #include "engine/case/config.hpp"
 #include "engine/particle_store.hpp"
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace wcmps {
+
+/// A body of the scene as the run reports it (engine/scene/solids.hpp has its geometry).
+struct BodyInfo {
+    std::string name;
+    std::int32_t id = 0;  ///< the particles' Body field
+    bool moving = false;
+};
 
 struct SceneInfo {
     int wall_layers = 0;  ///< wall layer + dummy layers
@@ -27,6 +38,8 @@ struct SceneInfo {
     // escaped the tank. Gate particles above y_hi are removed.
     Real grid_x0 = 0, grid_y0 = 0, grid_x1 = 0, grid_y1 = 0;
     Real x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+    std::vector<BodyInfo> bodies;    ///< in id order: the tank, the gate, the solids
+    std::vector<std::string> notes;  ///< what the set-up changed of the case (the banner)
 };
 
 /// Wall + dummy layers needed so that a fluid particle next to a wall has a full support of

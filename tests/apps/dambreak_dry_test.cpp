@@ -102,6 +102,33 @@ TEST(DambreakDry, BadInputIsRejectedWithExitStatus2AndANamedProblem) {
     }
 }
 
+TEST(DambreakDry, ABadSolidIsRefusedNamingItsKeyBeforeAnythingIsWritten) {
+    // Issue 33: a polygon that crosses itself, a polyline of one point, a solid outside the
+    // tank, a profile that is not there: exit 2, one line naming the key and the problem, no
+    // output folder.
+    struct Case {
+        std::string args, expect;
+    };
+    const std::vector<Case> cases{
+        {"--set solids.s.shape=polygon --set 'solids.s.points=[[1.3,0.0],[1.5,0.2],[1.5,0.0],[1.3,"
+         "0.2]]'",
+         "key 'solids.s.points': the polygon crosses itself at (1.4, 0.1)"},
+        {"--set solids.s.shape=polyline --set 'solids.s.points=[[1.3,0.1]]'",
+         "key 'solids.s.points': the polyline has fewer than 2 points"},
+        {"--set solids.s.shape=box --set solids.s.x_min=4 --set solids.s.x_max=5 --set "
+         "solids.s.y_min=0 --set solids.s.y_max=1",
+         "key 'solids.s.shape': lies outside the tank"},
+        {"--set solids.s.shape=profile --set solids.s.file=bed.csv", "cannot open the profile"},
+    };
+    for (const Case& c : cases) {
+        const fs::path out = scratch("bad_solid");
+        const Result r = run(kFast + c.args + " --out " + out.string());
+        EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+        EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+        EXPECT_FALSE(fs::exists(out)) << c.args;
+    }
+}
+
 TEST(DambreakDry, ShortRunWritesEveryOutput) {
     const fs::path out = scratch("short");
     const Result r = run(kFast + "--set time.end=0.1 --out " + out.string());

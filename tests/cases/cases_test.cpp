@@ -120,9 +120,8 @@ TEST(LaRocque2013, CoarseSurfaceAndVelocityAgainstRitter) {
 
 // l0 = 0.01 m (a 4-layer downstream film) to t = 0.8 s, with the lifting gate and with the gate
 // removed at once. Measured bore RMSE against Stoker: 0.0427 m (gate), 0.0307 m (instant);
-// surface 0.0089 / 0.0057 m (gate), plain WC-MPS. The gate must delay the bore: behind the
-// instant one on average.
-TEST(Janosi2004, CoarseBoreAgainstStokerAndTheGateDelay) {
+// surface 0.0089 / 0.0057 m (gate), plain WC-MPS.
+TEST(Janosi2004, CoarseBoreAgainstStoker) {
     const std::vector<std::string> base{"particles.spacing=0.01", "time.end=0.8",
                                         "probes.surface.times=[0.4, 0.8]"};
     auto with = base;
@@ -134,13 +133,26 @@ TEST(Janosi2004, CoarseBoreAgainstStokerAndTheGateDelay) {
     EXPECT_LT(i["errors"]["bore"]["rmse"].get<double>(), 0.046);
     EXPECT_LT(g["errors"]["surface"]["times"][0]["rmse"].get<double>(), 0.0134);
     EXPECT_LT(g["errors"]["surface"]["times"][1]["rmse"].get<double>(), 0.0086);
+    EXPECT_GT(g["particles"]["gate"].get<int>(), 0);
+    EXPECT_EQ(i["particles"]["gate"].get<int>(), g["particles"]["gate"].get<int>());
+}
+
+// The lifting gate must delay the bore: behind the instant one on average over 0.2-0.5 s (the
+// same sample times in both runs), at the validation's l0 = 0.005 m. Measured (quiet preset):
+// -20.7 mm, 4 spacings, with the gate's wall layer all round (method.md §7.2), -20.9 mm with the
+// wall layer on its two faces only as before scenes. At l0 = 0.01 m the delay is within half a
+// spacing and the two bores cross from 0.6 s on (mean over 0.2-0.8 s: -4.5 mm before, +0.35 mm
+// with the wall layer all round; at 0.005 m -12.1 and -14.0 mm): no measure of it.
+TEST(Janosi2004, TheLiftingGateDelaysTheBore) {
+    const std::vector<std::string> base{"particles.spacing=0.005", "time.end=0.5",
+                                        "probes.surface.times=[0.4]"};
+    auto with = base;
+    with.push_back("gate.instant=true");
+    run(case_file("janosi_2004/case.toml"), base, "janosi_gate_fine");
+    run(case_file("janosi_2004/case.toml"), with, "janosi_instant_fine");
     const std::string root = wcmps::test::scratch_root("wcmps_cases").string();
-    // The delay, as the mean of x_gate - x_instant over 0.2-0.8 s (the same sample times in both
-    // runs). Measured: -4.5 mm with the default quiet preset, -15.8 mm plain (remedies.preset =
-    // none); a single sample is no measure at this resolution: at 0.8 s the two bores are within
-    // half a spacing (+4.2 mm quiet, 0 plain) and they cross from 0.6 s on.
-    const auto gb = series(root + "/janosi_gate", "bore_x_m");
-    const auto ib = series(root + "/janosi_instant", "bore_x_m");
+    const auto gb = series(root + "/janosi_gate_fine", "bore_x_m");
+    const auto ib = series(root + "/janosi_instant_fine", "bore_x_m");
     ASSERT_EQ(gb.size(), ib.size());
     double lag = 0;
     int samples = 0;
@@ -150,9 +162,7 @@ TEST(Janosi2004, CoarseBoreAgainstStokerAndTheGateDelay) {
         ++samples;
     }
     ASSERT_GT(samples, 1000);
-    EXPECT_LT(lag / samples, 0.0);
-    EXPECT_GT(g["particles"]["gate"].get<int>(), 0);
-    EXPECT_EQ(i["particles"]["gate"].get<int>(), g["particles"]["gate"].get<int>());
+    EXPECT_LT(lag / samples, -2 * 0.005);  // at least two spacings behind
 }
 
 TEST(CasesReadme, ListsEveryCaseFolder) {

@@ -122,7 +122,7 @@ TEST(Scene, HydrostaticRowHeightCompressesByTheEquationOfState) {
     EXPECT_LT(hydrostatic_row_height(D, D, a, g), D);  // the column shrinks
 }
 
-TEST(Scene, GateIsAPlateWithWallFacesAndMovesAsBody1) {
+TEST(Scene, GateIsAPlateWithAWallLayerAllRoundAndMovesAsBody1) {
     ParticleStore s;
     // A downstream layer of 4 l0, the thinnest block the loader takes (issue 22).
     const CaseConfig c =
@@ -135,9 +135,12 @@ TEST(Scene, GateIsAPlateWithWallFacesAndMovesAsBody1) {
         if (s.data(IntField::Kind)[i] == kFluid) {
             EXPECT_FALSE(x > 0.2 && x < 0.24 && y < 0.15);
         }
+        // Its whole outline is wetted: the water reaches its faces, its top, and its bottom
+        // once it lifts (method.md §7.2).
         if (s.data(IntField::Body)[i] == 1) {
-            const bool face = std::abs(x - 0.205) < 1e-9 || std::abs(x - 0.235) < 1e-9;
-            EXPECT_EQ(s.data(IntField::Kind)[i], face ? kWall : kDummy);
+            const bool face = std::abs(x - 0.205) < 1e-9 || std::abs(x - 0.235) < 1e-9 ||
+                              std::abs(y - 0.005) < 1e-9 || std::abs(y - 0.145) < 1e-9;
+            EXPECT_EQ(s.data(IntField::Kind)[i], face ? kWall : kDummy) << x << " " << y;
         }
     }
 }
