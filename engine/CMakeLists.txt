@@ -10,6 +10,7 @@ add_library(wcmps_engine
   case/build.cpp
   case/scene_keys.cpp
   case/solid_keys.cpp
+  case/water_keys.cpp
   case/probe_keys.cpp
   case/toml_text.cpp
   scene/scene.cpp

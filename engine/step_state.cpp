@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/step_state.hpp"
 
+#include "engine/scene/water.hpp"
 #include "engine/stop.hpp"
 #include "kernels/kinds.hpp"
 
@@ -74,7 +75,7 @@ Real StepState::water_top(Real x, Real y) const {
     Real top = y;
     for (const WaterBlock& b : cfg.water)
         if (x >= b.x_min && x <= b.x_max && y >= b.y_min && y <= b.y_max + d.l0)
-            top = std::max(top, b.y_max);
+            top = std::max(top, scene::water_surface(b, x));
     return top;
 }
 

@@ -66,9 +66,37 @@ constexpr std::optional<E> value_of(const std::array<Named<E>, N>& table, std::s
     return std::nullopt;
 }
 
+/// water.<name>.shape
+enum class WaterShape { Box, Polygon, Fill };
+inline constexpr std::array<Named<WaterShape>, 3> kWaterShapes{{
+    {"box", WaterShape::Box},
+    {"polygon", WaterShape::Polygon},
+    {"fill", WaterShape::Fill},
+}};
+
+using Point2 = std::array<Real, 2>;  ///< [x, y] [m]
+
+/// A ring of a water body's region: its points [m], and whether it is a hole of the outer ring
+/// before it.
+struct WaterRing {
+    bool hole = false;
+    std::vector<Point2> points;
+    bool operator==(const WaterRing&) const = default;
+};
+
+/// A body of water ([water.<name>]): a box (the keys x_min .. y_max, on its own lattice from its
+/// lower left corner), a polygon, or everything connected to a seed point below a level (the
+/// last two on the tank's lattice, method.md §7.3).
 struct WaterBlock {
     std::string name;
-    Real x_min, x_max, y_min, y_max;  ///< [m]
+    Real x_min{}, x_max{}, y_min{}, y_max{};  ///< the box, or the bounding box of the region [m]
+    WaterShape shape = WaterShape::Box;
+    std::vector<Point2> points;  ///< polygon: the outline as given [m]
+    Point2 seed{};               ///< fill: a point of the water [m]
+    Real level = 0;              ///< fill: the still-water level [m]
+    /// polygon and fill: the region the water fills, as the loader drew it (an outer ring,
+    /// then its holes, for each polygon of it) [m]
+    std::vector<WaterRing> region;
     bool operator==(const WaterBlock&) const = default;
 };
 
@@ -114,8 +142,6 @@ inline constexpr std::array<Named<SolidSide>, 4> kSolidSides{{
     {"left", SolidSide::Left},
     {"right", SolidSide::Right},
 }};
-
-using Point2 = std::array<Real, 2>;  ///< [x, y] [m]
 
 /// A solid of the scene ([solids.<name>]); the keys a shape does not use keep these values.
 /// The shape is drawn, rotated by `rotate` about `pivot` (absent: its centroid), shifted by

@@ -314,6 +314,7 @@ CaseConfig load_case_text(std::string_view text, std::string_view source, std::s
     c.case_dir = std::move(case_dir);
     check_references(c, o);
     check_solids(c, o);
+    check_water(c, o);
     c.toml_text = format_case(root);
     return c;
 }

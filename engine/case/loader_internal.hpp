@@ -81,6 +81,13 @@ void resolve(toml::table& root, const Origins& o);
 CaseConfig build(const toml::table& t, const Origins& o);
 /// The water blocks and the gate, with their checks (scene_keys.cpp).
 void build_geometry(const toml::table& t, const Origins& o, CaseConfig& c);
+/// A polygon water body's region and checks (water_keys.cpp), as its keys are read.
+void read_polygon_water(WaterBlock& b, const Origins& o, const CaseConfig& c);
+/// The water bodies once the solids are drawn (water_keys.cpp): the fills' regions, every body's
+/// extent, the tallest column, overlaps.
+void check_water(CaseConfig& c, const Origins& o);
+/// One body's extent across (x) or up (y): at least 4 lattice points (water_keys.cpp).
+void check_extent(const Origins& o, const CaseConfig& c, const WaterBlock& b, bool across);
 /// The solids' keys (solid_keys.cpp), shape by shape.
 void read_solids(const toml::table& t, const Origins& o, CaseConfig& c);
 /// Read the solids' profile files and check the drawn regions (solid_keys.cpp), once the case

@@ -263,15 +263,39 @@ Parents parents_of(toml::table& root, const std::vector<std::string>& segs, cons
 
 }  // namespace
 
+/// Whether water.<name>.<leaf> (table `t`) is resolved for the body's shape: a box takes
+/// x_min .. y_max, a polygon its points, a fill its seed and level; a key of another shape is
+/// refused, one the shape needs required.
+bool water_key_applies(const std::string& leaf, const toml::table& t, const std::string& body,
+                       const Origins& o) {
+    const std::string shape = t["shape"].value<std::string>().value_or("box");
+    if (leaf == "shape") return true;
+    const bool box_key = leaf == "x_min" || leaf == "x_max" || leaf == "y_min" || leaf == "y_max";
+    const bool uses =
+        box_key ? shape == "box" : (leaf == "points" ? shape == "polygon" : shape == "fill");
+    const std::string path = body + "." + leaf;
+    if (!uses) {
+        if (t.contains(leaf))
+            fail(o, {path, body + ".shape"},
+                 "has no effect on a " + shape + " water body: remove it");
+        return false;
+    }
+    if (!box_key && !t.contains(leaf))
+        fail(o, {path, body + ".shape"}, "is required for a " + shape + " water body");
+    return true;
+}
+
 void resolve(toml::table& root, const Origins& o) {
     for (const KeySpec& spec : case_schema()) {
         const auto segs = split_path(spec.path);
         const ProbeKeyUse* use =
             segs.size() == 3 && segs[0] == "probes" ? probe_key_use(segs[2]) : nullptr;
+        const bool water = segs.size() == 3 && segs[0] == "water";
         for (auto& [t, names] : parents_of(root, segs, o)) {
             auto full = names;
             full.push_back(segs.back());
             if (use && !probe_key_applies(*use, *t, join(names), join(full), o)) continue;
+            if (water && !water_key_applies(segs.back(), *t, join(names), o)) continue;
             resolve_key(spec, join(full), *t, segs.back(), o);
         }
     }

@@ -35,6 +35,7 @@ constexpr auto kWallSideNames = names_of(kWallSides);
 constexpr auto kDepthMethodNames = names_of(kDepthMethods);
 constexpr auto kPressureSourceNames = names_of(kPressureSources);
 constexpr auto kSolidShapeNames = names_of(kSolidShapes);
+constexpr auto kWaterShapeNames = names_of(kWaterShapes);
 constexpr auto kSolidSideNames = names_of(kSolidSides);
 
 // clang-format off
@@ -47,6 +48,10 @@ constexpr std::array kSchema{
     KeySpec{"tank.right", T::Text, "", "\"wall\"", -kInf, kInf, false, kEndKindNames, "right end: a wall, or an outflow that removes (and counts) the water leaving"},
     KeySpec{"tank.truncate", T::Boolean, "", "true", -kInf, kInf, false, {}, "cut the channel (and downstream water) beyond the reach of the front at time.end: model no more than the scene needs"},
 
+    KeySpec{"water.*.shape", T::Text, "", "-", -kInf, kInf, false, kWaterShapeNames, "a body of water: box (the default: x_min, x_max, y_min, y_max, on its own lattice from its lower left corner), polygon (points) or fill (everything connected to the point seed below the still-water level: a reservoir behind a dam, a pool behind a sill); the last two on the tank's lattice. Lattice points inside a solid or closer than l0/2 to one are left out (method.md §7.3)"},
+    KeySpec{"water.*.points", T::Points, "m", "-", -kInf, kInf, false, {}, "polygon water: its outline [[x, y], ...]"},
+    KeySpec{"water.*.seed", T::Point, "m", "-", -kInf, kInf, false, {}, "fill water: a point [x, y] of the water, below the level and outside every solid"},
+    KeySpec{"water.*.level", T::Number, "m", "-", 0, kInf, true, {}, "fill water: the still-water level (at most tank.height); the fill may not reach an outflow"},
     KeySpec{"water.*.x_min", T::Number, "m", "", 0, kInf, false, {}, "left edge of a rectangular water block. Blocks may touch (share an edge, e.g. a reservoir and a downstream layer) but not overlap: each is built on its own lattice, compressed for its own depth"},
     KeySpec{"water.*.x_max", T::Number, "m", "", 0, kInf, true, {}, "right edge of the block"},
     KeySpec{"water.*.y_min", T::Number, "m", "0.0", 0, kInf, false, {}, "bottom of the block"},

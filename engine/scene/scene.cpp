@@ -158,41 +158,98 @@ GateFootprint gate_footprint(const CaseConfig& c, int layers) {
     return {c.gate.enabled, c.gate.x, c.gate.x + layers * c.spacing, c.gate.height};
 }
 
-/// The water blocks, cut at the modelled length L, around the gate and around the solids.
+/// The lattice a water body is placed on: a box's own, from its lower left corner (round(extent
+/// / l0) columns and rows, so that its area is n l0^2), the tank's for a polygon or a fill.
+struct BodyLattice {
+    Real x0, y0;   ///< origin [m]: nodes at (x0 + (i + 1/2) l0, y0 + (j + 1/2) l0)
+    Index i0, j0;  ///< first column and row
+    Index nx, ny;  ///< columns and rows
+};
+
+BodyLattice lattice_of(const WaterBlock& b, Real L, Real l0) {
+    if (b.shape == WaterShape::Box)
+        return {b.x_min,
+                b.y_min,
+                0,
+                0,
+                lattice_count(std::min(b.x_max, L) - b.x_min, l0),
+                lattice_count(b.y_max - b.y_min, l0)};
+    const auto lo = [l0](Real v) { return static_cast<Index>(std::floor(v / l0)); };
+    const auto hi = [l0](Real v) { return static_cast<Index>(std::ceil(v / l0)); };
+    return {0,
+            0,
+            lo(b.x_min),
+            lo(b.y_min),
+            hi(std::min(b.x_max, L)) - lo(b.x_min),
+            hi(b.y_max) - lo(b.y_min)};
+}
+
+/// The water bodies, cut at the modelled length L, around the gate and around the solids.
 void place_water(const CaseConfig& c, Real L, Real stiffness, Real kappa, const GateFootprint& gate,
                  const scene::WaterClearance& clear, Placer& p) {
     const Real l0 = c.spacing;
-    // Fluid: each block on its own lattice, x = x_min + (i + 1/2) l0, so that its area is
-    // n l0^2. Points of later blocks that coincide with earlier ones are skipped, and so are
-    // the lattice points inside a solid or closer than l0/2 to one (method.md §7.3), before
-    // the hydrostatic compression moves them.
+    const Real a = c.hydrostatic_init ? c.rho0 * c.g / stiffness : Real(0);
     for (const WaterBlock& b : c.water) {
-        const Index nx = lattice_count(std::min(b.x_max, L) - b.x_min, l0);
-        const Index ny = lattice_count(b.y_max - b.y_min, l0);
-        const Real depth = b.y_max - b.y_min;
-        const Real a = c.hydrostatic_init ? c.rho0 * c.g / stiffness : Real(0);
+        const BodyLattice lat = lattice_of(b, L, l0);
+        const scene::Region region =
+            b.shape == WaterShape::Box ? scene::Region{} : scene::water_region(b);
+        const scene::RowCover inside(region, -l0, L + l0, 0);
+        // Which lattice points are water (method.md §7.3), on the uncompressed lattice: those of
+        // the body, before the modelled length, outside the gate and the bodies named before
+        // (a box's points compressed for its whole depth, as before scenes), and clear of every
+        // solid.
+        std::vector<std::uint8_t> water(static_cast<std::size_t>(lat.nx) * lat.ny, 0);
         long long clipped = 0;
-        for (Index j = 0; j < ny; ++j) {
+        for (Index j = 0; j < lat.ny; ++j) {
             poll_stop("the set-up (scene)");  // a large scene takes seconds to build
-            const Real eta = (j + Real(0.5)) * l0;
-            const Real y = b.y_min + hydrostatic_row_height(eta, depth, a, kappa * c.gamma);
-            for (Index i = 0; i < nx; ++i) {
-                const Real x = b.x_min + (i + Real(0.5)) * l0;
-                if (x >= L || gate.contains(x, y)) continue;
-                bool dup = false;
-                for (const WaterBlock& prev : c.water) {
-                    if (&prev == &b) break;
-                    dup = dup ||
-                          (x > prev.x_min && x < prev.x_max && y > prev.y_min && y < prev.y_max);
+            const Real eta = (j + lat.j0 + Real(0.5)) * l0;
+            const Real y = lat.y0 + eta;
+            const Real yc =
+                lat.y0 + hydrostatic_row_height(eta, b.y_max - b.y_min, a, kappa * c.gamma);
+            for (Index i = 0; i < lat.nx; ++i) {
+                const Real x = lat.x0 + (i + lat.i0 + Real(0.5)) * l0;
+                if (x >= L) continue;
+                if (b.shape == WaterShape::Box) {
+                    if (gate.contains(x, yc)) continue;
+                    bool dup = false;
+                    for (const WaterBlock& prev : c.water) {
+                        if (&prev == &b) break;
+                        dup = dup || (prev.shape == WaterShape::Box && x > prev.x_min &&
+                                      x < prev.x_max && yc > prev.y_min && yc < prev.y_max);
+                    }
+                    if (dup) continue;
+                } else if (!inside.covers(scene::Point(x, y))) {
+                    continue;
                 }
-                if (dup) continue;
-                if (!clear.allows(x, b.y_min + eta)) {
+                if (!clear.allows(x, y)) {
                     ++clipped;
                     continue;
                 }
-                p.add(Kind::Fluid, x, y, -1);
+                water[static_cast<std::size_t>(j) * lat.nx + i] = 1;
             }
         }
+        // Each vertical run of water points is compressed for the depth below the body's
+        // surface from the run's bottom up (method.md §7.3): a column on the floor as before
+        // scenes, one over a solid from the solid's face.
+        std::vector<Real> yc(water.size(), 0);
+        for (Index i = 0; i < lat.nx; ++i) {
+            const Real x = lat.x0 + (i + lat.i0 + Real(0.5)) * l0;
+            const Real top = scene::water_surface(b, x);
+            Index start = 0;
+            for (Index j = 0; j < lat.ny; ++j) {
+                const std::size_t k = static_cast<std::size_t>(j) * lat.nx + i;
+                if (!water[k]) continue;
+                if (j == 0 || !water[k - lat.nx]) start = j;
+                const Real bottom = lat.y0 + (start + lat.j0) * l0;
+                yc[k] = bottom + hydrostatic_row_height((j - start + Real(0.5)) * l0, top - bottom,
+                                                        a, kappa * c.gamma);
+            }
+        }
+        for (Index j = 0; j < lat.ny; ++j)
+            for (Index i = 0; i < lat.nx; ++i) {
+                const std::size_t k = static_cast<std::size_t>(j) * lat.nx + i;
+                if (water[k]) p.add(Kind::Fluid, lat.x0 + (i + lat.i0 + Real(0.5)) * l0, yc[k], -1);
+            }
         if (clipped > 0)
             p.s.notes.push_back("water." + b.name + ": " + std::to_string(clipped) +
                                 " lattice points inside a solid or closer than l0/2 to one left "

@@ -11,7 +11,7 @@ endif()
 find_package(tomlplusplus REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 get_filename_component(root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
-set(loader case/loader case/presets case/resolve case/build case/scene_keys case/solid_keys
+set(loader case/loader case/presets case/resolve case/build case/scene_keys case/solid_keys case/water_keys
            case/probe_keys case/toml_text case/schema io/series_csv io/profile_csv scene/scene
            scene/dam_break_front scene/geometry scene/solids scene/walls scene/water stop
            particle_store)
