@@ -3,6 +3,7 @@
 # the engine, kernels/ and core/, never driver/ (ARCHITECTURE.md).
 add_library(wcmps_analysis
   probes.cpp
+  loads.cpp
   signal.cpp
   oscillation.cpp
   shallow_water.cpp

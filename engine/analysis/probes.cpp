@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "engine/analysis/probes.hpp"
 
+#include "engine/analysis/loads.hpp"
+#include "engine/scene/solids.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -317,6 +320,10 @@ ProbeSet::ProbeSet(const CaseConfig& c, const SceneInfo& scene)
         if (p.kind == ProbeKind::SurfaceProfile && p.x_max < 0) p.x_max = length_;
         (p.is_profile() ? profiles_ : series_).push_back(p);
     }
+    for (const BodyInfo& b : scene.bodies)
+        if (b.id >= scene::kFirstSolidBody) loaded_.push_back(b);
+    faces_ = scene.faces;
+    patch_of_id_ = patches_by_id(faces_);
 }
 
 std::vector<std::string> ProbeSet::columns() const {
@@ -340,6 +347,11 @@ std::vector<std::string> ProbeSet::columns() const {
             case ProbeKind::VelocityProfile:
                 break;  // not time series
         }
+    }
+    for (const BodyInfo& b : loaded_) {
+        cols.push_back(b.name + "_Fx_N_per_m");
+        cols.push_back(b.name + "_Fy_N_per_m");
+        cols.push_back(b.name + "_Mz_Nm_per_m");
     }
     cols.emplace_back("E_kin_J_per_m");
     cols.emplace_back("E_pot_J_per_m");
@@ -378,6 +390,12 @@ std::vector<Real> ProbeSet::evaluate(const ParticleStore& s) const {
             case ProbeKind::VelocityProfile:
                 break;
         }
+    }
+    for (const BodyInfo& b : loaded_) {
+        const BodyLoad l = body_load(s, faces_, patch_of_id_, b.id, b.about, rho0_g_);
+        out.push_back(l.fx);
+        out.push_back(l.fy);
+        out.push_back(l.mz);
     }
     const MechanicalEnergy e = fluid_energy(s, mass_, g_);
     out.push_back(e.kinetic);

@@ -89,7 +89,9 @@ class ProbeSet {
     ProbeSet(const CaseConfig& c, const SceneInfo& scene);
 
     /// CSV header names of the time-series probes: t_s, then <probe>_<quantity>_<unit>, then
-    /// always E_kin_J_per_m and E_pot_J_per_m (fluid_energy: what the remedies dissipate).
+    /// for each solid of [solids] <solid>_Fx_N_per_m, <solid>_Fy_N_per_m and <solid>_Mz_Nm_per_m
+    /// (body_load), then always E_kin_J_per_m and E_pot_J_per_m (fluid_energy: what the
+    /// remedies dissipate).
     std::vector<std::string> columns() const;
     /// Values of every time-series probe for the current particles (SI units), then the two
     /// energies.
@@ -97,6 +99,9 @@ class ProbeSet {
     /// Time-series probes (columns of probes.csv) and profile probes.
     const std::vector<ProbeConfig>& series() const { return series_; }
     const std::vector<ProbeConfig>& profiles() const { return profiles_; }
+    /// The solids whose loads are columns of probes.csv: solid k's Fx, Fy, Mz are the columns
+    /// 1 + series().size() + 3 k, + 1, + 2.
+    const std::vector<BodyInfo>& loaded() const { return loaded_; }
     /// A profile probe at the current particles.
     Profile evaluate_profile(const ProbeConfig& p, const ParticleStore& s) const;
     /// Coordinate and value column names of a profile probe.
@@ -104,6 +109,9 @@ class ProbeSet {
 
   private:
     std::vector<ProbeConfig> series_, profiles_;
+    std::vector<BodyInfo> loaded_;           ///< the solids whose load is measured
+    std::vector<FacePatch> faces_;           ///< every wall-layer particle's face
+    std::vector<std::int32_t> patch_of_id_;  ///< Id -> index in faces_ (-1: none)
     Real l0_, length_;
     Real mass_, g_;  ///< fluid particle mass [kg/m] and gravity [m/s^2]
     Real top_;       ///< wall height [m] (the sensor faces end there)

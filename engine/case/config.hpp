@@ -162,6 +162,7 @@ struct SolidConfig {
     std::optional<Point2> pivot;              ///< of the rotation [m] (absent: the centroid)
     Point2 offset{};                          ///< shift after the rotation [m]
     std::vector<std::string> add, subtract;   ///< names of solids united with / cut from it
+    std::optional<Point2> moment_about;       ///< of its load [m] (absent: its centroid)
     bool operator==(const SolidConfig&) const = default;
 };
 

@@ -71,6 +71,7 @@ constexpr std::array kSchema{
     KeySpec{"solids.*.rotate", T::Number, "deg", "-", -kInf, kInf, false, {}, "rotation of the drawn shape, counter-clockwise, about pivot"},
     KeySpec{"solids.*.pivot", T::Point, "m", "-", -kInf, kInf, false, {}, "centre of the rotation [x, y] (absent: the shape's centroid)"},
     KeySpec{"solids.*.offset", T::Point, "m", "-", -kInf, kInf, false, {}, "shift [dx, dy] applied after the rotation (e.g. to place a surveyed profile)"},
+    KeySpec{"solids.*.moment_about", T::Point, "m", "-", -kInf, kInf, false, {}, "the point [x, y] the moment of the water's load on the solid is taken about (probes.csv <name>_Mz_Nm_per_m; absent: the solid's centroid)"},
     KeySpec{"solids.*.add", T::TextList, "", "-", -kInf, kInf, false, {}, "names of other solids united with this one into one body (they are parts of it, not bodies of their own)"},
     KeySpec{"solids.*.subtract", T::TextList, "", "-", -kInf, kInf, false, {}, "names of other solids cut out of this one (parts, not bodies of their own)"},
     KeySpec{"gate.x", T::Number, "m", "-", 0, kInf, true, {}, "upstream face of a vertical gate (wall + dummy particles); omit the [gate] table for none"},

@@ -29,8 +29,8 @@ const std::array<ShapeKeys, 5> kShapeKeys{{
     {SolidShape::Polyline, {"points"}, {"close"}},
     {SolidShape::Profile, {"file"}, {"close"}},
 }};
-constexpr std::array<std::string_view, 6> kEveryShape{"shape",  "rotate", "pivot",
-                                                      "offset", "add",    "subtract"};
+constexpr std::array<std::string_view, 7> kEveryShape{"shape", "rotate",   "pivot",       "offset",
+                                                      "add",   "subtract", "moment_about"};
 
 Point2 point_at(const toml::table& t, std::string_view key) {
     const toml::array& a = *t[key].as_array();
@@ -94,6 +94,7 @@ SolidConfig read_solid(const toml::table& b, const std::string& name, const Orig
     if (b.contains("rotate")) s.rotate = b["rotate"].value<double>().value();
     if (b.contains("pivot")) s.pivot = point_at(b, "pivot");
     if (b.contains("offset")) s.offset = point_at(b, "offset");
+    if (b.contains("moment_about")) s.moment_about = point_at(b, "moment_about");
     s.add = names_at(b, "add");
     s.subtract = names_at(b, "subtract");
     if (s.file.empty() && s.shape == SolidShape::Profile)

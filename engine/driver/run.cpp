@@ -4,6 +4,7 @@
 #include "engine/analysis/oscillation.hpp"
 #include "engine/analysis/probes.hpp"
 #include "engine/case/loader.hpp"
+#include "engine/driver/loads_report.hpp"
 #include "engine/driver/output_folder.hpp"
 #include "engine/driver/probe_recorder.hpp"
 #include "engine/driver/resources.hpp"
@@ -345,6 +346,7 @@ RunResult RunDriver::finish(End end, const Failure* failure) {
     summary["oscillation"] = oscillation_json(cfg_, sim_.derived(), probes_, rows, sim_.time(),
                                               field_t_, spatial_, hydro_);
     summary["energy"] = energy_json(rows);
+    summary["loads"] = loads_json(probes_, rows);
     summary["snapshot_fields_omitted"] = nlohmann::json::array();
     for (int f = 0; f < kNumRealFields; ++f)
         if (kRealFieldInfo[f].role != FieldRole::Scratch && !fields_[static_cast<std::size_t>(f)])

@@ -31,7 +31,10 @@ nlohmann::json toml_to_json(const std::string& toml_text) {
 nlohmann::json bodies_json(const SceneInfo& s) {
     nlohmann::json out = nlohmann::json::array();
     for (const BodyInfo& b : s.bodies)
-        out.push_back({{"name", b.name}, {"id", b.id}, {"moving", b.moving}});
+        out.push_back({{"name", b.name},
+                       {"id", b.id},
+                       {"moving", b.moving},
+                       {"moment_about_m", {b.about[0], b.about[1]}}});
     return out;
 }
 

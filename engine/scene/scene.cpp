@@ -334,7 +334,8 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
     const scene::SceneFrame frame = scene::scene_frame(c, s.length, s.wall_layers);
     const std::vector<scene::Body> bodies = scene::scene_bodies(c, frame);
     const std::vector<scene::WetSegment> wet = scene::wetted_boundary(bodies, frame);
-    const std::vector<scene::WallNode> walls = scene::wall_nodes(bodies, wet, frame, s.wall_layers);
+    std::vector<scene::WallNode> walls = scene::wall_nodes(bodies, wet, frame, s.wall_layers);
+    scene::share_faces(walls, wet, l0);
     Index lattice = 0;  // the water blocks' lattice points, an upper bound of the fluid
     for (const WaterBlock& b : c.water)
         lattice += lattice_count(std::min(b.x_max, s.length) - b.x_min, l0) *
@@ -347,8 +348,20 @@ SceneInfo build_scene(const CaseConfig& c, Real re, Real stiffness, Real kappa,
     p.write(store);
     set_dummy_parents(store, l0, s.wall_layers);
     set_boxes(c, re, s);
-    for (const scene::Body& b : bodies)
-        s.bodies.push_back({b.name, b.id, b.moving});
+    for (const scene::Body& b : bodies) {
+        const scene::Point m = scene::centroid(b.region);
+        std::array<Real, 2> about{m.x(), m.y()};
+        for (const SolidConfig& sc : c.solids)
+            if (sc.name == b.name && sc.moment_about) about = *sc.moment_about;
+        s.bodies.push_back({b.name, b.id, b.moving, about});
+    }
+    // The faces of the wall layer, by Id (the walls follow the fluid in the store).
+    const auto first_wall = static_cast<std::int32_t>(s.n_fluid);
+    for (std::size_t k = 0; k < walls.size(); ++k)
+        if (walls[k].wall)
+            s.faces.push_back({first_wall + static_cast<std::int32_t>(k), walls[k].body,
+                               walls[k].face_length, walls[k].face_dx, walls[k].face_dy,
+                               walls[k].nx, walls[k].ny});
     return s;
 }
 

@@ -10,6 +10,7 @@
 #include "engine/case/config.hpp"
 #include "engine/particle_store.hpp"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -21,6 +22,17 @@ struct BodyInfo {
     std::string name;
     std::int32_t id = 0;  ///< the particles' Body field
     bool moving = false;
+    std::array<Real, 2> about{};  ///< the point its moment is taken about [m]
+};
+
+/// The face a wall-layer particle's pressure acts on (method.md §7.4): its share of its body's
+/// wetted outline and the offset to its nearest point of it, by the particle's Id.
+struct FacePatch {
+    std::int32_t id = 0;
+    std::int32_t body = 0;
+    Real length = 0;      ///< [m]
+    Real dx = 0, dy = 0;  ///< face point minus particle [m]
+    Real nx = 0, ny = 0;  ///< outward normal (from the water into the wall)
 };
 
 struct SceneInfo {
@@ -39,6 +51,7 @@ struct SceneInfo {
     Real grid_x0 = 0, grid_y0 = 0, grid_x1 = 0, grid_y1 = 0;
     Real x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
     std::vector<BodyInfo> bodies;    ///< in id order: the tank, the gate, the solids
+    std::vector<FacePatch> faces;    ///< of every wall-layer particle, in Id order
     std::vector<std::string> notes;  ///< what the set-up changed of the case (the banner)
 };
 

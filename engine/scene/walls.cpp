@@ -239,4 +239,70 @@ std::vector<WallNode> wall_nodes(const std::vector<Body>& bodies,
     return out;
 }
 
+void share_faces(std::vector<WallNode>& nodes, const std::vector<WetSegment>& wet, Real l0) {
+    // The wall-layer nodes of each body on a hash grid of cell 2 l0: a wetted point's nearest
+    // wall-layer node of its body lies within sqrt 2 l0 (method.md §7.2), so within its 3 x 3
+    // cells.
+    const Real cell = 2 * l0;
+    const auto key = [cell](Real x, Real y, std::int32_t body) {
+        const auto cx = static_cast<long long>(std::floor(x / cell));
+        const auto cy = static_cast<long long>(std::floor(y / cell));
+        return (cx * 4000037LL + cy) * 64 + body;
+    };
+    std::unordered_map<long long, std::vector<std::size_t>> grid;
+    for (std::size_t k = 0; k < nodes.size(); ++k)
+        if (nodes[k].wall) grid[key(nodes[k].x, nodes[k].y, nodes[k].body)].push_back(k);
+    const Real step = l0 / 16;
+    for (const WetSegment& w : wet) {
+        const Real len = std::hypot(w.s.b.x() - w.s.a.x(), w.s.b.y() - w.s.a.y());
+        const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
+        const Real ds = len / n;
+        for (int k = 0; k < n; ++k) {
+            const Real t = (k + Real(0.5)) / n;
+            const Real px = w.s.a.x() + t * (w.s.b.x() - w.s.a.x());
+            const Real py = w.s.a.y() + t * (w.s.b.y() - w.s.a.y());
+            std::size_t best = nodes.size();
+            Real d2 = 1e300;
+            for (int a = -1; a <= 1; ++a)
+                for (int b = -1; b <= 1; ++b) {
+                    const auto it = grid.find(key(px + a * cell, py + b * cell, w.body));
+                    if (it == grid.end()) continue;
+                    for (const std::size_t j : it->second) {
+                        const Real e = (nodes[j].x - px) * (nodes[j].x - px) +
+                                       (nodes[j].y - py) * (nodes[j].y - py);
+                        if (e < d2) {
+                            d2 = e;
+                            best = j;
+                        }
+                    }
+                }
+            if (best < nodes.size()) nodes[best].face_length += ds;
+        }
+    }
+    // The face point: the nearest point of the body's wetted outline (within the band's
+    // diagonal, sqrt 2 l0 x the depth of the wall layer).
+    SegmentTree tree;
+    for (std::size_t k = 0; k < wet.size(); ++k)
+        tree.insert({box_of(wet[k].s), k});
+    for (WallNode& n : nodes) {
+        if (!n.wall) continue;
+        Real d2 = 1e300;
+        std::vector<std::pair<Box, std::size_t>> hits;
+        tree.query(bgi::intersects(
+                       Box(Point(n.x - 2 * l0, n.y - 2 * l0), Point(n.x + 2 * l0, n.y + 2 * l0))),
+                   std::back_inserter(hits));
+        for (const auto& [box, k] : hits) {
+            const WetSegment& w = wet[k];
+            if (w.body != n.body) continue;
+            const Point q = nearest_point(Point(n.x, n.y), w.s);
+            const Real e = (q.x() - n.x) * (q.x() - n.x) + (q.y() - n.y) * (q.y() - n.y);
+            if (e < d2) {
+                d2 = e;
+                n.face_dx = q.x() - n.x;
+                n.face_dy = q.y() - n.y;
+            }
+        }
+    }
+}
+
 }  // namespace wcmps::scene

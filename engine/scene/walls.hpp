@@ -18,6 +18,11 @@ struct WallNode {
     std::int32_t body = 0;
     bool wall = false;    ///< the wall layer (else a dummy)
     Real nx = 0, ny = 0;  ///< outward unit normal of a wall-layer node (0 for a dummy)
+    /// A wall-layer node's share of its body's wetted outline [m] (the points of the outline
+    /// nearer to it than to any other wall-layer node of the body), and the offset from the node
+    /// to its nearest point of that outline [m]: the face the node's pressure acts on, for the
+    /// loads on the body (method.md §7.4). 0 for a dummy.
+    Real face_length = 0, face_dx = 0, face_dy = 0;
 };
 
 /// The smallest distance the wall particles keep from each other [in l0]: nodes of one lattice
@@ -41,5 +46,10 @@ inline constexpr Real kMinWallGap = 0.5;
 std::vector<WallNode> wall_nodes(const std::vector<Body>& bodies,
                                  const std::vector<WetSegment>& wet, const SceneFrame& f,
                                  int layers);
+
+/// Each wall-layer node's share of its body's wetted outline and its face point (WallNode's
+/// face_length, face_dx, face_dy): the outline sampled at l0/16 per sample, each sample given to
+/// the nearest wall-layer node of its body.
+void share_faces(std::vector<WallNode>& nodes, const std::vector<WetSegment>& wet, Real l0);
 
 }  // namespace wcmps::scene
