@@ -4,6 +4,7 @@
 #include "engine/case/loader.hpp"
 #include "engine/case/schema.hpp"
 #include "engine/driver/output_folder.hpp"
+#include "engine/driver/preview.hpp"
 #include "engine/driver/resources.hpp"
 #include "engine/driver/run.hpp"
 #include "engine/io/checkpoint.hpp"
@@ -55,6 +56,48 @@ void draw_plots(const std::string& out_dir, bool quiet) {
 }
 }  // namespace
 
+namespace {
+/// Run tools/preview_scene.py on a preview folder (true if it drew the picture).
+bool draw_preview(const std::string& dir) {
+    const std::string script = std::string(WCMPS_TOOLS_DIR) + "/preview_scene.py";
+    if (!std::filesystem::exists(script) || !std::filesystem::exists(WCMPS_PYTHON)) return false;
+    std::vector<std::string> args{WCMPS_PYTHON, script, dir};
+    std::vector<char*> argv;
+    for (auto& a : args)
+        argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return false;
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+/// --preview: the scene's data and picture, its counts on stdout.
+int preview(const AppInfo& info, const CaseConfig& cfg, const std::string& out_dir) {
+    try {
+        const PreviewResult r = write_preview(cfg, out_dir);
+        std::cout << info.name << ": preview of case " << cfg.name << ": " << r.counts << "\n";
+        if (draw_preview(r.dir.string()))
+            std::cout << "  picture: " << (r.dir / "scene.png").string() << "\n";
+        else
+            std::cout << "  no picture (" << WCMPS_PYTHON << " with matplotlib and "
+                      << WCMPS_TOOLS_DIR
+                      << "/preview_scene.py are needed); its data: " << r.dir.string() << "\n";
+    } catch (const CaseError& e) {
+        std::cerr << info.name << ": " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const OutputRefused& e) {
+        std::cerr << info.name << ": " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const OutputError& e) {
+        std::cerr << info.name << ": cannot write the preview: " << e.what() << "\n";
+        return kExitIoError;
+    }
+    return kExitOk;
+}
+}  // namespace
+
 /// The derived values the banner shows, as TOML comments (they are not keys).
 std::string derived_comment(const CaseConfig& c) {
     const ResourceEstimate e = estimate_resources(c);
@@ -88,7 +131,7 @@ namespace {
 struct CommandLine {
     std::string case_file, out_dir, restart, list_keys;
     std::vector<std::string> sets;
-    bool quiet = false, no_plots = false, print_case = false;
+    bool quiet = false, no_plots = false, print_case = false, preview = false;
 };
 
 /// The options of the command line, bound to o's fields; returns the --out option (whose count
@@ -120,6 +163,11 @@ CLI::Option* define_options(CLI::App& cli, CommandLine& o) {
         ->check(CLI::IsMember({"text", "markdown"}));
     cli.add_flag("--print-case", o.print_case,
                  "print the resolved case (all defaults filled) and exit");
+    cli.add_flag("--preview", o.preview,
+                 "build the scene without running it: draw its particles by kind, the bodies, "
+                 "the sensors with their normals, the gauges and the solids whose loads are "
+                 "measured into <out>.preview/scene.png (with particles.csv and scene.json), "
+                 "print the counts and exit");
     return out_option;
 }
 
@@ -224,6 +272,7 @@ int app_main(const AppInfo& info, int argc, char** argv) {
         return kExitBadInput;
     }
     const std::string out_dir = o.out_dir.empty() ? "out/" + cfg.name : o.out_dir;
+    if (o.preview) return preview(info, cfg, out_dir);
     return run_and_report(info, cfg, o, out_dir);
 }
 

@@ -5,6 +5,7 @@ add_library(wcmps_driver
   run.cpp
   run_report.cpp
   loads_report.cpp
+  preview.cpp
   run_messages.cpp
   restart.cpp
   output_folder.cpp

@@ -57,8 +57,10 @@ bool has_suffix(const std::string& s, const std::string& suffix) {
 /// Whether `name` is a file that a run writes at the top of its folder, or one of the folders
 /// it writes (whose contents are checked by `known_in`).
 bool known_top(const std::string& name) {
-    static const std::set<std::string> files{"probes.csv",     "summary.json",  "case.toml",
-                                             "particles.xdmf", "checkpoint.h5", "analytic.csv"};
+    static const std::set<std::string> files{
+        "probes.csv",   "summary.json",  "case.toml",  "particles.xdmf", "checkpoint.h5",
+        "analytic.csv", "particles.csv", "scene.json", "scene.png"};  // the last three: a preview's
+                                                                      // (preview.hpp)
     std::string base = name;
     if (has_suffix(base, ".tmp")) base.resize(base.size() - 4);  // a write that was cut
     return files.count(base) > 0;

@@ -129,6 +129,36 @@ TEST(DambreakDry, ABadSolidIsRefusedNamingItsKeyBeforeAnythingIsWritten) {
     }
 }
 
+TEST(DambreakDry, PreviewDrawsTheSceneAndItsCountsWithoutRunning) {
+    // Issue 33: --preview builds the scene, writes <out>.preview/ (particles.csv, scene.json,
+    // scene.png), prints the counts and exits 0; nothing runs and the output folder is not
+    // made. A second preview replaces the first; a folder of the user's is refused.
+    const fs::path out = scratch("preview_case");
+    const std::string solid =
+        "--set solids.block.shape=box --set solids.block.x_min=2.0 --set solids.block.x_max=2.2 "
+        "--set solids.block.y_min=0 --set solids.block.y_max=0.2 ";
+    for (int k = 0; k < 2; ++k) {
+        const Result r = run(kFast + solid + "--preview --out " + out.string());
+        EXPECT_EQ(r.status, 0) << r.output;
+        EXPECT_NE(r.output.find("fluid, "), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("2 bodies; 4 probes"), std::string::npos) << r.output;
+    }
+    const fs::path dir = out.string() + ".preview";
+    EXPECT_TRUE(fs::exists(dir / "particles.csv"));
+    EXPECT_TRUE(fs::exists(dir / "scene.json"));
+    EXPECT_TRUE(fs::exists(dir / "scene.png"));
+    EXPECT_FALSE(fs::exists(out));
+    const std::string json = read(dir / "scene.json");
+    EXPECT_NE(json.find("\"block\""), std::string::npos);
+    EXPECT_NE(json.find("\"normal\""), std::string::npos);  // the wall sensor's
+    const fs::path mine = scratch("preview_mine");
+    fs::create_directories(mine.string() + ".preview");
+    std::ofstream(mine.string() + ".preview/notes.txt") << "mine\n";
+    const Result refused = run(kFast + "--preview --out " + mine.string());
+    EXPECT_EQ(refused.status, 2) << refused.output;
+    EXPECT_EQ(read(mine.string() + ".preview/notes.txt"), "mine\n");
+}
+
 TEST(DambreakDry, ShortRunWritesEveryOutput) {
     const fs::path out = scratch("short");
     const Result r = run(kFast + "--set time.end=0.1 --out " + out.string());
