@@ -30,28 +30,32 @@ extern char** environ;
 namespace wcmps::app {
 
 namespace {
-/// Run tools/plot_run.py on the output folder; plotting problems never fail the run.
-void draw_plots(const std::string& out_dir, bool quiet) {
-    const std::string script = std::string(WCMPS_TOOLS_DIR) + "/plot_run.py";
-    if (!std::filesystem::exists(script) || !std::filesystem::exists(WCMPS_PYTHON)) {
-        std::cerr << "wcmps: plots skipped (" << WCMPS_PYTHON << " or " << script
-                  << " not found)\n";
-        return;
-    }
-    std::vector<std::string> args{WCMPS_PYTHON, script, out_dir};
-    if (quiet) args.emplace_back("--quiet");
+/// Run `script` of tools/ on `args` with the plotting Python: its exit status, -1 if the
+/// interpreter or the script is missing or cannot be started.
+int run_tool(const std::string& script, std::vector<std::string> args) {
+    const std::string path = std::string(WCMPS_TOOLS_DIR) + "/" + script;
+    if (!std::filesystem::exists(path) || !std::filesystem::exists(WCMPS_PYTHON)) return -1;
+    args.insert(args.begin(), {WCMPS_PYTHON, path});
     std::vector<char*> argv;
     for (auto& a : args)
         argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = 0;
-    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
-        std::cerr << "wcmps: plots skipped (cannot start " << WCMPS_PYTHON << ")\n";
-        return;
-    }
+    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
     int status = 0;
     waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Run tools/plot_run.py on the output folder; plotting problems never fail the run.
+void draw_plots(const std::string& out_dir, bool quiet) {
+    std::vector<std::string> args{out_dir};
+    if (quiet) args.emplace_back("--quiet");
+    const int status = run_tool("plot_run.py", args);
+    if (status < 0)
+        std::cerr << "wcmps: plots skipped (" << WCMPS_PYTHON << " or tools/plot_run.py not "
+                  << "found, or it could not start)\n";
+    else if (status != 0)
         std::cerr << "wcmps: plotting failed (the results themselves are complete)\n";
 }
 }  // namespace
@@ -59,18 +63,7 @@ void draw_plots(const std::string& out_dir, bool quiet) {
 namespace {
 /// Run tools/preview_scene.py on a preview folder (true if it drew the picture).
 bool draw_preview(const std::string& dir) {
-    const std::string script = std::string(WCMPS_TOOLS_DIR) + "/preview_scene.py";
-    if (!std::filesystem::exists(script) || !std::filesystem::exists(WCMPS_PYTHON)) return false;
-    std::vector<std::string> args{WCMPS_PYTHON, script, dir};
-    std::vector<char*> argv;
-    for (auto& a : args)
-        argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return false;
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    return run_tool("preview_scene.py", {dir}) == 0;
 }
 
 /// --preview: the scene's data and picture, its counts on stdout.

@@ -4,6 +4,7 @@
 add_library(wcmps_analysis
   probes.cpp
   loads.cpp
+  body_sensor.cpp
   signal.cpp
   oscillation.cpp
   shallow_water.cpp

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/analysis/probes.hpp"
 
+#include "engine/analysis/body_sensor.hpp"
 #include "engine/analysis/loads.hpp"
 #include "engine/scene/solids.hpp"
 
@@ -11,7 +12,7 @@
 namespace wcmps {
 
 Real probe_depth(const ParticleStore& s, Real xg, Real width, Real length, Real l0,
-                 DepthMethod method) {
+                 DepthMethod method, Real bed) {
     const Real* x = s.data(RealField::X);
     const Real* y = s.data(RealField::Y);
     const std::int32_t* kind = s.data(IntField::Kind);
@@ -28,12 +29,13 @@ Real probe_depth(const ParticleStore& s, Real xg, Real width, Real length, Real 
     }
     // The surface method needs no width: the strip's particles all lie in the water anyway.
     std::sort(ys.begin(), ys.end());
-    Real top = 0;  // surface height reached so far, from the floor at y = 0
+    Real top = bed;  // surface height reached so far, from the bed (the floor: y = 0)
     for (const Real yj : ys) {
+        if (bed > 0 && yj < bed) continue;
         if (yj - Real(0.5) * l0 > top + l0) break;  // a gap of more than one spacing
         top = std::max(top, yj + Real(0.5) * l0);
     }
-    return top;
+    return top - bed;
 }
 
 SensorFace sensor_face(WallSide wall, Real length, Real top, Real yc, Real d) {
@@ -177,28 +179,33 @@ Real probe_wall_layer_pressure(const ParticleStore& s, const SensorFace& f, Real
     for (Index i = 0; i < s.size(); ++i)
         if (kind[i] == kWall && body[i] == 0 && std::abs(x[i] - wall_x) < Real(0.25) * l0)
             col.emplace_back(y[i], p[i]);
-    if (col.empty()) return 0;
+    return interpolant_mean(col, f.y_lo, f.y_hi);
+}
+
+Real interpolant_mean(std::vector<std::pair<Real, Real>>& samples, Real lo, Real hi) {
+    if (samples.empty()) return 0;
+    std::vector<std::pair<Real, Real>>& col = samples;
     std::sort(col.begin(), col.end());
-    // The interpolant at height t, and its integral from col[k].first to t within segment k.
+    // The interpolant at t, constant beyond the outermost samples.
     const auto value = [&col](Real t) {
         if (t <= col.front().first) return col.front().second;
         if (t >= col.back().first) return col.back().second;
-        const auto hi = std::upper_bound(col.begin(), col.end(), std::pair<Real, Real>{t, -1e300});
-        const auto lo = hi - 1;
-        const Real a = (t - lo->first) / (hi->first - lo->first);
-        return lo->second + a * (hi->second - lo->second);
+        const auto up = std::upper_bound(col.begin(), col.end(), std::pair<Real, Real>{t, -1e300});
+        const auto down = up - 1;
+        const Real a = (t - down->first) / (up->first - down->first);
+        return down->second + a * (up->second - down->second);
     };
-    if (!(f.y_hi > f.y_lo)) return value(f.y_lo);
-    // Breakpoints: the face's ends and every particle height between them; on each piece the
+    if (!(hi > lo)) return value(lo);
+    // Breakpoints: the interval's ends and every sample between them; on each piece the
     // interpolant is linear, so its integral is the mean of the end values times the length.
-    std::vector<Real> t{f.y_lo};
-    for (const auto& [yj, pj] : col)
-        if (yj > f.y_lo && yj < f.y_hi) t.push_back(yj);
-    t.push_back(f.y_hi);
+    std::vector<Real> t{lo};
+    for (const auto& [tj, pj] : col)
+        if (tj > lo && tj < hi) t.push_back(tj);
+    t.push_back(hi);
     Real integral = 0;
     for (std::size_t k = 0; k + 1 < t.size(); ++k)
         integral += Real(0.5) * (value(t[k]) + value(t[k + 1])) * (t[k + 1] - t[k]);
-    return integral / (f.y_hi - f.y_lo);
+    return integral / (hi - lo);
 }
 
 Real probe_front(const ParticleStore& s, Real l0) {
@@ -364,9 +371,13 @@ std::vector<Real> ProbeSet::evaluate(const ParticleStore& s) const {
     for (const ProbeConfig& p : series_) {
         switch (p.kind) {
             case ProbeKind::Depth:
-                out.push_back(probe_depth(s, p.x, p.width, length_, l0_, p.method));
+                out.push_back(probe_depth(s, p.x, p.width, length_, l0_, p.method, p.bed));
                 break;
             case ProbeKind::WallPressure:
+                if (!p.solid.empty()) {
+                    out.push_back(probe_body_pressure(s, p, l0_, re_, rho0_g_));
+                    break;
+                }
                 out.push_back(p.source == PressureSource::Wall
                                   ? probe_wall_layer_pressure(
                                         s, sensor_face(p.wall, length_, top_, p.y, p.diameter), l0_)

@@ -21,8 +21,11 @@ namespace wcmps {
 /// the surface is l0/2 above the highest particle centre. Volume method: n_strip l0^2 / w, w the
 /// clipped width (the particles counted are those of the unclipped strip, so that one that
 /// strayed through a wall face is still water in the strip).
+/// Over a bed (`bed` > 0: the top of the solid under the gauge, method.md §7.4) the surface
+/// method scans up from the bed and reads the depth above it; the volume method's water area
+/// over the strip's width is already the mean depth above the bed.
 Real probe_depth(const ParticleStore& s, Real x, Real width, Real length, Real l0,
-                 DepthMethod method);
+                 DepthMethod method, Real bed = 0);
 
 /// A wall pressure sensor's face: the segment x = face, y_lo <= y <= y_hi of a wall [m].
 struct SensorFace {
@@ -44,6 +47,11 @@ inline constexpr int kSensorPointsPerL0 = 4;
 /// wall-layer particles of that wall (tank body), by height; at y_lo for a point sensor. 0 Pa
 /// if the wall has no wall-layer particle. The reasons are in probes.cpp.
 Real probe_wall_layer_pressure(const ParticleStore& s, const SensorFace& f, Real l0);
+
+/// The mean over [lo, hi] of the piecewise-linear interpolant of `samples` (t_j, p_j), constant
+/// beyond the outermost (sorted here), integrated exactly piece by piece; its value at lo for
+/// hi <= lo, 0 without samples. The wall sensors' reading along a face (eq. (2) of probes.cpp).
+Real interpolant_mean(std::vector<std::pair<Real, Real>>& samples, Real lo, Real hi);
 
 /// Mean pressure over a sensor's face [Pa], interpolated from the fluid (source = "fluid"). At
 /// each of n = max(1, ceil((y_hi - y_lo) kSensorPointsPerL0 / l0)) midpoints y_k of the face

@@ -226,6 +226,13 @@ struct ProbeConfig {
     Real x_min = 0;                ///< surface_profile: start [m] (absent: 0)
     Real x_max = -1;               ///< surface_profile: end [m] (absent, < 0: tank end)
     Real threshold = 0;            ///< bore: depth marking the bore [m]
+    std::string solid;             ///< wall_pressure on a body: its name (absent: on `wall`)
+    Point2 at{};                   ///< wall_pressure on a body: the point snapped to it [m]
+    /// wall_pressure on a body, found at load: the face's centre on the body's wetted outline,
+    /// its unit tangent and its normal from the water into the body, the body's id.
+    Point2 face_point{}, face_tangent{}, face_normal{};
+    std::int32_t body = -1;
+    Real bed = 0;  ///< depth: the top of the solid under the gauge, found at load [m]
     bool is_profile() const {
         return kind == ProbeKind::SurfaceProfile || kind == ProbeKind::VelocityProfile;
     }

@@ -315,6 +315,7 @@ CaseConfig load_case_text(std::string_view text, std::string_view source, std::s
     check_references(c, o);
     check_solids(c, o);
     check_water(c, o);
+    check_sensors(c, o);
     c.toml_text = format_case(root);
     return c;
 }

@@ -93,6 +93,9 @@ void read_solids(const toml::table& t, const Origins& o, CaseConfig& c);
 /// Read the solids' profile files and check the drawn regions (solid_keys.cpp), once the case
 /// folder is known.
 void check_solids(CaseConfig& c, const Origins& o);
+/// The wall-pressure sensors on bodies (solid_keys.cpp): their face point, tangent and normal on
+/// the body's wetted outline; refused farther than l0 from it.
+void check_sensors(CaseConfig& c, const Origins& o);
 /// The probes (probe_keys.cpp), after the scene and time.end are built.
 void build_probes(const toml::table& t, const Origins& o, CaseConfig& c);
 /// Read and check the probes' reference and peer files (probe_keys.cpp).

@@ -80,11 +80,30 @@ ProbeConfig read_probe(const toml::table& b, const std::string& name, const Orig
         if (pc.x < 0 || pc.x > L) fail(o, {key + ".x"}, "lies outside the tank");
     }
     if (pc.kind == ProbeKind::WallPressure) {
-        pc.y = real_at(b, "y");
         pc.diameter = real_at(b, "diameter");
-        if (pc.y < 0 || pc.y > H) fail(o, {key + ".y"}, "lies outside the wall");
-        if (pc.wall == WallSide::Right && c.tank.right == EndKind::Outflow)
-            fail(o, {key + ".wall", "tank.right"}, "the right end is an outflow, not a wall");
+        if (b.contains("solid")) {
+            // On a body: placed once the solids are drawn (check_sensors).
+            pc.solid = str_at(b, "solid");
+            if (b.contains("y"))
+                fail(o, {key + ".y", key + ".solid"},
+                     "has no effect on a sensor on a body (its place is at): remove it");
+            if (!b.contains("at"))
+                fail(o, {key + ".at", key + ".solid"}, "is required for a sensor on a body");
+            const toml::array& a = *b["at"].as_array();
+            pc.at = {a[0].value<double>().value(), a[1].value<double>().value()};
+        } else {
+            if (b.contains("at"))
+                fail(o, {key + ".at", key + ".solid"},
+                     "places a sensor on a body, and solid names none: add solid or remove it");
+            if (!b.contains("y"))
+                fail(o, {key + ".y", key + ".kind"},
+                     "is required for a wall_pressure probe on the tank's wall (or give solid "
+                     "and at)");
+            pc.y = real_at(b, "y");
+            if (pc.y < 0 || pc.y > H) fail(o, {key + ".y"}, "lies outside the wall");
+            if (pc.wall == WallSide::Right && c.tank.right == EndKind::Outflow)
+                fail(o, {key + ".wall", "tank.right"}, "the right end is an outflow, not a wall");
+        }
     }
     return pc;
 }

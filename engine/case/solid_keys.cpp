@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -158,6 +159,56 @@ void check_solids(CaseConfig& c, const Origins& o) {
                  "overlaps the gate (x = " + fmt_number(c.gate.x) + ".." +
                      fmt_number(c.gate.x + f.wall) +
                      " m): the gate moves, and may touch a solid but not overlap it");
+    }
+}
+
+void check_sensors(CaseConfig& c, const Origins& o) {
+    if (c.solids.empty() && std::none_of(c.probes.begin(), c.probes.end(),
+                                         [](const ProbeConfig& p) { return !p.solid.empty(); }))
+        return;
+    const SceneInfo extent = scene_extent(c, c.mps.re * c.spacing);
+    const scene::SceneFrame f = scene::scene_frame(c, extent.length, extent.wall_layers);
+    const std::vector<scene::Body> bodies = scene::scene_bodies(c, f);
+    const std::vector<scene::WetSegment> wet = scene::wetted_boundary(bodies, f);
+    // A depth gauge over a bed reads the depth above it: the top of the solid that holds the
+    // floor under the gauge (a sill, a slope; not a box held above the floor).
+    const scene::Region solid = scene::fixed_union(bodies);
+    for (ProbeConfig& p : c.probes)
+        if (p.kind == ProbeKind::Depth) p.bed = scene::bed_height(solid, p.x, f);
+    for (ProbeConfig& p : c.probes) {
+        if (p.solid.empty()) continue;
+        const std::string key = "probes." + p.name;
+        const auto b = std::find_if(bodies.begin(), bodies.end(),
+                                    [&p](const scene::Body& x) { return x.name == p.solid; });
+        if (b == bodies.end()) {
+            std::string names;
+            for (const scene::Body& x : bodies)
+                names += (names.empty() ? "" : ", ") + x.name;
+            fail(o, {key + ".solid"},
+                 "there is no body '" + p.solid + "' (the bodies: " + names + ")");
+        }
+        // The nearest point of the body's wetted outline, and that piece's direction.
+        const scene::Point at(p.at[0], p.at[1]);
+        Real best = 1e300;
+        for (const scene::WetSegment& w : wet) {
+            if (w.body != b->id) continue;
+            const scene::Point q = scene::nearest_point(at, w.s);
+            const Real d = std::hypot(q.x() - at.x(), q.y() - at.y());
+            if (d >= best) continue;
+            best = d;
+            const Real tx = w.s.b.x() - w.s.a.x(), ty = w.s.b.y() - w.s.a.y();
+            const Real len = std::hypot(tx, ty);
+            p.face_point = {q.x(), q.y()};
+            p.face_tangent = {tx / len, ty / len};
+            p.face_normal = {-ty / len, tx / len};  // into the solid, on the segment's left
+        }
+        if (!(best <= c.spacing))
+            fail(o, {key + ".at", key + ".solid"},
+                 best > 1e299 ? "the body '" + p.solid + "' has no outline the water can reach"
+                              : "lies " + fmt_number(best) + " m from the wetted outline of '" +
+                                    p.solid + "', more than l0 = " + fmt_number(c.spacing) +
+                                    " m: place the sensor on its face");
+        p.body = b->id;
     }
 }
 

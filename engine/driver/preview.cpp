@@ -25,8 +25,10 @@ nlohmann::json probes_json(const CaseConfig& c, const SceneInfo& s) {
         }
         if (p.kind == ProbeKind::WallPressure) {
             const bool left = p.wall == WallSide::Left;
-            j["point_m"] = {left ? 0.0 : s.length, p.y};
-            j["normal"] = {left ? -1.0 : 1.0, 0.0};
+            j["point_m"] = p.solid.empty() ? nlohmann::json{left ? 0.0 : s.length, p.y}
+                                           : nlohmann::json{p.face_point[0], p.face_point[1]};
+            j["normal"] = p.solid.empty() ? nlohmann::json{left ? -1.0 : 1.0, 0.0}
+                                          : nlohmann::json{p.face_normal[0], p.face_normal[1]};
             j["diameter_m"] = p.diameter;
         }
         if (p.kind == ProbeKind::ColumnHeight) j["x_m"] = p.wall == WallSide::Left ? 0.0 : s.length;

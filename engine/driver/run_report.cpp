@@ -155,12 +155,23 @@ nlohmann::json probes_json(const CaseConfig& cfg, const Derived& d) {
     const auto cols = ps.columns();
     for (std::size_t k = 0; k < ps.series().size(); ++k) {
         const ProbeConfig& p = ps.series()[k];
-        probes.push_back({{"name", p.name},
-                          {"column", cols[k + 1]},
-                          {"reference", p.reference},
-                          {"peer_file", p.peer_file},
-                          {"reference_t_scale", p.reference_t_scale},
-                          {"reference_value_scale", p.reference_value_scale}});
+        nlohmann::json entry{{"name", p.name},
+                             {"column", cols[k + 1]},
+                             {"reference", p.reference},
+                             {"peer_file", p.peer_file},
+                             {"reference_t_scale", p.reference_t_scale},
+                             {"reference_value_scale", p.reference_value_scale}};
+        if (p.kind == ProbeKind::WallPressure) {
+            // Where it reads, and the normal it uses (from the water into the wall).
+            const bool left = p.wall == WallSide::Left;
+            entry["point_m"] = p.solid.empty() ? nlohmann::json{left ? 0.0 : d.scene.length, p.y}
+                                               : nlohmann::json{p.face_point[0], p.face_point[1]};
+            entry["normal"] = p.solid.empty() ? nlohmann::json{left ? -1.0 : 1.0, 0.0}
+                                              : nlohmann::json{p.face_normal[0], p.face_normal[1]};
+            entry["on"] =
+                p.solid.empty() ? std::string(left ? "left wall" : "right wall") : p.solid;
+        }
+        probes.push_back(entry);
     }
     return probes;
 }

@@ -161,6 +161,14 @@ std::vector<Body> scene_bodies(const CaseConfig& c, const SceneFrame& f) {
     return bodies;
 }
 
+Real bed_height(const Region& solid, Real x, const SceneFrame& f) {
+    // The columns of the region as rows of the region turned by -90 degrees: x' = y, y' = -x.
+    const Region turned = transformed(solid, -90, Point(0, 0), Point(0, 0));
+    for (const auto& [lo, hi] : row_intervals(turned, -x, -f.wall - f.l0, f.top + f.wall + f.l0))
+        if (lo <= -0.5 * f.l0 && hi >= 0) return hi;  // the interval that holds the floor
+    return 0;
+}
+
 Region fixed_union(const std::vector<Body>& bodies) {
     Region u;
     for (const Body& b : bodies)

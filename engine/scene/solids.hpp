@@ -69,6 +69,10 @@ struct WetSegment {
 /// whatever it touches at the start).
 std::vector<WetSegment> wetted_boundary(const std::vector<Body>& bodies, const SceneFrame& f);
 
+/// The height of the bed at x [m]: the top of the part of `solid` (the bodies at rest) on the
+/// vertical through x that holds the floor (y = 0 from below); 0 if none rises above the floor.
+Real bed_height(const Region& solid, Real x, const SceneFrame& f);
+
 /// The union of the regions of the bodies at rest.
 Region fixed_union(const std::vector<Body>& bodies);
 

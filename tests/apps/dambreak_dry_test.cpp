@@ -211,7 +211,7 @@ TEST(DambreakDry, ListKeysPrintsPlainTextAndTheMarkdownTableOnRequest) {
     EXPECT_NE(r.output.find("\nparticles.spacing  (number, m)\n    required; range > 0\n"),
               std::string::npos)
         << r.output;
-    EXPECT_NE(r.output.find("\nprobes.<name>.y  (number, m)\n    required for wall_pressure"),
+    EXPECT_NE(r.output.find("\nprobes.<name>.diameter  (number, m)\n    required for wall_pressure"),
               std::string::npos);
     EXPECT_EQ(r.output.find("&lt;"), std::string::npos);
     EXPECT_EQ(r.output.find("| `"), std::string::npos);

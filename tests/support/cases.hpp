@@ -35,6 +35,35 @@ inline const std::string kStillTankPlain = kStillTank + R"(
 preset = "none"
 )";
 
+/// Still water 0.4 m deep in a 1 m x 0.6 m tank (a fill) around a box 0.1 m x 0.07 m held under
+/// water at [0.35, 0.45] x [0.15, 0.22] m, l0 = 0.01 m, c0 = 20 m/s, to t = 1.5 s, no snapshots:
+/// the scene of the loads' and the body sensors' still-water checks (add probes after it).
+inline const std::string kPoolWithBox = R"(
+[case]
+name = "pool_with_box"
+[tank]
+length = 1.0
+height = 0.6
+[water.pool]
+shape = "fill"
+seed = [0.2, 0.2]
+level = 0.4
+[solids.block]
+shape = "box"
+x_min = 0.35
+x_max = 0.45
+y_min = 0.15
+y_max = 0.22
+[particles]
+spacing = 0.01
+[eos]
+sound_speed = 20.0
+[time]
+end = 1.5
+[output]
+snapshots = false
+)";
+
 /// The Zhou et al. (1999) case shipped in cases/.
 inline std::string zhou_case_path() {
     return std::string(WCMPS_SOURCE_DIR) + "/cases/zhou_1999/case.toml";

@@ -6,6 +6,7 @@
 
 #include "engine/case/loader.hpp"
 #include "engine/simulation.hpp"
+#include "tests/support/cases.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,33 +15,8 @@
 namespace wcmps {
 
 namespace {
-// Still water 0.4 m deep in a 1 m x 0.6 m tank around a box held under water, l0 = 0.01 m.
-const std::string kBoxUnderWater = R"(
-[case]
-name = "loads"
-[tank]
-length = 1.0
-height = 0.6
-[water.pool]
-shape = "fill"
-seed = [0.2, 0.2]
-level = 0.4
-[solids.block]
-shape = "box"
-x_min = 0.35
-x_max = 0.45
-y_min = 0.15
-y_max = 0.22
-moment_about = [0.4, 0.185]
-[particles]
-spacing = 0.01
-[eos]
-sound_speed = 20.0
-[time]
-end = 1.5
-[output]
-snapshots = false
-)";
+// The pool with the box of tests/support/cases.hpp.
+const std::string& kBoxUnderWater = test::kPoolWithBox;
 constexpr Real kRhoG = 1000 * 9.81, kH = 0.4, kL0 = 0.01;
 
 bool right_wall(Real x, Real) {

@@ -597,7 +597,8 @@ TEST(CaseSchema, KeyTableNamesTheProbeKindsThatRequireOrTakeEachKey) {
     };
     EXPECT_NE(row("x").find("| required for depth and velocity_profile |"), std::string::npos)
         << row("x");
-    EXPECT_NE(row("y").find("| required for wall_pressure |"), std::string::npos) << row("y");
+    // y: required for a sensor on a tank wall, which the loader checks (not one on a body).
+    EXPECT_NE(row("y").find("| optional for wall_pressure |"), std::string::npos) << row("y");
     EXPECT_NE(row("diameter").find("| required for wall_pressure |"), std::string::npos);
     EXPECT_NE(row("threshold").find("| required for bore |"), std::string::npos);
     EXPECT_NE(row("times").find("| required for surface_profile and velocity_profile |"),
@@ -803,6 +804,9 @@ TEST(CaseLoader, EveryProbeKindTakesTheKeysItUsesAndRefusesTheRest) {
                 EXPECT_NE(m.find("key 'probes.p." + key + "': has no effect on a " + kind),
                           std::string::npos)
                     << m;
+            } else if (key == "solid" || key == "at") {
+                // A sensor on a body takes the two together and no y: SolidKeys tests them.
+                continue;
             } else if (!u.csv_reference_only && key != "peer_file" &&
                        !(key == "reference" &&
                          (kind == "depth" || kind == "wall_pressure" || kind == "column_height"))) {

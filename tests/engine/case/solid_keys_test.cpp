@@ -203,6 +203,27 @@ points = [[0.5, 0.2], [0.7, 0.2], [0.6, 0.3]]
     EXPECT_HAS(empty, "nothing is left of it");
 }
 
+TEST(SolidKeys, ASensorOnABodyMustLieOnItsFace) {
+    const std::string box =
+        "[solids.s]\nshape = \"box\"\nx_min = 0.5\nx_max = 0.6\ny_min = 0.0\ny_max = 0.1\n";
+    const std::string far = refusal(box +
+                                    "[probes.p]\nkind = \"wall_pressure\"\nsolid = \"s\"\nat = "
+                                    "[0.55, 0.13]\ndiameter = 0.0\n");
+    EXPECT_HAS(far, "key 'probes.p.at'");
+    EXPECT_HAS(far, "lies 0.03 m from the wetted outline of 's', more than l0 = 0.01 m");
+    const std::string none = refusal(
+        box +
+        "[probes.p]\nkind = \"wall_pressure\"\nsolid = \"t\"\nat = [0.55, 0.1]\ndiameter = 0.0\n");
+    EXPECT_HAS(none, "there is no body 't' (the bodies: tank, s)");
+    const std::string both = refusal(box +
+                                     "[probes.p]\nkind = \"wall_pressure\"\nsolid = \"s\"\nat = "
+                                     "[0.55, 0.1]\ny = 0.1\ndiameter = 0.0\n");
+    EXPECT_HAS(both, "key 'probes.p.y': has no effect on a sensor on a body");
+    const std::string lone =
+        refusal("[probes.p]\nkind = \"wall_pressure\"\nat = [0.55, 0.1]\ndiameter = 0.0\n");
+    EXPECT_HAS(lone, "key 'probes.p.at'");
+}
+
 TEST(SolidKeys, WaterOverASolidIsClippedAndTheBannerSaysSo) {
     const CaseConfig c =
         load("[solids.s]\nshape = \"box\"\nx_min = 0.1\nx_max = 0.2\ny_min = 0.0\ny_max = 0.1\n");
