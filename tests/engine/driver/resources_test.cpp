@@ -64,6 +64,31 @@ TEST(Resources, ParticleCountsAreThoseOfTheScene) {
     }
 }
 
+TEST(Resources, ScenesWithSolidsAreBoundedFromAbove) {
+    // Solids, fills and polygons of water (issue 33): the estimate bounds the particles the
+    // scene builds from above, as the resource check needs (the water's lattice over its
+    // bounding box; the tank's walls as if no solid covered them; each solid's band at most
+    // sqrt 2 layers x perimeter / l0 plus a block at each vertex). Measured at l0 = 0.02 m:
+    // boundary 11,569 for 8,272 (the sill), 1,476 for 1,444 (the box), 4,223 for 1,732 (the
+    // beach: the floor under it counted); fluid 32,498 for 32,258, 1,800 for 1,800, 1,480 for
+    // 1,330 (the fill's bounding box).
+    for (const std::string& file :
+         {std::string("cadam_sill/case.toml"), std::string("obstacle_dam_break/case.toml"),
+          std::string("beach/case.toml")}) {
+        const CaseConfig c = load_case_file(std::string(WCMPS_SOURCE_DIR) + "/cases/" + file,
+                                            {"particles.spacing=0.02"});
+        const ResourceEstimate e = estimate_resources(c);
+        ParticleStore store;
+        const SceneInfo s = build_scene(c, effective_radius(c), 1e5, 1.0, store);
+        const double fluid = static_cast<double>(s.n_fluid);
+        const double boundary = static_cast<double>(s.n_wall + s.n_dummy);
+        EXPECT_GE(e.fluid, fluid) << file;
+        EXPECT_GE(e.boundary, boundary) << file;
+        std::printf("%s: fluid %.0f estimated for %.0f, boundary %.0f for %.0f\n", file.c_str(),
+                    e.fluid, fluid, e.boundary, boundary);
+    }
+}
+
 TEST(Resources, StepsAreTimeEndOverTheLargestStepTheLimitsAllow) {
     const CaseConfig c = zhou();
     const ResourceEstimate e = estimate_resources(c);
