@@ -27,8 +27,11 @@ def main():
     data = np.genfromtxt(os.path.join(d, "particles.csv"), delimiter=",", names=True)
     x, y, kind = data["x_m"], data["y_m"], data["kind"].astype(int)
     L, H = scene["tank_m"]
+    # A long flume drawn to scale is a line: its heights are then exaggerated (said in the
+    # title) so that the picture is about four times wider than high.
+    stretch = max(1, round(L / (4 * H))) if L > 6 * H else 1
     width = 12.0
-    height = min(9.0, max(3.0, width * (H + 0.2 * H) / (L + 0.1 * L)))
+    height = min(9.0, max(3.0, width * stretch * 1.2 * H / (1.1 * L)))
     fig, ax = plt.subplots(figsize=(width, height))
     n = len(x)
     size = max(0.05, min(4.0, 2.0e4 / max(n, 1)))  # marker area by the particle count
@@ -62,12 +65,15 @@ def main():
                         va="bottom")
     c = scene["counts"]
     ax.set_title(f"{scene['case']}: {c['fluid']} water, {c['wall']} wall, {c['dummy']} dummy "
-                 f"particles, l0 = {scene['l0_m']} m (+: the point a solid's moment is taken "
-                 "about; red: pressure sensors and normals; green: gauges)", fontsize=9)
+                 f"particles, l0 = {scene['l0_m']} m"
+                 + (f", heights exaggerated x{stretch}" if stretch > 1 else "")
+                 + "\n(+: the point a solid's moment is taken about; red: pressure sensors and "
+                 "their normals; green: gauges)", fontsize=9)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_aspect("equal")
-    ax.legend(loc="upper right", fontsize=8, markerscale=4)
+    ax.set_aspect(stretch)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.3),
+              ncol=3, fontsize=8, markerscale=4)
     tmp = os.path.join(d, "scene.png.tmp")
     fig.savefig(tmp, dpi=150, bbox_inches="tight", format="png")
     os.replace(tmp, os.path.join(d, "scene.png"))

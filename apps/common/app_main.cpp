@@ -66,9 +66,39 @@ bool draw_preview(const std::string& dir) {
     return run_tool("preview_scene.py", {dir}) == 0;
 }
 
+/// `work()` (which returns an exit status), its failures said and given their exit status:
+/// bad input 2, an out-of-memory stop 3, what cannot be written (`writing`: "the results")
+/// and any other error 4.
+template <class Work>
+int guarded(const AppInfo& info, const std::string& writing, Work&& work) {
+    try {
+        return work();
+    } catch (const CaseError& e) {
+        std::cerr << info.name << ": " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const OutputRefused& e) {
+        std::cerr << info.name << ": " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const OutputError& e) {
+        std::cerr << info.name << ": cannot write " << writing << ": " << e.what() << "\n";
+        return kExitIoError;
+    } catch (const std::filesystem::filesystem_error& e) {
+        std::cerr << info.name << ": cannot write " << writing << ": " << e.what() << "\n";
+        return kExitIoError;
+    } catch (const std::bad_alloc&) {
+        std::cerr << info.name
+                  << ": the run stopped: out of memory (the banner's estimate was exceeded; "
+                     "set limits.max_memory or coarsen particles.spacing)\n";
+        return kExitBlowUp;
+    } catch (const std::exception& e) {
+        std::cerr << info.name << ": the run stopped on an error: " << e.what() << "\n";
+        return kExitIoError;
+    }
+}
+
 /// --preview: the scene's data and picture, its counts on stdout.
 int preview(const AppInfo& info, const CaseConfig& cfg, const std::string& out_dir) {
-    try {
+    return guarded(info, "the preview", [&] {
         const PreviewResult r = write_preview(cfg, out_dir);
         std::cout << info.name << ": preview of case " << cfg.name << ": " << r.counts << "\n";
         if (draw_preview(r.dir.string()))
@@ -77,17 +107,8 @@ int preview(const AppInfo& info, const CaseConfig& cfg, const std::string& out_d
             std::cout << "  no picture (" << WCMPS_PYTHON << " with matplotlib and "
                       << WCMPS_TOOLS_DIR
                       << "/preview_scene.py are needed); its data: " << r.dir.string() << "\n";
-    } catch (const CaseError& e) {
-        std::cerr << info.name << ": " << e.what() << "\n";
-        return kExitBadInput;
-    } catch (const OutputRefused& e) {
-        std::cerr << info.name << ": " << e.what() << "\n";
-        return kExitBadInput;
-    } catch (const OutputError& e) {
-        std::cerr << info.name << ": cannot write the preview: " << e.what() << "\n";
-        return kExitIoError;
-    }
-    return kExitOk;
+        return kExitOk;
+    });
 }
 }  // namespace
 
@@ -197,33 +218,15 @@ int read_case(const AppInfo& info, const CommandLine& o, CaseConfig& cfg) {
 int run_and_report(const AppInfo& info, const CaseConfig& cfg, const CommandLine& o,
                    const std::string& out_dir) {
     RunResult r;
-    try {
+    const int failed = guarded(info, "the results", [&] {
         RunOptions opt;
         opt.out_dir = out_dir;
         opt.quiet = o.quiet;
         opt.restart = o.restart;
         r = run_case(cfg, opt);
-    } catch (const CaseError& e) {
-        std::cerr << info.name << ": " << e.what() << "\n";
-        return kExitBadInput;
-    } catch (const OutputRefused& e) {
-        std::cerr << info.name << ": " << e.what() << "\n";
-        return kExitBadInput;
-    } catch (const OutputError& e) {
-        std::cerr << info.name << ": cannot write the results: " << e.what() << "\n";
-        return kExitIoError;
-    } catch (const std::filesystem::filesystem_error& e) {
-        std::cerr << info.name << ": cannot write the results: " << e.what() << "\n";
-        return kExitIoError;
-    } catch (const std::bad_alloc&) {
-        std::cerr << info.name
-                  << ": the run stopped: out of memory (the banner's estimate was exceeded; "
-                     "set limits.max_memory or coarsen particles.spacing)\n";
-        return kExitBlowUp;
-    } catch (const std::exception& e) {
-        std::cerr << info.name << ": the run stopped on an error: " << e.what() << "\n";
-        return kExitIoError;
-    }
+        return kExitOk;
+    });
+    if (failed != kExitOk) return failed;
     if (r.exit_code != kExitOk) std::cerr << info.name << ": " << r.message << "\n";
     if (r.exit_code == kExitOk && !o.no_plots) draw_plots(r.out_dir, o.quiet);
     return r.exit_code;

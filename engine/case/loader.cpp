@@ -314,8 +314,9 @@ CaseConfig load_case_text(std::string_view text, std::string_view source, std::s
     c.case_dir = std::move(case_dir);
     check_references(c, o);
     check_solids(c, o);
-    check_water(c, o);
-    check_sensors(c, o);
+    const DrawnScene drawn = draw_scene(c);
+    check_water(c, o, drawn);
+    check_sensors(c, o, drawn);
     c.toml_text = format_case(root);
     return c;
 }

@@ -9,6 +9,7 @@
 #include "engine/case/config.hpp"
 #include "engine/case/loader.hpp"
 #include "engine/case/schema.hpp"
+#include "engine/scene/solids.hpp"
 
 #include <toml++/toml.h>
 
@@ -83,9 +84,18 @@ CaseConfig build(const toml::table& t, const Origins& o);
 void build_geometry(const toml::table& t, const Origins& o, CaseConfig& c);
 /// A polygon water body's region and checks (water_keys.cpp), as its keys are read.
 void read_polygon_water(WaterBlock& b, const Origins& o, const CaseConfig& c);
+/// The scene's bodies drawn once for the checks that need them (solid_keys.cpp), after
+/// check_solids has refused every solid that cannot be drawn.
+struct DrawnScene {
+    scene::SceneFrame frame;
+    std::vector<scene::Body> bodies;
+};
+/// The frame of the case's modelled tank (its length after tank.truncate, its wall band).
+scene::SceneFrame frame_of(const CaseConfig& c);
+DrawnScene draw_scene(const CaseConfig& c);
 /// The water bodies once the solids are drawn (water_keys.cpp): the fills' regions, every body's
 /// extent, the tallest column, overlaps.
-void check_water(CaseConfig& c, const Origins& o);
+void check_water(CaseConfig& c, const Origins& o, const DrawnScene& d);
 /// One body's extent across (x) or up (y): at least 4 lattice points (water_keys.cpp).
 void check_extent(const Origins& o, const CaseConfig& c, const WaterBlock& b, bool across);
 /// The solids' keys (solid_keys.cpp), shape by shape.
@@ -95,7 +105,7 @@ void read_solids(const toml::table& t, const Origins& o, CaseConfig& c);
 void check_solids(CaseConfig& c, const Origins& o);
 /// The wall-pressure sensors on bodies (solid_keys.cpp): their face point, tangent and normal on
 /// the body's wetted outline; refused farther than l0 from it.
-void check_sensors(CaseConfig& c, const Origins& o);
+void check_sensors(CaseConfig& c, const Origins& o, const DrawnScene& d);
 /// The probes (probe_keys.cpp), after the scene and time.end are built.
 void build_probes(const toml::table& t, const Origins& o, CaseConfig& c);
 /// Read and check the probes' reference and peer files (probe_keys.cpp).

@@ -52,6 +52,19 @@ void resolve_integer(const KeySpec& spec, const std::string& path, const toml::n
     }
 }
 
+/// The number a TOML integer or float holds, as a double; false for any other value.
+bool number_of(const toml::node& n, double& v) {
+    if (auto* i = n.as_integer()) {
+        v = static_cast<double>(i->get());
+        return true;
+    }
+    if (auto* f = n.as_floating_point()) {
+        v = f->get();
+        return true;
+    }
+    return false;
+}
+
 void resolve_list(const KeySpec& spec, const std::string& path, toml::table& parent,
                   const std::string& leaf, toml::node& n, const std::string& at) {
     toml::array* arr = n.as_array();
@@ -60,12 +73,7 @@ void resolve_list(const KeySpec& spec, const std::string& path, toml::table& par
     toml::array values;
     for (const toml::node& e : *arr) {
         double v = 0;
-        if (auto* i = e.as_integer())
-            v = static_cast<double>(i->get());
-        else if (auto* f = e.as_floating_point())
-            v = f->get();
-        else
-            fail_at(at, path, "must be a list of numbers, e.g. [0.5, 1.0]");
+        if (!number_of(e, v)) fail_at(at, path, "must be a list of numbers, e.g. [0.5, 1.0]");
         if (!std::isfinite(v) || v < spec.min || v > spec.max) {
             std::ostringstream os;
             os << "entries must be finite and >= " << spec.min << " (got " << v << ")";
@@ -82,12 +90,7 @@ std::string point_of(const toml::node& n, toml::array& out) {
     if (!a || a->size() != 2) return "a point must be [x, y]";
     for (const toml::node& e : *a) {
         double v = 0;
-        if (auto* i = e.as_integer())
-            v = static_cast<double>(i->get());
-        else if (auto* f = e.as_floating_point())
-            v = f->get();
-        else
-            return "a point must be [x, y] of numbers";
+        if (!number_of(e, v)) return "a point must be [x, y] of numbers";
         if (!std::isfinite(v)) return "coordinates must be finite";
         out.push_back(v);
     }

@@ -130,12 +130,22 @@ void read_solids(const toml::table& t, const Origins& o, CaseConfig& c) {
             c.solids.push_back(read_solid(*node.as_table(), std::string(k.str()), o));
 }
 
+scene::SceneFrame frame_of(const CaseConfig& c) {
+    const SceneInfo extent = scene_extent(c, c.mps.re * c.spacing);
+    return scene::scene_frame(c, extent.length, extent.wall_layers);
+}
+
+DrawnScene draw_scene(const CaseConfig& c) {
+    DrawnScene d{frame_of(c), {}};
+    d.bodies = scene::scene_bodies(c, d.frame);
+    return d;
+}
+
 void check_solids(CaseConfig& c, const Origins& o) {
     if (c.solids.empty()) return;
     for (SolidConfig& s : c.solids)
         if (s.shape == SolidShape::Profile) read_profile_file(s, c.case_dir, o);
-    const SceneInfo extent = scene_extent(c, c.mps.re * c.spacing);
-    const scene::SceneFrame f = scene::scene_frame(c, extent.length, extent.wall_layers);
+    const scene::SceneFrame f = frame_of(c);
     const scene::Region inner = scene::box_region(0, f.length, 0, f.top);
     const scene::Region gate =
         c.gate.enabled ? scene::box_region(c.gate.x, c.gate.x + f.wall, 0, c.gate.height)
@@ -162,13 +172,12 @@ void check_solids(CaseConfig& c, const Origins& o) {
     }
 }
 
-void check_sensors(CaseConfig& c, const Origins& o) {
+void check_sensors(CaseConfig& c, const Origins& o, const DrawnScene& drawn) {
     if (c.solids.empty() && std::none_of(c.probes.begin(), c.probes.end(),
                                          [](const ProbeConfig& p) { return !p.solid.empty(); }))
         return;
-    const SceneInfo extent = scene_extent(c, c.mps.re * c.spacing);
-    const scene::SceneFrame f = scene::scene_frame(c, extent.length, extent.wall_layers);
-    const std::vector<scene::Body> bodies = scene::scene_bodies(c, f);
+    const scene::SceneFrame& f = drawn.frame;
+    const std::vector<scene::Body>& bodies = drawn.bodies;
     const std::vector<scene::WetSegment> wet = scene::wetted_boundary(bodies, f);
     // A depth gauge over a bed reads the depth above it: the top of the solid that holds the
     // floor under the gauge (a sill, a slope; not a box held above the floor).

@@ -179,19 +179,13 @@ void read_polygon_water(WaterBlock& b, const Origins& o, const CaseConfig& c) {
         check_extent(o, c, b, across);
 }
 
-void check_water(CaseConfig& c, const Origins& o) {
-    if (std::any_of(c.water.begin(), c.water.end(),
-                    [](const WaterBlock& b) { return b.shape == WaterShape::Fill; })) {
-        const SceneInfo extent = scene_extent(c, c.mps.re * c.spacing);
-        const scene::SceneFrame f = scene::scene_frame(c, extent.length, extent.wall_layers);
-        const std::vector<scene::Body> bodies = scene::scene_bodies(c, f);
-        for (WaterBlock& b : c.water)
-            if (b.shape == WaterShape::Fill) {
-                fill_water(b, o, c, bodies, f);
-                for (const bool across : {true, false})
-                    check_extent(o, c, b, across);
-            }
-    }
+void check_water(CaseConfig& c, const Origins& o, const DrawnScene& d) {
+    for (WaterBlock& b : c.water)
+        if (b.shape == WaterShape::Fill) {
+            fill_water(b, o, c, d.bodies, d.frame);
+            for (const bool across : {true, false})
+                check_extent(o, c, b, across);
+        }
     check_tallest(o, c);
     check_overlaps(o, c);
 }

@@ -83,7 +83,8 @@ PreviewResult write_preview(const CaseConfig& cfg, const std::string& out_dir) {
     write_file_atomic(folder.staging() / "particles.csv", csv.str());
     std::ostringstream counts;
     counts << s.n_fluid << " fluid, " << s.n_wall << " wall, " << s.n_dummy << " dummy particles; "
-           << s.bodies.size() << " bodies; " << cfg.probes.size() << " probes";
+           << s.bodies.size() << (s.bodies.size() == 1 ? " body; " : " bodies; ")
+           << cfg.probes.size() << (cfg.probes.size() == 1 ? " probe" : " probes");
     nlohmann::json j{{"case", cfg.name},
                      {"l0_m", cfg.spacing},
                      {"tank_m", {s.length, cfg.tank.height}},

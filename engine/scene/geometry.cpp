@@ -205,10 +205,6 @@ Point centroid(const Region& r) {
     return c;
 }
 
-bool valid(const Region& r, std::string& why) {
-    return bg::is_valid(r, why);
-}
-
 std::vector<std::pair<Real, Real>> row_intervals(const Region& r, Real y, Real x0, Real x1) {
     std::vector<std::pair<Real, Real>> out;
     if (r.empty() || !(x1 > x0)) return out;

@@ -74,8 +74,6 @@ Region intersection(const Region& a, const Region& b);
 Real area(const Region& r);
 /// Centroid of a region of non-zero area.
 Point centroid(const Region& r);
-/// Whether the region is valid (Boost's rules); `why` says what is wrong when it is not.
-bool valid(const Region& r, std::string& why);
 
 /// The closed x-intervals where the horizontal line at height y meets the region, sorted and
 /// merged, within [x0, x1].

@@ -31,7 +31,7 @@ TEST(Geometry, APolygonIsClosedAndOrientedWhateverTheOrderOfItsPoints) {
         polygon_region({{0, 0}, {4, 0}, {4, 4}, {0, 4}}, {{{1, 1}, {2, 1}, {2, 2}, {1, 2}}});
     EXPECT_DOUBLE_EQ(area(holed), 15.0);
     std::string why;
-    EXPECT_TRUE(valid(holed, why)) << why;
+    EXPECT_TRUE(bg::is_valid(holed, why)) << why;
 }
 
 TEST(Geometry, ABadPolygonIsRefusedSayingWhatIsWrongAndWhere) {
