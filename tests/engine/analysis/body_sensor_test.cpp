@@ -61,7 +61,7 @@ TEST(BodySensor, ReadsTheTankWallAsTheTanksOwnSensorAndTheBoxTopHydrostatic) {
     // On the tank's wall the two sensors read the same face of the same wall layer: equal to
     // round-off at every sample. On the box's top, time-averaged over 1.0-1.5 s: hydrostatic,
     // rho0 g (H - 0.22 m) = 1766 Pa, within the bound of a face's pressure under the quiet preset
-    // (0.03 rho0 g H, Loads.InStillWaterTheyAreTheHydrostaticIntegrals: the rows over a floor
+    // (80 Pa, Loads.InStillWaterTheyAreTheHydrostaticIntegrals: the rows over a floor
     // read up to 2.7 % of rho0 g H high), from the wall layer and from the fluid. Measured:
     // 1832 and 1816 Pa; the tank's two sensors differ by 1.4e-12 Pa.
     Simulation sim(load_case_text(kSensors, "s.toml", ".", {}));
@@ -90,8 +90,8 @@ TEST(BodySensor, ReadsTheTankWallAsTheTanksOwnSensorAndTheBoxTopHydrostatic) {
         "%.2g Pa\n",
         top, top_fluid, expected, worst);
     EXPECT_LT(worst, 1e-6);
-    EXPECT_NEAR(top, expected, 0.03 * kRhoG * kH);
-    EXPECT_NEAR(top_fluid, expected, 0.03 * kRhoG * kH);
+    EXPECT_NEAR(top, expected, 80.0);
+    EXPECT_NEAR(top_fluid, expected, 80.0);
 }
 
 TEST(BodySensor, AGaugeOverASillReadsTheDepthAboveItsCrest) {

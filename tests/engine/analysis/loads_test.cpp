@@ -51,12 +51,12 @@ TEST(Loads, InStillWaterTheyAreTheHydrostaticIntegrals) {
     //   2 x 0.75 l0 / H = 3.8 %). Bound 4 %. Measured 789.1 N/m (+0.55 %).
     // - The box: under the quiet preset the rows over a floor read up to +80 Pa (2.7 % of
     //   rho0 g H at H = 0.3 m) above hydrostatic, decaying to 0 by the 8th row; the box's top is
-    //   such a floor. Bound per face 0.03 rho0 g H: the buoyancy within that x the box's width,
-    //   0.1 m (11.8 N/m), the horizontal force within that x its height, the moment within the
-    //   faces' bound x their lengths x their lever arms, 1.75 N m/m. Measured: the top face
-    //   +91 Pa, the bottom -11 Pa, the sides +30 and +40 Pa: buoyancy 61.2 N/m (-11 %), Fx
-    //   -0.67 N/m, Mz -0.27 N m/m. (Plain WC-MPS: 70.5 N/m, +2.7 %; the wall's pressure from the
-    //   fluid: 64.3 N/m, -6.3 %: how a wall forms its pressure is issue 34's.)
+    //   such a floor. Bound per face that measured departure, 80 Pa: the buoyancy within that x the
+    //   box's width, 0.1 m (8 N/m), the horizontal force within that x its height (5.6 N/m), the
+    //   moment within the faces' bound x their lengths x their lever arms, 1.19 N m/m. Measured:
+    //   the top face +91 Pa, the bottom -11 Pa, the sides +30 and +40 Pa: buoyancy 61.2 N/m (-11
+    //   %), Fx -0.67 N/m, Mz -0.27 N m/m. (Plain WC-MPS: 70.5 N/m, +2.7 %; the wall's pressure from
+    //   the fluid: 64.3 N/m, -6.3 %: how a wall forms its pressure is issue 34's.)
     Simulation sim(load_case_text(kBoxUnderWater, "l.toml", ".", {}));
     const SceneInfo& scene = sim.derived().scene;
     const auto by_id = patches_by_id(scene.faces);
@@ -82,7 +82,7 @@ TEST(Loads, InStillWaterTheyAreTheHydrostaticIntegrals) {
         "(buoyancy %.4g), Mz %.4g N m/m\n",
         wall, kRhoG * kH * kH / 2, bx, by, kRhoG * 0.1 * 0.07, bm);
     EXPECT_NEAR(wall, kRhoG * kH * kH / 2, 0.04 * kRhoG * kH * kH / 2);
-    const Real face = 0.03 * kRhoG * kH;  // the face pressure's error bound [Pa]
+    const Real face = 80.0;  // the face pressure's error bound [Pa]
     EXPECT_NEAR(by, kRhoG * 0.1 * 0.07, face * 0.1);
     EXPECT_NEAR(bx, 0.0, face * 0.07);
     EXPECT_NEAR(bm, 0.0, face * (2 * 0.1 * 0.05 + 2 * 0.07 * 0.035));
